@@ -1,0 +1,83 @@
+cmake_minimum_required(VERSION 3.24...3.31)
+project(activeseat VERSION 0.1.0 LANGUAGES C CXX)
+
+# Ceres 2.2 (Debian 13) requires C++17.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the static core links into the Python module
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+if(DEFINED SKBUILD)
+  set(_as_python_default ON)
+else()
+  set(_as_python_default OFF)
+endif()
+option(ACTIVESEAT_BUILD_PYTHON "Build the activeseat._core pybind11 module" ${_as_python_default})
+option(ACTIVESEAT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ACTIVESEAT_BUILD_BENCH "Build the Google Benchmark executable (if found)" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
+find_package(Ceres 2.1 REQUIRED)
+find_package(DSDP REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(Threads REQUIRED)
+
+# ---- core library: one folder per area under cpp/ -------------------------------------------
+file(GLOB ACTIVESEAT_CORE_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/cpp/common/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/cpp/plant/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/cpp/sim/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/cpp/metrics/*.cpp)
+add_library(activeseat_core STATIC ${ACTIVESEAT_CORE_SOURCES})
+target_include_directories(activeseat_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
+target_compile_options(activeseat_core PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_compile_definitions(activeseat_core PUBLIC ACTIVESEAT_VERSION="${PROJECT_VERSION}")
+# SUNDIALS stays private: on Debian 13 its headers pull <mpi.h>; no public header includes them.
+target_link_libraries(activeseat_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
+          tomlplusplus::tomlplusplus Threads::Threads)
+
+# ---- C++ tests ---------------------------------------------------------------------------------
+if(ACTIVESEAT_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  file(GLOB ACTIVESEAT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp/*.cpp)
+  add_executable(activeseat_tests ${ACTIVESEAT_TEST_SOURCES})
+  target_link_libraries(activeseat_tests PRIVATE activeseat_core GTest::gtest_main)
+  target_compile_definitions(activeseat_tests PRIVATE
+    ACTIVESEAT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  gtest_discover_tests(activeseat_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+# ---- benchmarks ----------------------------------------------------------------------------------
+if(ACTIVESEAT_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    file(GLOB ACTIVESEAT_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+    add_executable(activeseat_bench ${ACTIVESEAT_BENCH_SOURCES})
+    target_link_libraries(activeseat_bench PRIVATE activeseat_core benchmark::benchmark)
+    target_compile_definitions(activeseat_bench PRIVATE
+      ACTIVESEAT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  else()
+    message(STATUS "Google Benchmark not found: activeseat_bench is not built")
+  endif()
+endif()
+
+# ---- Python module ---------------------------------------------------------------------------------
+if(ACTIVESEAT_BUILD_PYTHON)
+  find_package(Python 3.11 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG REQUIRED)
+  file(GLOB ACTIVESEAT_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/bindings/*.cpp)
+  pybind11_add_module(_core MODULE ${ACTIVESEAT_BINDING_SOURCES})
+  target_link_libraries(_core PRIVATE activeseat_core)
+  install(TARGETS _core LIBRARY DESTINATION activeseat COMPONENT python)
+endif()

@@ -1,0 +1,36 @@
+// Configuration errors: invalid user input, named by field and value.
+#pragma once
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace activeseat {
+
+/// Thrown when a user-supplied configuration value is invalid. The message names the offending field
+/// and its value, e.g. `plant.m_d = -3 (must be > 0)`. Derives from std::invalid_argument, which
+/// pybind11 maps to Python's ValueError. Never thrown from RT-safe code.
+class ConfigError : public std::invalid_argument {
+ public:
+  ConfigError(const std::string& field, const std::string& message)
+      : std::invalid_argument(field + ": " + message), field_(field) {}
+  /// The dotted name of the offending field.
+  const std::string& field() const noexcept { return field_; }
+
+ private:
+  std::string field_;
+};
+
+/// Formats a double for error messages (shortest round-trip-ish form, "nan", "inf").
+std::string FormatValue(double value);
+
+/// Throws ConfigError unless `value` is finite.
+void RequireFinite(const std::string& field, double value);
+/// Throws ConfigError unless `value` is finite and > 0.
+void RequirePositive(const std::string& field, double value);
+/// Throws ConfigError unless `value` is finite and >= 0.
+void RequireNonNegative(const std::string& field, double value);
+/// Throws ConfigError unless `value` is finite and lo <= value <= hi.
+void RequireInRange(const std::string& field, double value, double lo, double hi);
+
+}  // namespace activeseat

@@ -1,0 +1,20 @@
+// The activeseat._core extension: one Define<Area> function per binding file.
+#include <pybind11/pybind11.h>
+
+namespace py = pybind11;
+
+namespace activeseat::bindings {
+void DefinePlant(py::module_& m);
+void DefineExcitation(py::module_& m);
+void DefineSim(py::module_& m);
+void DefineMetrics(py::module_& m);
+}  // namespace activeseat::bindings
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "activeseat C++ core (plant, excitation, simulator, metrics)";
+  m.attr("__version__") = ACTIVESEAT_VERSION;
+  activeseat::bindings::DefinePlant(m);
+  activeseat::bindings::DefineExcitation(m);
+  activeseat::bindings::DefineSim(m);
+  activeseat::bindings::DefineMetrics(m);
+}

@@ -1,0 +1,7 @@
+#include <pybind11/pybind11.h>
+
+namespace py = pybind11;
+
+namespace activeseat::bindings {
+void DefineSim(py::module_& m) {}
+}  // namespace activeseat::bindings
