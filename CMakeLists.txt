@@ -34,7 +34,8 @@ file(GLOB ACTIVESEAT_CORE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/cpp/common/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/cpp/plant/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/cpp/sim/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/cpp/metrics/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/cpp/metrics/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/cpp/runtime/*.cpp)
 add_library(activeseat_core STATIC ${ACTIVESEAT_CORE_SOURCES})
 target_include_directories(activeseat_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
 target_compile_options(activeseat_core PRIVATE -Wall -Wextra -Wno-unused-parameter)

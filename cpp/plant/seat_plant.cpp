@@ -1,0 +1,136 @@
+#include "plant/seat_plant.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace activeseat {
+
+SeatPlant::SeatPlant(const PlantParams& params) : p_(params), scissor_(params.scissor) {
+  Validate(p_);
+  const auto& ds = p_.driver_seat;
+  seat_mass_ = ds.rigid_driver ? ds.m_s_kg + ds.m_d_kg : ds.m_s_kg;
+  x_contact_ = p_.end_stop.x_max_m + p_.end_stop.clearance_m;
+  f_static_ = p_.friction.static_ratio * p_.friction.f_c_N;
+  const double f_lp = p_.actuator.lowpass_hz;
+  lowpass_rad_per_s_ = (f_lp > 0.0 && std::isfinite(f_lp)) ? 2.0 * M_PI * f_lp : 0.0;
+  gain_h0_ = scissor_.ForceGain(p_.scissor.h0_m);
+  modes_ = p_.friction.model == FrictionModel::kStickSlip && p_.friction.f_c_N > 0.0;
+}
+
+double SeatPlant::ElasticForce(double x) const noexcept {
+  if (p_.suspension.elastic_model == ElasticModel::kLinear) return p_.suspension.k_s_N_per_m * x;
+  return scissor_.RestoringForce(p_.scissor.h0_m + x);
+}
+
+double SeatPlant::EndStopForce(double x, double xdot) const noexcept {
+  const auto& es = p_.end_stop;
+  const double depth = std::abs(x) - x_contact_;
+  if (depth <= 0.0) return 0.0;
+  const double sgn = x > 0.0 ? 1.0 : -1.0;
+  const double engage = std::min(1.0, depth / es.damping_ramp_m);
+  const double push = es.k_stop_N_per_m * depth + es.c_stop_N_s_per_m * engage * sgn * xdot;
+  return sgn * std::max(0.0, push);
+}
+
+double SeatPlant::ForceGain(double x) const noexcept {
+  if (p_.actuator.gain_model == ActuatorGainModel::kConstant) return gain_h0_;
+  return scissor_.ForceGain(p_.scissor.h0_m + x);
+}
+
+double SeatPlant::ActuatorForce(const PlantState& s, double u_delayed) const noexcept {
+  if (!p_.actuator.enabled) return 0.0;
+  const double u_eff = lowpass_rad_per_s_ > 0.0 ? s[kFilteredCommand] : u_delayed;
+  const double f = ForceGain(s[kDeformation]) * u_eff;
+  return std::clamp(f, -p_.actuator.F_max_N, p_.actuator.F_max_N);
+}
+
+double SeatPlant::NonFrictionForce(const PlantState& s, double u_delayed,
+                                   PlantOutputs* out) const noexcept {
+  const double x = s[kDeformation];
+  const double v = s[kDeformationRate];
+  const auto& ds = p_.driver_seat;
+  const double f_cushion =
+      ds.rigid_driver ? 0.0 : ds.k_d_N_per_m * s[kCushion] + ds.c_d_N_s_per_m * s[kCushionRate];
+  const double f_el = ElasticForce(x);
+  double f_damp = p_.suspension.c_viscous_N_s_per_m * v;
+  if (p_.bouc_wen.enabled)
+    f_damp += BoucWenForce(v, s[kHysteresis], p_.bouc_wen.c_h_N_s_per_m, p_.bouc_wen.alpha_N_per_m);
+  const double f_stop = EndStopForce(x, v);
+  const double f_act = ActuatorForce(s, u_delayed);
+  if (out) {
+    out->elastic_force_N = f_el;
+    out->damping_force_N = f_damp;
+    out->end_stop_force_N = f_stop;
+    out->actuator_force_N = f_act;
+    out->cushion_force_N = f_cushion;
+    out->force_gain_N_per_V = ForceGain(x);
+  }
+  return f_cushion - f_el - f_damp - f_stop + f_act;
+}
+
+double SeatPlant::StickingFrictionDemand(const PlantState& s, double u_delayed,
+                                         const PlatformMotion& platform) const noexcept {
+  PlantState stuck = s;
+  stuck[kDeformationRate] = 0.0;
+  return NonFrictionForce(stuck, u_delayed, nullptr) -
+         seat_mass_kg() * platform.acceleration_m_per_s2;
+}
+
+FrictionMode SeatPlant::ModeAtRest(const PlantState& s, double u_delayed,
+                                   const PlatformMotion& platform) const noexcept {
+  const double demand = StickingFrictionDemand(s, u_delayed, platform);
+  if (std::abs(demand) <= f_static_) return FrictionMode::kStick;
+  return demand > 0.0 ? FrictionMode::kSlipPositive : FrictionMode::kSlipNegative;
+}
+
+void SeatPlant::Derivative(const PlantState& s, FrictionMode mode, double u_delayed,
+                           const PlatformMotion& platform, PlantState* ds,
+                           PlantOutputs* out) const noexcept {
+  const auto& dsp = p_.driver_seat;
+  const bool stuck = modes_ && mode == FrictionMode::kStick;
+  PlantState st = s;
+  if (stuck) st[kDeformationRate] = 0.0;
+  const double v = st[kDeformationRate];
+  const double f_other = NonFrictionForce(st, u_delayed, out);
+  const double ab = platform.acceleration_m_per_s2;
+
+  double f_fric = 0.0;
+  double xdd = 0.0;
+  if (stuck) {
+    f_fric = f_other - seat_mass_kg() * ab;  // whatever holds the seat: |f_fric| <= f_s
+  } else {
+    switch (p_.friction.model) {
+      case FrictionModel::kOff:
+        break;
+      case FrictionModel::kSmooth:
+        f_fric = SmoothCoulombForce(v, p_.friction.f_c_N, p_.friction.v_eps_m_per_s);
+        break;
+      case FrictionModel::kStickSlip:
+        f_fric = mode == FrictionMode::kSlipNegative ? -p_.friction.f_c_N : p_.friction.f_c_N;
+        break;
+    }
+    xdd = (f_other - f_fric) / seat_mass_kg() - ab;
+  }
+  const double seat_acc = xdd + ab;
+  const double driver_acc =
+      dsp.rigid_driver ? seat_acc
+                       : -(dsp.k_d_N_per_m * st[kCushion] + dsp.c_d_N_s_per_m * st[kCushionRate]) /
+                             dsp.m_d_kg;
+
+  (*ds)[kDeformation] = v;
+  (*ds)[kDeformationRate] = xdd;
+  (*ds)[kCushion] = dsp.rigid_driver ? 0.0 : st[kCushionRate];
+  (*ds)[kCushionRate] = dsp.rigid_driver ? 0.0 : driver_acc - seat_acc;
+  const auto& bw = p_.bouc_wen;
+  (*ds)[kHysteresis] =
+      bw.enabled ? BoucWenRate(v, st[kHysteresis], bw.A, bw.beta_per_m, bw.gamma_per_m, bw.n) : 0.0;
+  (*ds)[kFilteredCommand] =
+      lowpass_rad_per_s_ > 0.0 ? lowpass_rad_per_s_ * (u_delayed - st[kFilteredCommand]) : 0.0;
+  if (out) {
+    out->friction_force_N = f_fric;
+    out->seat_acceleration_m_per_s2 = seat_acc;
+    out->driver_acceleration_m_per_s2 = driver_acc;
+  }
+}
+
+}  // namespace activeseat
