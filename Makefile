@@ -41,7 +41,7 @@ demo: build
 	$(VENV)/bin/activeseat demo --out out
 
 bench: build
-	$(BUILD_DIR)/activeseat_bench --benchmark_min_time=0.5s
+	$(BUILD_DIR)/activeseat_bench --benchmark_min_time=0.5
 	$(PY) bench/bench_sim_vs_scipy.py
 
 format:

@@ -8,12 +8,13 @@
 namespace activeseat {
 
 /// Thrown when a user-supplied configuration value is invalid. The message names the offending field
-/// and its value, e.g. `plant.m_d = -3 (must be > 0)`. Derives from std::invalid_argument, which
+/// and its value, e.g. `driver_seat.m_d_kg = -3 (must be finite and > 0)`. Derives from std::invalid_argument, which
 /// pybind11 maps to Python's ValueError. Never thrown from RT-safe code.
 class ConfigError : public std::invalid_argument {
  public:
   ConfigError(const std::string& field, const std::string& message)
-      : std::invalid_argument(field + ": " + message), field_(field) {}
+      : std::invalid_argument(field + (message.rfind("=", 0) == 0 ? " " : ": ") + message),
+        field_(field) {}
   /// The dotted name of the offending field.
   const std::string& field() const noexcept { return field_; }
 

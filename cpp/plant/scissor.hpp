@@ -44,6 +44,16 @@ class Scissor {
   /// Eq. (40): restoring force F_k(h) = F_up(h0) − F_up(h) [N] (positive pushes the seat down).
   double RestoringForce(double h_m) const noexcept { return f_up0_ - UpwardForce(h_m); }
 
+  /// RestoringForce(h) given s = Span(h) and 1/s (saves the square root in the plant's RHS).
+  double RestoringForceFromSpan(double h_m, double span_m, double inv_span) const noexcept {
+    return f_up0_ - (p_.preload_N + p_.k_h_N_per_m * (span_m - s0_)) * h_m * inv_span;
+  }
+
+  /// ForceGain(h) given 1/Span(h).
+  double ForceGainFromInverseSpan(double inv_span) const noexcept {
+    return factor_ * p_.gear_ratio * p_.k_T_N_m_per_V * inv_span;
+  }
+
   /// Eq. (41): k_eq(h) = dF_k/dh = k_h·h²/(L² − h²) − F_sp(h)·L²/(L² − h²)^{3/2} [N/m].
   double EquivalentStiffness(double h_m) const noexcept {
     const double L2 = p_.arm_length_m * p_.arm_length_m;

@@ -51,19 +51,37 @@ double SeatPlant::NonFrictionForce(const PlantState& s, double u_delayed,
   const auto& ds = p_.driver_seat;
   const double f_cushion =
       ds.rigid_driver ? 0.0 : ds.k_d_N_per_m * s[kCushion] + ds.c_d_N_s_per_m * s[kCushionRate];
-  const double f_el = ElasticForce(x);
+  // Elastic force and force gain share the scissor span s(h) (one square root per call).
+  double f_el, gain;
+  const bool scissor_el = p_.suspension.elastic_model == ElasticModel::kScissor;
+  const bool scissor_gain = p_.actuator.gain_model == ActuatorGainModel::kScissor;
+  if (scissor_el || scissor_gain) {
+    const double h = p_.scissor.h0_m + x;
+    const double span = scissor_.Span(h);
+    const double inv_span = 1.0 / span;
+    f_el = scissor_el ? scissor_.RestoringForceFromSpan(h, span, inv_span)
+                      : p_.suspension.k_s_N_per_m * x;
+    gain = scissor_gain ? scissor_.ForceGainFromInverseSpan(inv_span) : gain_h0_;
+  } else {
+    f_el = p_.suspension.k_s_N_per_m * x;
+    gain = gain_h0_;
+  }
   double f_damp = p_.suspension.c_viscous_N_s_per_m * v;
   if (p_.bouc_wen.enabled)
     f_damp += BoucWenForce(v, s[kHysteresis], p_.bouc_wen.c_h_N_s_per_m, p_.bouc_wen.alpha_N_per_m);
   const double f_stop = EndStopForce(x, v);
-  const double f_act = ActuatorForce(s, u_delayed);
+  double f_act = 0.0;
+  if (p_.actuator.enabled) {
+    const double u_eff = lowpass_rad_per_s_ > 0.0 ? s[kFilteredCommand] : u_delayed;
+    f_act = std::clamp(gain * u_eff, -p_.actuator.F_max_N, p_.actuator.F_max_N);
+  }
   if (out) {
     out->elastic_force_N = f_el;
     out->damping_force_N = f_damp;
     out->end_stop_force_N = f_stop;
     out->actuator_force_N = f_act;
     out->cushion_force_N = f_cushion;
-    out->force_gain_N_per_V = ForceGain(x);
+    out->force_gain_N_per_V = gain;
   }
   return f_cushion - f_el - f_damp - f_stop + f_act;
 }

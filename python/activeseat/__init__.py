@@ -1,5 +1,42 @@
-"""activeseat: active seat suspension design, simulation and vibration metrics."""
+"""activeseat: active seat suspension design, simulation and vibration metrics.
+
+The C++ core (``activeseat._core``) holds the models and algorithms; the modules here are thin:
+``params`` (TOML parameter sets), ``plant`` (models), ``excitation`` (platform motions),
+``sim`` (the sampled-data simulator), ``metrics`` (ISO 2631 weighting, VDV, SEAT,
+transmissibility).
+"""
 
 from activeseat import _core
+from activeseat.params import PlantParams, load_params, save_params
+from activeseat.plant import SeatPlant, linear_design_model, to_statespace
+from activeseat.sim import (
+    Controller,
+    ControlOutput,
+    DeformationFeedbackController,
+    DeformationFeedbackParams,
+    PassiveController,
+    SensorSignals,
+    SimulationOptions,
+    SimulationResult,
+    simulate,
+)
 
 __version__ = _core.__version__
+
+__all__ = [
+    "ControlOutput",
+    "Controller",
+    "DeformationFeedbackController",
+    "DeformationFeedbackParams",
+    "PassiveController",
+    "PlantParams",
+    "SeatPlant",
+    "SensorSignals",
+    "SimulationOptions",
+    "SimulationResult",
+    "linear_design_model",
+    "load_params",
+    "save_params",
+    "simulate",
+    "to_statespace",
+]

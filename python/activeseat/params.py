@@ -1,0 +1,63 @@
+"""Plant parameter sets: the shipped TOML files and user files (parsed by the C++ loader)."""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+
+from activeseat import _core
+
+PlantParams = _core.PlantParams
+DriverSeatParams = _core.DriverSeatParams
+SuspensionParams = _core.SuspensionParams
+ScissorParams = _core.ScissorParams
+FrictionParams = _core.FrictionParams
+BoucWenParams = _core.BoucWenParams
+EndStopParams = _core.EndStopParams
+ActuatorParams = _core.ActuatorParams
+ElasticModel = _core.ElasticModel
+FrictionModel = _core.FrictionModel
+ActuatorGainModel = _core.ActuatorGainModel
+validate_plant_params = _core.validate_plant_params
+parse_plant_params = _core.parse_plant_params
+passive_damper_baseline = _core.passive_damper_baseline
+
+#: Parameter sets shipped in data/params (math.md §5 and the conventional passive seat).
+SHIPPED = ("paper_nominal", "paper_perturbed", "passive_seat")
+
+
+def data_dir() -> Path:
+    """The folder holding the shipped data (``params/``): installed copy first, then the repo."""
+    here = Path(__file__).resolve().parent
+    for candidate in (here / "data", here.parent.parent / "data"):
+        if (candidate / "params").is_dir():
+            return candidate
+    raise FileNotFoundError("activeseat data folder not found next to the package or in the repo")
+
+
+def load_params(name_or_path: str | Path) -> PlantParams:
+    """Load a shipped set by name (see ``SHIPPED``) or a params TOML file by path.
+
+    Raises ValueError naming the file and field on a bad file or value.
+    """
+    text = str(name_or_path)
+    if text in SHIPPED:
+        return _core.load_plant_params(str(data_dir() / "params" / f"{text}.toml"))
+    path = Path(text)
+    if not path.exists():
+        raise ValueError(
+            f"params: '{text}' is neither a shipped set ({', '.join(SHIPPED)}) nor an existing file"
+        )
+    return _core.load_plant_params(str(path))
+
+
+def save_params(params: PlantParams, path: str | Path) -> Path:
+    """Write ``params`` as TOML that :func:`load_params` reads back to the same values."""
+    path = Path(path)
+    path.write_text(params.to_toml())
+    return path
+
+
+def copy_params(params: PlantParams) -> PlantParams:
+    """An independent copy (the bound structs are mutable)."""
+    return copy.deepcopy(params)

@@ -1,0 +1,177 @@
+"""Sampled-data simulation of the seat (the C++ simulator; see cpp/sim/simulator.hpp)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from activeseat import _core
+from activeseat.params import PlantParams
+
+Controller = _core.Controller
+PassiveController = _core.PassiveController
+DeformationFeedbackController = _core.DeformationFeedbackController
+DeformationFeedbackParams = _core.DeformationFeedbackParams
+SensorSignals = _core.SensorSignals
+ControlOutput = _core.ControlOutput
+SimulationOptions = _core.SimulationOptions
+DelayProfile = _core.DelayProfile
+DelayKind = _core.DelayKind
+IntegratorKind = _core.IntegratorKind
+SimulationStatus = _core.SimulationStatus
+
+#: Recorded signal names, in column order (units: m, m/s, m/s², N, V; rho and friction_mode -).
+SIGNAL_NAMES = tuple(_core.simulation_signal_names())
+SIGNAL_UNITS = {
+    "platform_displacement": "m",
+    "platform_velocity": "m/s",
+    "platform_acceleration": "m/s²",
+    "seat_displacement": "m",
+    "seat_acceleration": "m/s²",
+    "driver_acceleration": "m/s²",
+    "deformation": "m",
+    "deformation_rate": "m/s",
+    "cushion_deflection": "m",
+    "actuator_force": "N",
+    "command": "V",
+    "delayed_command": "V",
+    "hysteresis_state": "m",
+    "friction_force": "N",
+    "damping_force": "N",
+    "end_stop_force": "N",
+    "elastic_force": "N",
+    "rho": "-",
+    "friction_mode": "-",
+}
+
+
+@dataclass
+class SimulationResult:
+    """Result of :func:`simulate`: ``time`` [s] and named ``outputs`` sampled at t_k.
+
+    Every signal is also an attribute (``result.seat_acceleration``). ``status`` starts at
+    ``not_run``; a solver failure or divergence is a status with a ``message``, not an exception.
+    """
+
+    time: np.ndarray
+    outputs: dict[str, np.ndarray]
+    status: SimulationStatus
+    message: str
+    stats: dict[str, float] = field(default_factory=dict)
+    integrator: str = ""
+    controller: str = ""
+    excitation: str = ""
+
+    @classmethod
+    def _from_core(cls, data) -> SimulationResult:
+        sig = np.asarray(data.signals)
+        outputs = {name: sig[:, i].copy() for i, name in enumerate(SIGNAL_NAMES)}
+        stats = {
+            "wall_time_s": data.wall_time_s,
+            "simulated_time_s": data.simulated_time_s,
+            "num_steps": data.num_steps,
+            "num_rhs_evals": data.num_rhs_evals,
+            "num_mode_switches": data.num_mode_switches,
+            "num_reinits": data.num_reinits,
+        }
+        return cls(
+            time=np.asarray(data.time),
+            outputs=outputs,
+            status=data.status,
+            message=data.message,
+            stats=stats,
+            integrator=data.integrator,
+            controller=data.controller,
+            excitation=data.excitation,
+        )
+
+    @property
+    def ok(self) -> bool:
+        """True if the simulation ran to its end time."""
+        return self.status == SimulationStatus.ok
+
+    @property
+    def sample_rate_hz(self) -> float:
+        """Rate of the recorded samples [Hz]."""
+        return 1.0 / float(np.median(np.diff(self.time)))
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        outputs = self.__dict__.get("outputs", {})
+        if name in outputs:
+            return outputs[name]
+        raise AttributeError(f"SimulationResult has no attribute or signal '{name}'")
+
+    def to_pandas(self):
+        """A DataFrame indexed by time [s] with one column per signal (units in ``attrs``)."""
+        import pandas as pd
+
+        df = pd.DataFrame(self.outputs, index=pd.Index(self.time, name="time"))
+        df.attrs["units"] = dict(SIGNAL_UNITS)
+        df.attrs.update(
+            status=self.status.name,
+            message=self.message,
+            integrator=self.integrator,
+            controller=self.controller,
+            excitation=self.excitation,
+        )
+        return df
+
+
+def _options(
+    options: SimulationOptions | None,
+    sample_time_s: float | None,
+    t_end_s: float | None,
+    integrator: str | IntegratorKind | None,
+    substeps: int | None,
+    delay_s: float | None,
+) -> SimulationOptions:
+    opt = options if options is not None else SimulationOptions()
+    if sample_time_s is not None:
+        opt.sample_time_s = float(sample_time_s)
+    if t_end_s is not None:
+        opt.t_end_s = float(t_end_s)
+    if integrator is not None:
+        if isinstance(integrator, str):
+            try:
+                integrator = IntegratorKind.__members__[integrator]
+            except KeyError:
+                raise ValueError(
+                    f"integrator = '{integrator}' (allowed: {', '.join(IntegratorKind.__members__)})"
+                ) from None
+        opt.integrator = integrator
+    if substeps is not None:
+        opt.substeps = int(substeps)
+    if delay_s is not None:
+        if not math.isfinite(delay_s) or delay_s < 0:
+            raise ValueError(f"delay_s = {delay_s} (must be finite and >= 0)")
+        opt.delay = DelayProfile(kind=DelayKind.constant, tau_s=float(delay_s))
+    return opt
+
+
+def simulate(
+    plant: PlantParams | _core.SeatPlant,
+    excitation,
+    controller: Controller | None = None,
+    *,
+    options: SimulationOptions | None = None,
+    sample_time_s: float | None = None,
+    t_end_s: float | None = None,
+    integrator: str | IntegratorKind | None = None,
+    substeps: int | None = None,
+    delay_s: float | None = None,
+) -> SimulationResult:
+    """Simulate ``plant`` (params or a SeatPlant) under ``excitation`` with ``controller``.
+
+    ``controller`` defaults to the passive (0 V) controller. Keywords override fields of
+    ``options`` (see the C++ SimulationOptions): ``integrator`` is "rk4" (fast, default) or
+    "cvode" (reference); ``delay_s`` sets a constant actuation delay (default: the plant's τ̄).
+    Bad configuration raises ValueError naming the field.
+    """
+    if isinstance(plant, PlantParams):
+        plant = _core.SeatPlant(plant)
+    if controller is None:
+        controller = PassiveController()
+    opt = _options(options, sample_time_s, t_end_s, integrator, substeps, delay_s)
+    return SimulationResult._from_core(_core.simulate(plant, excitation, controller, opt))
