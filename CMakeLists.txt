@@ -23,8 +23,17 @@ option(ACTIVESEAT_BUILD_BENCH "Build the Google Benchmark executable (if found)"
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
-find_package(Ceres 2.1 REQUIRED)
+# No version in find_package: SUNDIALS' config-version file only accepts the same major version,
+# and Debian 12 ships 6.4 while Debian 13 ships 7.1. Check the floor by hand instead.
+find_package(SUNDIALS REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
+if(SUNDIALS_VERSION VERSION_LESS 6.4)
+  message(FATAL_ERROR "SUNDIALS >= 6.4 required, found ${SUNDIALS_VERSION}")
+endif()
+message(STATUS "SUNDIALS ${SUNDIALS_VERSION}")
+find_package(Ceres REQUIRED)
+if(Ceres_VERSION VERSION_LESS 2.1)
+  message(FATAL_ERROR "Ceres >= 2.1 required, found ${Ceres_VERSION}")
+endif()
 find_package(DSDP REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(Threads REQUIRED)
@@ -81,4 +90,9 @@ if(ACTIVESEAT_BUILD_PYTHON)
   pybind11_add_module(_core MODULE ${ACTIVESEAT_BINDING_SOURCES})
   target_link_libraries(_core PRIVATE activeseat_core)
   install(TARGETS _core LIBRARY DESTINATION activeseat COMPONENT python)
+endif()
+
+# Shipped parameter sets travel inside the wheel (activeseat.params.data_dir finds them there).
+if(ACTIVESEAT_BUILD_PYTHON)
+  install(DIRECTORY data/params DESTINATION activeseat/data COMPONENT python)
 endif()

@@ -1,0 +1,216 @@
+"""Python surface of params, plant and simulator, checked against independent references:
+python-control (exact matrix-exponential LTI response), closed-form transmissibility, and a
+second implementation of a control law."""
+
+from __future__ import annotations
+
+import math
+
+import control
+import numpy as np
+import pytest
+
+import activeseat as aseat
+from activeseat import _core
+from activeseat.params import copy_params
+
+
+def sine(f_hz: float, amp_m: float, duration_s: float, fade_in_s: float = 0.0):
+    return _core.SineExcitation(
+        _core.SineParams(
+            frequency_hz=f_hz,
+            displacement_amplitude_m=amp_m,
+            duration_s=duration_s,
+            fade_in_s=fade_in_s,
+        )
+    )
+
+
+def linear_rigid(c: float = 600.0) -> aseat.PlantParams:
+    p = aseat.load_params("paper_nominal")
+    p.driver_seat.rigid_driver = True
+    p.suspension.elastic_model = aseat.params.ElasticModel.linear
+    p.suspension.c_s_N_s_per_m = c
+    p.suspension.c_viscous_N_s_per_m = c
+    p.bouc_wen.enabled = False
+    p.friction.model = aseat.params.FrictionModel.off
+    p.actuator.enabled = False
+    return p
+
+
+def test_statespace_frequency_response_matches_closed_form():
+    p = linear_rigid()
+    sys = aseat.to_statespace(p)
+    assert sys.input_labels == ["command", "platform_acceleration", "lumped_disturbance"]
+    f = np.geomspace(0.5, 10, 30)
+    w = 2 * np.pi * f
+    resp = sys[1, 1](1j * w)  # platform acceleration -> seat acceleration
+    m, k, c = 80.0, p.suspension.k_s_N_per_m, p.suspension.c_s_N_s_per_m
+    ref = (c * 1j * w + k) / (m * (1j * w) ** 2 + c * 1j * w + k)
+    np.testing.assert_allclose(resp, ref, rtol=1e-12)
+
+
+def test_simulation_matches_python_control_forced_response():
+    """The simulator (RK4, 500 Hz) against python-control's exact LTI solution of eq. (2)."""
+    p = linear_rigid()
+    f, amp, T = 1.7, 0.004, 6.0
+    res = aseat.simulate(p, sine(f, amp, T, fade_in_s=2 / f))
+    assert res.ok, res.message
+    sys = aseat.to_statespace(p)
+    # Drive the LTI model with the same platform acceleration on a fine grid (linear
+    # interpolation is exact enough at 0.1 ms), then compare at the simulator's samples.
+    t_fine = np.arange(0.0, T + 1e-9, 1e-4)
+    exc = sine(f, amp, T, fade_in_s=2 / f)
+    a_b = np.array([exc.evaluate(t)[2] for t in t_fine])
+    u = np.vstack([np.zeros_like(t_fine), a_b, np.zeros_like(t_fine)])
+    out = control.forced_response(sys[0, :], timepts=t_fine, inputs=u)
+    x_ref = np.interp(res.time, t_fine, out.outputs)
+    err = np.max(np.abs(res.deformation - x_ref)) / np.max(np.abs(x_ref))
+    assert err < 1e-4
+
+
+class PyProportional(aseat.Controller):
+    """u = k·x from the displacement sensors (a Python twin of DeformationFeedbackController)."""
+
+    def __init__(self, k):
+        super().__init__()
+        self.k = k
+        self.calls = 0
+
+    def reset(self):
+        self.calls = 0
+
+    def step(self, s):
+        self.calls += 1
+        return self.k * (s.seat_displacement_m - s.platform_displacement_m)
+
+    def name(self):
+        return "py-proportional"
+
+
+def test_python_controller_subclass_equals_cpp_controller():
+    p = aseat.load_params("paper_nominal")
+    exc = sine(2.0, 0.005, 3.0, fade_in_s=1.0)
+    py = PyProportional(-30.0)
+    r_py = aseat.simulate(p, exc, py)
+    cpp = aseat.DeformationFeedbackController(aseat.DeformationFeedbackParams(k_x_V_per_m=-30.0))
+    r_cpp = aseat.simulate(p, exc, cpp)
+    assert r_py.controller == "py-proportional"
+    assert py.calls == len(r_py.time) - 1
+    np.testing.assert_array_equal(r_py.command, r_cpp.command)
+    np.testing.assert_array_equal(r_py.deformation, r_cpp.deformation)
+    assert np.max(np.abs(r_py.actuator_force)) > 1.0  # the controller did act
+
+
+def test_python_controller_exception_propagates():
+    class Broken(aseat.Controller):
+        def step(self, s):
+            raise ZeroDivisionError("boom")
+
+    with pytest.raises(ZeroDivisionError, match="boom"):
+        aseat.simulate(aseat.load_params("paper_nominal"), sine(2.0, 0.005, 0.2), Broken())
+
+
+def test_rk4_and_cvode_agree_from_python():
+    p = aseat.load_params("paper_nominal")
+    exc = sine(2.3, 0.01, 3.0, fade_in_s=1.0)
+    a = aseat.simulate(p, exc, integrator="rk4")
+    b = aseat.simulate(p, exc, integrator="cvode")
+    assert a.integrator == "rk4" and b.integrator == "cvode"
+    assert b.stats["num_reinits"] > 0
+    err = np.max(np.abs(a.deformation - b.deformation)) / np.max(np.abs(b.deformation))
+    assert err < 1e-4
+
+
+def test_result_signals_and_pandas_export():
+    res = aseat.simulate(aseat.load_params("paper_nominal"), sine(2.0, 0.005, 1.0))
+    df = res.to_pandas()
+    assert list(df.columns) == list(aseat.sim.SIGNAL_NAMES)
+    assert df.index.name == "time"
+    assert df.attrs["units"]["actuator_force"] == "N"
+    assert len(df) == len(res.time) == 501
+    np.testing.assert_allclose(np.diff(res.time), 0.002)
+    # seat = platform + deformation (absolute coordinates from relative ones)
+    np.testing.assert_allclose(
+        res.seat_displacement, res.platform_displacement + res.deformation, atol=1e-15
+    )
+    with pytest.raises(AttributeError, match="no attribute or signal 'nope'"):
+        _ = res.nope
+
+
+def test_params_round_trip_and_copy(tmp_path):
+    p = aseat.load_params("paper_perturbed")
+    q = copy_params(p)
+    q.driver_seat.m_d_kg = 70.0
+    assert p.driver_seat.m_d_kg == 52.0
+    path = aseat.save_params(q, tmp_path / "q.toml")
+    r = aseat.load_params(path)
+    assert r.driver_seat.m_d_kg == 70.0
+    assert r.to_toml() == q.to_toml()
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "field"),
+    [
+        ({"substeps": 0}, "substeps"),
+        ({"sample_time_s": -0.002}, "sample_time_s"),
+        ({"t_end_s": 0.0}, "t_end_s"),
+        ({"integrator": "euler"}, "integrator"),
+        ({"delay_s": -1.0}, "delay_s"),
+        ({"delay_s": math.nan}, "delay_s"),
+    ],
+)
+def test_bad_simulation_options_name_the_field(kwargs, field):
+    with pytest.raises(ValueError, match=field):
+        aseat.simulate(aseat.load_params("paper_nominal"), sine(2.0, 0.005, 1.0), **kwargs)
+
+
+def test_max_step_larger_than_sample_period_is_rejected():
+    opt = aseat.SimulationOptions(integrator=_core.IntegratorKind.cvode, max_step_s=0.004)
+    with pytest.raises(ValueError, match="max_step_s"):
+        aseat.simulate(aseat.load_params("paper_nominal"), sine(2.0, 0.005, 1.0), options=opt)
+
+
+@pytest.mark.parametrize(
+    ("section", "key", "value", "field"),
+    [
+        ("driver_seat", "m_d_kg", -65.0, "driver_seat.m_d_kg"),
+        ("driver_seat", "m_s_kg", math.nan, "driver_seat.m_s_kg"),
+        ("end_stop", "x_max_m", 0.0, "end_stop.x_max_m"),
+        ("scissor", "arm_length_m", 0.18, "scissor.arm_length_m"),
+        ("friction", "v_eps_m_per_s", 0.0, "friction.v_eps_m_per_s"),
+    ],
+)
+def test_bad_params_name_the_field(section, key, value, field):
+    p = aseat.load_params("paper_nominal")
+    setattr(getattr(p, section), key, value)
+    with pytest.raises(ValueError, match=field.replace(".", r"\.")):
+        aseat.SeatPlant(p)
+
+
+def test_bad_params_file_names_file_and_key(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[driver_seat]\nm_d_kg = { value = -3.0, source = 'T' }\n")
+    with pytest.raises(ValueError, match=r"driver_seat\.m_d_kg = -3"):
+        aseat.load_params(bad)
+    typo = tmp_path / "typo.toml"
+    typo.write_text("[driver_seat]\nmass_kg = 3.0\n")
+    with pytest.raises(ValueError, match=r"typo\.toml: driver_seat\.mass_kg"):
+        aseat.load_params(typo)
+    with pytest.raises(ValueError, match="neither a shipped set"):
+        aseat.load_params(tmp_path / "missing.toml")
+
+
+def test_unknown_keyword_is_a_type_error():
+    with pytest.raises(TypeError, match="m_driver"):
+        aseat.params.DriverSeatParams(m_driver=3.0)
+
+
+def test_divergence_is_a_status():
+    p = aseat.load_params("paper_nominal")
+    p.end_stop.k_stop_N_per_m = 0.0
+    p.end_stop.c_stop_N_s_per_m = 0.0
+    res = aseat.simulate(p, sine(1.0, 0.6, 5.0))
+    assert res.status == aseat.sim.SimulationStatus.diverged
+    assert "deformation" in res.message
+    assert len(res.time) == len(res.deformation) < 2501
