@@ -45,7 +45,7 @@ def _plots(out: Path, curves, analytic, runs, h1, em_class: str) -> list[str]:
     fig, ax = plt.subplots(figsize=(7, 4.2))
     for c in curves:
         ax.semilogx(c.frequency, c.magnitude, "o-", ms=3, label=c.label)
-    ax.semilogx(analytic[0], analytic[1], "k--", lw=1, label="linear 1-DOF, 600 N·s/m (analytic)")
+    ax.semilogx(analytic[0], analytic[1], "k--", lw=1, label="linear 1-DOF, 600 N·s/m, no friction or cushion (analytic)")
     ax.axhline(1.0, color="0.6", lw=0.8)
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("transmissibility |ẍ_d / ẍ_b| [-]")
@@ -97,7 +97,10 @@ def _plots(out: Path, curves, analytic, runs, h1, em_class: str) -> list[str]:
     est, curve = h1
     band = (est.frequency >= 0.5) & (est.frequency <= 10.0)
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
-    a1.semilogx(est.frequency[band], np.abs(est.h1[band]), label="H1 from random run")
+    a1.semilogx(est.frequency[band], np.abs(est.h1[band]), color="C0", alpha=0.35, lw=0.8)
+    good = band & (est.coherence >= 0.9)
+    a1.semilogx(est.frequency[good], np.abs(est.h1[good]), ".", color="C0", ms=3,
+                label="H1 from random run (γ² ≥ 0.9)")
     a1.semilogx(curve.frequency, curve.magnitude, "o", ms=3, label="stepped sine")
     a1.set_ylabel("|T| [-]")
     a1.set_title(f"{curve.label}: H1 estimate vs stepped sine")
@@ -219,7 +222,14 @@ def _report(results: dict, curves, ride, files) -> str:
             f"{r.seat:.3f} | {r.vdv_seat_m_per_s175:.2f} | {r.crest_factor_seat:.2f} | "
             f"{1e3 * r.max_abs_deformation_m:.1f} |"
         )
-    lines += [""] + [f"![{Path(f).stem}]({f})" for f in files if f != "transmissibility.png"]
+    lines += [
+        "",
+        "The H1 estimate is shown solid only where the coherence γ² ≥ 0.9: EM3 has little energy "
+        "above about 5 Hz, so the random-input estimate is unreliable there; the stepped sine is "
+        "the reference. The seat is nonlinear (friction), so T depends on the input level.",
+        "",
+    ]
+    lines += [f"![{Path(f).stem}]({f})" for f in files if f != "transmissibility.png"]
     lines += ["", f"Elapsed: {results['elapsed_s']:.1f} s.", ""]
     return "\n".join(lines)
 

@@ -87,7 +87,7 @@ void DefineSim(py::module_& m) {
       .def(py::init<>())
       .def("reset", &Controller::Reset)
       .def("step", &Controller::Step, py::arg("sensors"))
-      .def_property_readonly("name", &Controller::name);
+      .def("name", &Controller::name);
   py::class_<PassiveController, Controller, std::shared_ptr<PassiveController>>(
       m, "PassiveController", "Always commands 0 V.")
       .def(py::init<>());

@@ -61,10 +61,10 @@ def test_simulation_matches_python_control_forced_response():
     # interpolation is exact enough at 0.1 ms), then compare at the simulator's samples.
     t_fine = np.arange(0.0, T + 1e-9, 1e-4)
     exc = sine(f, amp, T, fade_in_s=2 / f)
-    a_b = np.array([exc.evaluate(t)[2] for t in t_fine])
+    _, _, a_b = exc.evaluate(t_fine)
     u = np.vstack([np.zeros_like(t_fine), a_b, np.zeros_like(t_fine)])
     out = control.forced_response(sys[0, :], timepts=t_fine, inputs=u)
-    x_ref = np.interp(res.time, t_fine, out.outputs)
+    x_ref = np.interp(res.time, t_fine, np.squeeze(out.outputs))
     err = np.max(np.abs(res.deformation - x_ref)) / np.max(np.abs(x_ref))
     assert err < 1e-4
 
