@@ -134,6 +134,7 @@ void DefinePlant(py::module_& m) {
   py::class_<SeatPlant>(m, "SeatPlant", "The nonlinear 2-DOF plant (validated, immutable).")
       .def(py::init<const PlantParams&>(), py::arg("params"))
       .def_property_readonly("params", &SeatPlant::params)
+      .def_property_readonly("scissor", &SeatPlant::scissor, py::return_value_policy::reference_internal)
       .def_property_readonly("total_mass_kg", &SeatPlant::total_mass_kg)
       .def_property_readonly("contact_deformation_m", &SeatPlant::contact_deformation_m)
       .def("elastic_force", &SeatPlant::ElasticForce, py::arg("x_m"))
