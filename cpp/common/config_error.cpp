@@ -13,7 +13,8 @@ std::string FormatValue(double value) {
 }
 
 void RequireFinite(const std::string& field, double value) {
-  if (!std::isfinite(value)) throw ConfigError(field, "= " + FormatValue(value) + " (must be finite)");
+  if (!std::isfinite(value))
+    throw ConfigError(field, "= " + FormatValue(value) + " (must be finite)");
 }
 
 void RequirePositive(const std::string& field, double value) {

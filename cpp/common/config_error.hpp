@@ -7,9 +7,10 @@
 
 namespace activeseat {
 
-/// Thrown when a user-supplied configuration value is invalid. The message names the offending field
-/// and its value, e.g. `driver_seat.m_d_kg = -3 (must be finite and > 0)`. Derives from std::invalid_argument, which
-/// pybind11 maps to Python's ValueError. Never thrown from RT-safe code.
+/// Thrown when a user-supplied configuration value is invalid. The message names the offending
+/// field and its value, e.g. `driver_seat.m_d_kg = -3 (must be finite and > 0)`. Derives from
+/// std::invalid_argument, which pybind11 maps to Python's ValueError. Never thrown from RT-safe
+/// code.
 class ConfigError : public std::invalid_argument {
  public:
   ConfigError(const std::string& field, const std::string& message)

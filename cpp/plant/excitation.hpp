@@ -8,9 +8,9 @@ namespace activeseat {
 
 /// Platform (floor) kinematics at one instant: x_b, ẋ_b, ẍ_b (positive upward).
 struct PlatformMotion {
-  double displacement_m = 0.0;        ///< x_b [m]
-  double velocity_m_per_s = 0.0;      ///< ẋ_b [m/s]
-  double acceleration_m_per_s2 = 0.0; ///< ẍ_b [m/s²]
+  double displacement_m = 0.0;         ///< x_b [m]
+  double velocity_m_per_s = 0.0;       ///< ẋ_b [m/s]
+  double acceleration_m_per_s2 = 0.0;  ///< ẍ_b [m/s²]
 };
 
 /// One dwell of a stepped-sine test: a sine of `frequency_hz` from `start_s` to `end_s`; the

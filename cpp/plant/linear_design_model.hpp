@@ -13,10 +13,10 @@ namespace activeseat {
 /// k_u is the gain at the equilibrium height, k_u(h0) (eq. 39). The delay is not part of the
 /// matrices: it enters the synthesis (Theorems 1–2), not this realisation.
 struct LinearDesignModel {
-  double m_kg = 0.0;              ///< m = m_d + m_s [kg]
-  double k_s_N_per_m = 0.0;       ///< k_s [N/m]
-  double c_s_N_s_per_m = 0.0;     ///< c_s [N·s/m]
-  double k_u_N_per_V = 0.0;       ///< k_u(h0) [N/V]
+  double m_kg = 0.0;           ///< m = m_d + m_s [kg]
+  double k_s_N_per_m = 0.0;    ///< k_s [N/m]
+  double c_s_N_s_per_m = 0.0;  ///< c_s [N·s/m]
+  double k_u_N_per_V = 0.0;    ///< k_u(h0) [N/V]
   Eigen::Matrix2d A;
   Eigen::Vector2d B;
   Eigen::Matrix2d E;

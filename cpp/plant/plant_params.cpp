@@ -1,11 +1,12 @@
 #include "plant/plant_params.hpp"
 
+#include <toml++/toml.h>
+
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "common/config_error.hpp"
 
@@ -68,11 +69,17 @@ const std::map<std::string, ActuatorGainModel> kGain = {{"scissor", ActuatorGain
 template <class E>
 const std::map<std::string, E>& Table();
 template <>
-const std::map<std::string, ElasticModel>& Table() { return kElastic; }
+const std::map<std::string, ElasticModel>& Table() {
+  return kElastic;
+}
 template <>
-const std::map<std::string, FrictionModel>& Table() { return kFriction; }
+const std::map<std::string, FrictionModel>& Table() {
+  return kFriction;
+}
 template <>
-const std::map<std::string, ActuatorGainModel>& Table() { return kGain; }
+const std::map<std::string, ActuatorGainModel>& Table() {
+  return kGain;
+}
 
 template <class E>
 std::string EnumName(E e) {
@@ -159,7 +166,9 @@ std::string TomlString(const std::string& s) {
 
 struct Writer {
   std::map<std::string, std::vector<std::string>> lines;
-  void Put(const char* s, const char* k, const std::string& v) { lines[s].push_back(std::string(k) + " = " + v); }
+  void Put(const char* s, const char* k, const std::string& v) {
+    lines[s].push_back(std::string(k) + " = " + v);
+  }
   void operator()(const char* s, const char* k, const double& v) {
     char buf[64];
     std::snprintf(buf, sizeof(buf), "%.17g", v);
@@ -228,7 +237,8 @@ void Validate(const PlantParams& p) {
   // The bump region must stay inside the geometry: h0 + x_max + clearance (+ margin) < L.
   if (sc.arm_length_m <= sc.h0_m + es.x_max_m + es.clearance_m)
     throw ConfigError("scissor.arm_length_m",
-                      "= " + FormatValue(sc.arm_length_m) + " (must be > h0 + x_max + clearance = " +
+                      "= " + FormatValue(sc.arm_length_m) +
+                          " (must be > h0 + x_max + clearance = " +
                           FormatValue(sc.h0_m + es.x_max_m + es.clearance_m) + ")");
   const auto& fr = p.friction;
   RequireNonNegative("friction.f_c_N", fr.f_c_N);

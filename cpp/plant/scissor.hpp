@@ -12,7 +12,8 @@ namespace activeseat {
 class Scissor {
  public:
   explicit Scissor(const ScissorParams& p)
-      : p_(p), factor_(p.motor_at_centre_pivot ? 2.0 : 1.0),
+      : p_(p),
+        factor_(p.motor_at_centre_pivot ? 2.0 : 1.0),
         s0_(std::sqrt(p.arm_length_m * p.arm_length_m - p.h0_m * p.h0_m)),
         f_up0_(UpwardForce(p.h0_m)) {}
 

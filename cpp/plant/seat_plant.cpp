@@ -131,9 +131,9 @@ void SeatPlant::Derivative(const PlantState& s, FrictionMode mode, double u_dela
   }
   const double seat_acc = xdd + ab;
   const double driver_acc =
-      dsp.rigid_driver ? seat_acc
-                       : -(dsp.k_d_N_per_m * st[kCushion] + dsp.c_d_N_s_per_m * st[kCushionRate]) /
-                             dsp.m_d_kg;
+      dsp.rigid_driver
+          ? seat_acc
+          : -(dsp.k_d_N_per_m * st[kCushion] + dsp.c_d_N_s_per_m * st[kCushionRate]) / dsp.m_d_kg;
 
   (*ds)[kDeformation] = v;
   (*ds)[kDeformationRate] = xdd;

@@ -18,21 +18,28 @@ namespace activeseat {
 using PlantState = std::array<double, 6>;
 
 /// Indices into PlantState.
-enum PlantStateIndex : int { kDeformation = 0, kDeformationRate, kCushion, kCushionRate, kHysteresis,
-                             kFilteredCommand, kNumPlantStates };
+enum PlantStateIndex : int {
+  kDeformation = 0,
+  kDeformationRate,
+  kCushion,
+  kCushionRate,
+  kHysteresis,
+  kFilteredCommand,
+  kNumPlantStates
+};
 
 /// Everything the plant computes at one instant (forces act on the seat frame, N, positive upward
 /// unless named otherwise).
 struct PlantOutputs {
   double seat_acceleration_m_per_s2 = 0.0;    ///< ẍ_s (absolute)
   double driver_acceleration_m_per_s2 = 0.0;  ///< ẍ_d (absolute)
-  double elastic_force_N = 0.0;        ///< F_k, restoring (positive pushes the seat down)
-  double damping_force_N = 0.0;        ///< F_h + c_viscous·ẋ, gear Bouc–Wen plus viscous damper
-  double friction_force_N = 0.0;       ///< F_f, positive opposes extension
-  double end_stop_force_N = 0.0;       ///< bump force, positive pushes the seat down
-  double actuator_force_N = 0.0;       ///< F_a, positive extends the suspension
-  double cushion_force_N = 0.0;        ///< F_kd + F_cd acting up on the seat frame
-  double force_gain_N_per_V = 0.0;     ///< k_u(h)
+  double elastic_force_N = 0.0;               ///< F_k, restoring (positive pushes the seat down)
+  double damping_force_N = 0.0;     ///< F_h + c_viscous·ẋ, gear Bouc–Wen plus viscous damper
+  double friction_force_N = 0.0;    ///< F_f, positive opposes extension
+  double end_stop_force_N = 0.0;    ///< bump force, positive pushes the seat down
+  double actuator_force_N = 0.0;    ///< F_a, positive extends the suspension
+  double cushion_force_N = 0.0;     ///< F_kd + F_cd acting up on the seat frame
+  double force_gain_N_per_V = 0.0;  ///< k_u(h)
 };
 
 /// The plant's constants and its right-hand side. Immutable after construction and RT-safe
@@ -81,7 +88,8 @@ class SeatPlant {
 
  private:
   // Sum of all forces on the seat frame except friction and inertia, with ẋ taken from `s`.
-  double NonFrictionForce(const PlantState& s, double u_delayed_V, PlantOutputs* out) const noexcept;
+  double NonFrictionForce(const PlantState& s, double u_delayed_V,
+                          PlantOutputs* out) const noexcept;
   // Mass that accelerates with the seat frame: m_s, or m_s + m_d with a rigid driver.
   double seat_mass_kg() const noexcept { return seat_mass_; }
 

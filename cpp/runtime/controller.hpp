@@ -9,12 +9,12 @@ namespace activeseat {
 /// What a controller sees at one sample instant: the signals a rig has (two laser displacement
 /// sensors and accelerometers), all SI, positive upward.
 struct SensorSignals {
-  double time_s = 0.0;                          ///< t_k [s]
-  double sample_time_s = 0.002;                 ///< T_s [s]
-  double platform_displacement_m = 0.0;         ///< x_b
-  double seat_displacement_m = 0.0;             ///< x_s (absolute)
-  double seat_acceleration_m_per_s2 = 0.0;      ///< ẍ_s
-  double driver_acceleration_m_per_s2 = 0.0;    ///< ẍ_d (accelerometer on the driver/sandbag)
+  double time_s = 0.0;                        ///< t_k [s]
+  double sample_time_s = 0.002;               ///< T_s [s]
+  double platform_displacement_m = 0.0;       ///< x_b
+  double seat_displacement_m = 0.0;           ///< x_s (absolute)
+  double seat_acceleration_m_per_s2 = 0.0;    ///< ẍ_s
+  double driver_acceleration_m_per_s2 = 0.0;  ///< ẍ_d (accelerometer on the driver/sandbag)
 };
 
 /// Status codes returned by RT-safe code (never exceptions).

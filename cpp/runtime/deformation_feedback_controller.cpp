@@ -47,7 +47,8 @@ ControlOutput DeformationFeedbackController::Step(const SensorSignals& s) noexce
   const double wl = 2.0 * M_PI * p_.leak_hz;
   v_abs_ = ((2.0 - wl * Ts) * v_abs_ + Ts * (a + a_prev_)) / (2.0 + wl * Ts);
   a_prev_ = a;
-  const double u = p_.k_x_V_per_m * x + p_.k_xdot_V_s_per_m * xdot_ + p_.k_skyhook_V_s_per_m * v_abs_;
+  const double u =
+      p_.k_x_V_per_m * x + p_.k_xdot_V_s_per_m * xdot_ + p_.k_skyhook_V_s_per_m * v_abs_;
   out.command_V = std::clamp(u, -p_.u_max_V, p_.u_max_V);
   if (out.command_V != u) out.status = ControlStatus::kSaturated;
   return out;

@@ -16,7 +16,7 @@ struct DeformationFeedbackParams {
   /// Corner of the leaky integrator that turns seat acceleration into absolute velocity [Hz] > 0
   /// (a high-pass at this frequency removes the integrator drift).
   double leak_hz = 0.3;
-  double u_max_V = 10.0;             ///< command saturation |u| <= u_max [V], > 0
+  double u_max_V = 10.0;  ///< command saturation |u| <= u_max [V], > 0
 };
 
 /// u = sat(k_x·x + k_ẋ·ẋ̂ + k_sky·v̂_s): a PD/skyhook state feedback on the signals a rig

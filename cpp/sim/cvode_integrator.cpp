@@ -164,8 +164,8 @@ bool CvodeIntegrator::Advance(double t1, double u) noexcept {
     sunrealtype tret = m.t;
     const int flag = CVode(m.mem, t1, m.y, &tret, CV_NORMAL);
     if (flag < 0) {
-      m.message = "CVode failed at t = " + std::to_string(tret) + " (flag " +
-                  std::to_string(flag) + "): " + m.error;
+      m.message = "CVode failed at t = " + std::to_string(tret) + " (flag " + std::to_string(flag) +
+                  "): " + m.error;
       return false;
     }
     m.Store();

@@ -11,8 +11,9 @@ namespace activeseat {
 /// re-initialised at its start (the input just switched) and stopped exactly at its end
 /// (CVodeSetStopTime). Root functions locate the friction events (ẋ = 0 in slip, |F_req| = f_s in
 /// stick; with smooth friction and Bouc–Wen, ẋ = 0 too, the kink of |ẋ|) and the end-stop contact
-/// points x = ±(x_max + clearance), and z = 0 (the |z|^n kink); at each root the mode machine decides and CVODE restarts. Absolute tolerances are `atol` times a per-state scale
-/// [1 cm, 10 cm/s, 1 mm, 1 cm/s, 5 mm, 1 V]. SUNDIALS headers stay in the .cpp.
+/// points x = ±(x_max + clearance), and z = 0 (the |z|^n kink); at each root the mode machine
+/// decides and CVODE restarts. Absolute tolerances are `atol` times a per-state scale [1 cm, 10
+/// cm/s, 1 mm, 1 cm/s, 5 mm, 1 V]. SUNDIALS headers stay in the .cpp.
 class CvodeIntegrator final : public PlantIntegrator {
  public:
   /// Throws std::runtime_error if SUNDIALS cannot allocate its context or memory.

@@ -11,7 +11,7 @@ namespace activeseat {
 enum class DelayKind {
   kConstant,       ///< τ_k = tau_s
   kUniformRandom,  ///< τ_k uniform in [tau_min_s, tau_s], seeded (mt19937_64, reproducible)
-  kSine,           ///< τ_k = tau_s − (tau_s − tau_min_s)·(1 + cos(2π·f·t_k))/2, between min and tau_s
+  kSine,  ///< τ_k = tau_s − (tau_s − tau_min_s)·(1 + cos(2π·f·t_k))/2, between min and tau_s
 };
 
 /// Delay profile. tau_s <= 0 with kConstant means no delay; NaN tau_s means "use the plant's τ̄".

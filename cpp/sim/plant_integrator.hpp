@@ -39,7 +39,8 @@ class PlantIntegrator {
 
 /// Makes the integrator selected by `options.integrator` for `plant` driven by `excitation`
 /// (both must outlive it).
-std::unique_ptr<PlantIntegrator> MakeIntegrator(const SeatPlant& plant, const Excitation& excitation,
+std::unique_ptr<PlantIntegrator> MakeIntegrator(const SeatPlant& plant,
+                                                const Excitation& excitation,
                                                 const SimulationOptions& options);
 
 }  // namespace activeseat

@@ -95,9 +95,9 @@ void Rk4Integrator::Step(double h, double u) noexcept {
     for (int i = 0; i < n && events < 64; ++i) {
       // The stick event is "demand reaches f_s" (g falls through 0); a slip reversal is any
       // sign change of ẋ; contacts are sign changes of x ∓ x_c.
-      if (!(g0[i] * g1[i] < 0.0) && !(i == 0 && g0[i] == 0.0 && g1[i] < 0.0 &&
-                                      plant_.uses_friction_modes() &&
-                                      mode_ == FrictionMode::kStick))
+      if (!(g0[i] * g1[i] < 0.0) &&
+          !(i == 0 && g0[i] == 0.0 && g1[i] < 0.0 && plant_.uses_friction_modes() &&
+            mode_ == FrictionMode::kStick))
         continue;
       const double sign0 = g0[i] != 0.0 ? (g0[i] > 0.0 ? 1.0 : -1.0) : (g1[i] > 0.0 ? -1.0 : 1.0);
       const double hi = Bracket(

@@ -31,30 +31,43 @@ inline const std::vector<std::string>& SimulationSignalNames() {
 
 /// Column indices into SimulationResult::signals (same order as SimulationSignalNames()).
 enum SimulationSignal : int {
-  kSigPlatformDisplacement = 0, kSigPlatformVelocity, kSigPlatformAcceleration,
-  kSigSeatDisplacement, kSigSeatAcceleration, kSigDriverAcceleration,
-  kSigDeformation, kSigDeformationRate, kSigCushionDeflection,
-  kSigActuatorForce, kSigCommand, kSigDelayedCommand,
-  kSigHysteresisState, kSigFrictionForce, kSigDampingForce,
-  kSigEndStopForce, kSigElasticForce, kSigRho,
-  kSigFrictionMode, kNumSimulationSignals
+  kSigPlatformDisplacement = 0,
+  kSigPlatformVelocity,
+  kSigPlatformAcceleration,
+  kSigSeatDisplacement,
+  kSigSeatAcceleration,
+  kSigDriverAcceleration,
+  kSigDeformation,
+  kSigDeformationRate,
+  kSigCushionDeflection,
+  kSigActuatorForce,
+  kSigCommand,
+  kSigDelayedCommand,
+  kSigHysteresisState,
+  kSigFrictionForce,
+  kSigDampingForce,
+  kSigEndStopForce,
+  kSigElasticForce,
+  kSigRho,
+  kSigFrictionMode,
+  kNumSimulationSignals
 };
 
 /// Signals sampled at the controller instants t_k (every `record_every`-th), plus bookkeeping.
 struct SimulationResult {
   SimulationStatus status = SimulationStatus::kNotRun;
   std::string message = "simulation not run";
-  std::vector<double> time;   ///< t_k [s]
-  Eigen::MatrixXd signals;    ///< rows: samples, columns: SimulationSignalNames()
-  double wall_time_s = 0.0;   ///< elapsed wall-clock time of the run [s]
+  std::vector<double> time;       ///< t_k [s]
+  Eigen::MatrixXd signals;        ///< rows: samples, columns: SimulationSignalNames()
+  double wall_time_s = 0.0;       ///< elapsed wall-clock time of the run [s]
   double simulated_time_s = 0.0;  ///< simulated time reached [s]
-  long num_steps = 0;         ///< integrator steps taken
-  long num_rhs_evals = 0;     ///< right-hand-side evaluations
-  long num_mode_switches = 0; ///< friction mode changes (stick/slip)
-  long num_reinits = 0;       ///< CVODE re-initialisations (0 for RK4)
-  std::string integrator;     ///< "rk4" or "cvode"
-  std::string controller;     ///< Controller::name()
-  std::string excitation;     ///< Excitation::name()
+  long num_steps = 0;             ///< integrator steps taken
+  long num_rhs_evals = 0;         ///< right-hand-side evaluations
+  long num_mode_switches = 0;     ///< friction mode changes (stick/slip)
+  long num_reinits = 0;           ///< CVODE re-initialisations (0 for RK4)
+  std::string integrator;         ///< "rk4" or "cvode"
+  std::string controller;         ///< Controller::name()
+  std::string excitation;         ///< Excitation::name()
 };
 
 }  // namespace activeseat

@@ -12,11 +12,13 @@
 
 namespace activeseat {
 
-std::unique_ptr<PlantIntegrator> MakeIntegrator(const SeatPlant& plant, const Excitation& excitation,
+std::unique_ptr<PlantIntegrator> MakeIntegrator(const SeatPlant& plant,
+                                                const Excitation& excitation,
                                                 const SimulationOptions& options) {
   if (options.integrator == IntegratorKind::kCvode)
     return std::make_unique<CvodeIntegrator>(plant, excitation, options);
-  return std::make_unique<Rk4Integrator>(plant, excitation, options.sample_time_s / options.substeps);
+  return std::make_unique<Rk4Integrator>(plant, excitation,
+                                         options.sample_time_s / options.substeps);
 }
 
 void Validate(const SimulationOptions& o) {
@@ -41,9 +43,9 @@ void Validate(const SimulationOptions& o) {
   if (!std::isnan(d.tau_s)) RequireNonNegative("delay.tau_s", d.tau_s);
   RequireNonNegative("delay.tau_min_s", d.tau_min_s);
   if (d.kind != DelayKind::kConstant && !std::isnan(d.tau_s) && d.tau_min_s > d.tau_s)
-    throw ConfigError("delay.tau_min_s", "= " + FormatValue(d.tau_min_s) +
-                                             " (must not exceed delay.tau_s = " +
-                                             FormatValue(d.tau_s) + ")");
+    throw ConfigError("delay.tau_min_s",
+                      "= " + FormatValue(d.tau_min_s) +
+                          " (must not exceed delay.tau_s = " + FormatValue(d.tau_s) + ")");
   if (d.kind == DelayKind::kSine) RequirePositive("delay.frequency_hz", d.frequency_hz);
   for (int i = 0; i < kNumPlantStates; ++i)
     RequireFinite("initial_state[" + std::to_string(i) + "]", o.initial_state[i]);
@@ -66,7 +68,8 @@ class DelaySource {
         return d_.tau_min_s + r * (tau_ - d_.tau_min_s);
       }
       case DelayKind::kSine:
-        return tau_ - (tau_ - d_.tau_min_s) * 0.5 * (1.0 + std::cos(2.0 * M_PI * d_.frequency_hz * t_k));
+        return tau_ -
+               (tau_ - d_.tau_min_s) * 0.5 * (1.0 + std::cos(2.0 * M_PI * d_.frequency_hz * t_k));
     }
     return tau_;
   }

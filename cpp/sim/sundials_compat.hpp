@@ -30,8 +30,8 @@ inline void CaptureErrors(SUNContext ctx, void* cvode_mem, std::string* sink) {
   SUNContext_ClearErrHandlers(ctx);
   SUNContext_PushErrHandler(
       ctx,
-      [](int line, const char* func, const char* file, const char* msg, SUNErrCode code,
-         void* data, SUNContext) {
+      [](int line, const char* func, const char* file, const char* msg, SUNErrCode code, void* data,
+         SUNContext) {
         auto* s = static_cast<std::string*>(data);
         *s = std::string(func ? func : "") + ": " + (msg ? msg : "") + " (code " +
              std::to_string(code) + ")";

@@ -45,13 +45,18 @@ def _plots(out: Path, curves, analytic, runs, h1, em_class: str) -> list[str]:
     fig, ax = plt.subplots(figsize=(7, 4.2))
     for c in curves:
         ax.semilogx(c.frequency, c.magnitude, "o-", ms=3, label=c.label)
-    ax.semilogx(analytic[0], analytic[1], "k--", lw=1, label="linear 1-DOF, 600 N·s/m, no friction or cushion (analytic)")
+    ax.semilogx(
+        analytic[0],
+        analytic[1],
+        "k--",
+        lw=1,
+        label="linear 1-DOF, 600 N·s/m, no friction or cushion (analytic)",
+    )
     ax.axhline(1.0, color="0.6", lw=0.8)
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("transmissibility |ẍ_d / ẍ_b| [-]")
-    ax.set_title(
-        f"Stepped sine, {DEFAULT_ACCELERATION_M_PER_S2} m/s² (≤ {DEFAULT_MAX_DISPLACEMENT_M * 1e3:g} mm)"
-    )
+    cap_mm = DEFAULT_MAX_DISPLACEMENT_M * 1e3
+    ax.set_title(f"Stepped sine, {DEFAULT_ACCELERATION_M_PER_S2} m/s² (≤ {cap_mm:g} mm)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
     fig.tight_layout()
@@ -76,8 +81,9 @@ def _plots(out: Path, curves, analytic, runs, h1, em_class: str) -> list[str]:
     fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
     first = next(iter(runs.values()))
     sel = (first.time >= 10.0) & (first.time <= 20.0)
-    axes[0].plot(first.time[sel], first.platform_acceleration[sel], color="0.4", lw=0.8,
-                 label="platform")
+    axes[0].plot(
+        first.time[sel], first.platform_acceleration[sel], color="0.4", lw=0.8, label="platform"
+    )
     for name, res in runs.items():
         axes[1].plot(res.time[sel], res.driver_acceleration[sel], lw=0.8, label=name)
         axes[2].plot(res.time[sel], 1e3 * res.deformation[sel], lw=0.8, label=name)
@@ -99,8 +105,14 @@ def _plots(out: Path, curves, analytic, runs, h1, em_class: str) -> list[str]:
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
     a1.semilogx(est.frequency[band], np.abs(est.h1[band]), color="C0", alpha=0.35, lw=0.8)
     good = band & (est.coherence >= 0.9)
-    a1.semilogx(est.frequency[good], np.abs(est.h1[good]), ".", color="C0", ms=3,
-                label="H1 from random run (γ² ≥ 0.9)")
+    a1.semilogx(
+        est.frequency[good],
+        np.abs(est.h1[good]),
+        ".",
+        color="C0",
+        ms=3,
+        label="H1 from random run (γ² ≥ 0.9)",
+    )
     a1.semilogx(curve.frequency, curve.magnitude, "o", ms=3, label="stepped sine")
     a1.set_ylabel("|T| [-]")
     a1.set_title(f"{curve.label}: H1 estimate vs stepped sine")
@@ -154,8 +166,12 @@ def run_demo(out_dir: str | Path = "out", *, quick: bool = False, progress: bool
     ride = {label: ride_metrics(res) for label, res in runs.items()}
     ref = runs["conventional passive seat"]
     fs = ref.sample_rate_hz
-    h1 = metrics.h1_transmissibility(ref.platform_acceleration, ref.driver_acceleration, fs,
-                                     nperseg=int(fs * (10 if quick else 20)))
+    h1 = metrics.h1_transmissibility(
+        ref.platform_acceleration,
+        ref.driver_acceleration,
+        fs,
+        nperseg=int(fs * (10 if quick else 20)),
+    )
     files = _plots(out, curves, analytic, runs, (h1, curves[1]), em_class)
 
     results = {

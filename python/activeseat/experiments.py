@@ -53,8 +53,14 @@ class TransmissibilityCurve:
         return float(np.interp(f_hz, self.frequency, self.magnitude))
 
 
-def _dwell_times(f: float, settle_periods: int, min_settle_s: float, measure_periods: int,
-                 min_measure_s: float, fade_periods: int) -> tuple[float, float, float]:
+def _dwell_times(
+    f: float,
+    settle_periods: int,
+    min_settle_s: float,
+    measure_periods: int,
+    min_measure_s: float,
+    fade_periods: int,
+) -> tuple[float, float, float]:
     period = 1.0 / f
     fade = fade_periods * period
     settle = max(settle_periods * period, min_settle_s)
@@ -94,8 +100,10 @@ def stepped_sine_transmissibility(
     freqs = np.asarray(frequencies_hz, dtype=float)
     if freqs.ndim != 1 or freqs.size == 0 or not np.all(np.isfinite(freqs)) or np.any(freqs <= 0):
         raise ValueError("frequencies_hz: must be a non-empty 1-D array of finite values > 0")
-    for name, v in (("acceleration_amplitude_m_per_s2", acceleration_amplitude_m_per_s2),
-                    ("max_displacement_m", max_displacement_m)):
+    for name, v in (
+        ("acceleration_amplitude_m_per_s2", acceleration_amplitude_m_per_s2),
+        ("max_displacement_m", max_displacement_m),
+    ):
         if not math.isfinite(v) or v <= 0:
             raise ValueError(f"{name} = {v} (must be finite and > 0)")
     if output not in _core.simulation_signal_names():
@@ -106,19 +114,22 @@ def stepped_sine_transmissibility(
     def one(f: float) -> complex:
         w = 2.0 * math.pi * f
         amp_x = min(acceleration_amplitude_m_per_s2 / w**2, max_displacement_m)
-        fade, t0, t1 = _dwell_times(f, settle_periods, min_settle_s, measure_periods,
-                                    min_measure_s, fade_periods)
+        fade, t0, t1 = _dwell_times(
+            f, settle_periods, min_settle_s, measure_periods, min_measure_s, fade_periods
+        )
         exc = _core.SineExcitation(
-            _core.SineParams(frequency_hz=f, displacement_amplitude_m=amp_x, duration_s=t1,
-                             fade_in_s=fade)
+            _core.SineParams(
+                frequency_hz=f, displacement_amplitude_m=amp_x, duration_s=t1, fade_in_s=fade
+            )
         )
         opt = options if options is not None else SimulationOptions()
         ctrl = controller_factory() if controller_factory is not None else None
         res = simulate(plant, exc, ctrl, options=opt, t_end_s=t1)
         if not res.ok:
             raise RuntimeError(f"simulation at {f:g} Hz failed: {res.status.name}: {res.message}")
-        r = metrics.stepped_sine_ratio(res.platform_acceleration, res.outputs[output],
-                                       timepts=res.time, f=f, t0=t0, t1=t1)
+        r = metrics.stepped_sine_ratio(
+            res.platform_acceleration, res.outputs[output], timepts=res.time, f=f, t0=t0, t1=t1
+        )
         return complex(r.ratio)
 
     n_workers = workers if workers is not None else min(len(freqs), os.cpu_count() or 1)

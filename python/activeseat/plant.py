@@ -17,7 +17,7 @@ DESIGN_OUTPUTS = ("deformation", "seat_acceleration")
 
 
 def linear_design_model(params: PlantParams) -> LinearDesignModel:
-    """The 1-DOF design model of eq. (2) with k_u = k_u(h0); see the C++ doc of LinearDesignModel."""
+    """The 1-DOF design model of eq. (2) with k_u = k_u(h0) (C++ doc: LinearDesignModel)."""
     return _core.make_linear_design_model(params)
 
 

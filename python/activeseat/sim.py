@@ -137,9 +137,8 @@ def _options(
             try:
                 integrator = IntegratorKind.__members__[integrator]
             except KeyError:
-                raise ValueError(
-                    f"integrator = '{integrator}' (allowed: {', '.join(IntegratorKind.__members__)})"
-                ) from None
+                allowed = ", ".join(IntegratorKind.__members__)
+                raise ValueError(f"integrator = '{integrator}' (allowed: {allowed})") from None
         opt.integrator = integrator
     if substeps is not None:
         opt.substeps = int(substeps)

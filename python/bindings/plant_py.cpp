@@ -32,7 +32,8 @@ void DefinePlant(py::module_& m) {
       .value("scissor", ActuatorGainModel::kScissor)
       .value("constant", ActuatorGainModel::kConstant);
 
-  py::class_<DriverSeatParams> ds(m, "DriverSeatParams", "Driver and seat-frame masses, cushion (eq. 1).");
+  py::class_<DriverSeatParams> ds(m, "DriverSeatParams",
+                                  "Driver and seat-frame masses, cushion (eq. 1).");
   DefKeywordInit(ds);
   AS_FIELD(ds, DriverSeatParams, m_d_kg);
   AS_FIELD(ds, DriverSeatParams, m_s_kg);
@@ -47,7 +48,8 @@ void DefinePlant(py::module_& m) {
   AS_FIELD(su, SuspensionParams, c_viscous_N_s_per_m);
   AS_FIELD(su, SuspensionParams, elastic_model);
 
-  py::class_<ScissorParams> sc(m, "ScissorParams", "Scissor geometry, gear and servo (eqs. 36–41).");
+  py::class_<ScissorParams> sc(m, "ScissorParams",
+                               "Scissor geometry, gear and servo (eqs. 36–41).");
   DefKeywordInit(sc);
   AS_FIELD(sc, ScissorParams, arm_length_m);
   AS_FIELD(sc, ScissorParams, h0_m);
@@ -105,7 +107,8 @@ void DefinePlant(py::module_& m) {
   pp.def("to_toml", &PlantParamsToToml, "TOML text that parse_plant_params reads back.");
   pp.def("__repr__", [](const PlantParams& p) { return "<PlantParams '" + p.name + "'>"; });
   pp.def("__copy__", [](const PlantParams& p) { return p; });
-  pp.def("__deepcopy__", [](const PlantParams& p, py::dict) { return p; }, py::arg("memo"));
+  pp.def(
+      "__deepcopy__", [](const PlantParams& p, py::dict) { return p; }, py::arg("memo"));
 
   m.def("validate_plant_params", py::overload_cast<const PlantParams&>(&Validate),
         py::arg("params"), "Raises ValueError naming the first invalid field.");
@@ -134,7 +137,8 @@ void DefinePlant(py::module_& m) {
   py::class_<SeatPlant>(m, "SeatPlant", "The nonlinear 2-DOF plant (validated, immutable).")
       .def(py::init<const PlantParams&>(), py::arg("params"))
       .def_property_readonly("params", &SeatPlant::params)
-      .def_property_readonly("scissor", &SeatPlant::scissor, py::return_value_policy::reference_internal)
+      .def_property_readonly("scissor", &SeatPlant::scissor,
+                             py::return_value_policy::reference_internal)
       .def_property_readonly("total_mass_kg", &SeatPlant::total_mass_kg)
       .def_property_readonly("contact_deformation_m", &SeatPlant::contact_deformation_m)
       .def("elastic_force", &SeatPlant::ElasticForce, py::arg("x_m"))

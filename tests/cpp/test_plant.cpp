@@ -79,7 +79,8 @@ TEST(BoucWen, StateStaysWithinTheoreticalBoundUnderRandomVelocity) {
       if (k % 200 == 0) v = nd(rng);  // random velocity held for 20 ms [m/s]
       // RK4 on ż for one step with v held.
       auto f = [&](double zz) { return BoucWenRate(v, zz, p.A, p.beta_per_m, p.gamma_per_m, n); };
-      const double k1 = f(z), k2 = f(z + 0.5 * h * k1), k3 = f(z + 0.5 * h * k2), k4 = f(z + h * k3);
+      const double k1 = f(z), k2 = f(z + 0.5 * h * k1), k3 = f(z + 0.5 * h * k2),
+                   k4 = f(z + h * k3);
       z += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
       zmax = std::max(zmax, std::abs(z));
     }

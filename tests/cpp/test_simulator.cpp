@@ -97,7 +97,7 @@ void CheckTransmissibility(const PlantParams& p, const std::function<cd(double)>
   SeatPlant plant(p);
   PassiveController passive;
   for (double f : {0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0}) {
-    const double a_amp = 1.5;                             // m/s²
+    const double a_amp = 1.5;                            // m/s²
     const double X = a_amp / std::pow(2 * M_PI * f, 2);  // platform displacement amplitude
     SinesExcitation exc({f}, {X}, 10.0);
     SimulationResult r = Simulate(plant, exc, passive);
@@ -125,7 +125,8 @@ TEST(Simulator, Linear1DofMatchesAnalyticTransmissibility) {
 
 TEST(Simulator, Linear2DofMatchesAnalyticTransmissibility) {
   // Eq. (1) linear, harmonic balance in absolute coordinates:
-  // [−ω²m_s + K1 + K2, −K2; −K2, −ω²m_d + K2]·[X_s; X_d] = [K1·X_b; 0], K1 = k + jωc, K2 = k_d + jωc_d.
+  // [−ω²m_s + K1 + K2, −K2; −K2, −ω²m_d + K2]·[X_s; X_d] = [K1·X_b; 0], K1 = k + jωc, K2 = k_d +
+  // jωc_d.
   const PlantParams p = LinearPlant(false);
   const auto& d = p.driver_seat;
   const double k = p.suspension.k_s_N_per_m, c = p.suspension.c_viscous_N_s_per_m;
@@ -154,15 +155,17 @@ TEST(Simulator, DelayedStepResponseIsExact) {
   ASSERT_EQ(r.status, SimulationStatus::kOk);
   const double m = 80.0, k = p.suspension.k_s_N_per_m, c = p.suspension.c_viscous_N_s_per_m;
   const double F = plant.ForceGain(0.0) * 2.0;
-  const double wn = std::sqrt(k / m), z = c / (2 * std::sqrt(k * m)), wd = wn * std::sqrt(1 - z * z);
+  const double wn = std::sqrt(k / m), z = c / (2 * std::sqrt(k * m)),
+               wd = wn * std::sqrt(1 - z * z);
   const double ts = 0.1 + 0.0073;
   double worst = 0.0;
   for (size_t i = 0; i < r.time.size(); ++i) {
     const double t = r.time[i] - ts;
     const double x_ref =
         t <= 0 ? 0.0
-               : F / k * (1 - std::exp(-z * wn * t) * (std::cos(wd * t) + z / std::sqrt(1 - z * z) *
-                                                                               std::sin(wd * t)));
+               : F / k *
+                     (1 - std::exp(-z * wn * t) *
+                              (std::cos(wd * t) + z / std::sqrt(1 - z * z) * std::sin(wd * t)));
     worst = std::max(worst, std::abs(r.signals(i, kSigDeformation) - x_ref));
   }
   EXPECT_LT(worst, 1e-9 * F / k * 1e3) << "max error " << worst;
@@ -210,8 +213,8 @@ TEST(Simulator, FastRk4AgreesWithCvodeOnNonlinearPlant) {
     const SimulationResult rk = RunNonlinear(p, IntegratorKind::kFixedStepRk4, 8, 1e-9);
     const SimulationResult cv = RunNonlinear(p, IntegratorKind::kCvode, 8, 1e-11);
     ASSERT_EQ(rk.signals.rows(), cv.signals.rows());
-    for (int col : {kSigDeformation, kSigDriverAcceleration, kSigSeatAcceleration, kSigActuatorForce,
-                    kSigHysteresisState}) {
+    for (int col : {kSigDeformation, kSigDriverAcceleration, kSigSeatAcceleration,
+                    kSigActuatorForce, kSigHysteresisState}) {
       EXPECT_LT(RelativeError(rk, cv, col), 1e-4)
           << SimulationSignalNames()[col] << " friction " << static_cast<int>(fm);
     }
