@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "common/config_error.hpp"
 #include "plant/excitation.hpp"
 
 namespace activeseat {
@@ -25,6 +26,18 @@ inline EnvelopeValue CosineRamp(double tau) noexcept {
   if (tau >= 1.0) return {1.0, 0.0, 0.0};
   const double s = std::sin(kTwoPi * tau);
   return {tau - s / kTwoPi, 1.0 - std::cos(kTwoPi * tau), kTwoPi * s};
+}
+
+/// Throws ConfigError naming `fade_in_s` or `fade_out_s` unless both are finite, >= 0 and
+/// fade_in_s + fade_out_s <= duration_s. Shared by the excitations with fades.
+inline void RequireFadesFit(double fade_in_s, double fade_out_s, double duration_s) {
+  RequireNonNegative("fade_in_s", fade_in_s);
+  RequireNonNegative("fade_out_s", fade_out_s);
+  if (fade_in_s + fade_out_s > duration_s) {
+    throw ConfigError("fade_out_s", "= " + FormatValue(fade_out_s) +
+                                        " (fade_in_s + fade_out_s must not exceed duration_s = " +
+                                        FormatValue(duration_s) + ")");
+  }
 }
 
 /// e(t) = w(t/T_in)·w((T_end − t)/T_out) with w = CosineRamp: rises from 0 at t = 0 to 1 at T_in

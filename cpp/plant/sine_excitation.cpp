@@ -27,13 +27,7 @@ SineExcitation::SineExcitation(const SineParams& params) : params_(params) {
                              params.acceleration_amplitude_m_per_s2, "displacement_amplitude_m",
                              params.displacement_amplitude_m);
   RequirePositive("duration_s", params.duration_s);
-  RequireNonNegative("fade_in_s", params.fade_in_s);
-  RequireNonNegative("fade_out_s", params.fade_out_s);
-  if (params.fade_in_s + params.fade_out_s > params.duration_s) {
-    throw ConfigError("fade_out_s", "= " + FormatValue(params.fade_out_s) + " (fade_in_s + " +
-                                        "fade_out_s must not exceed duration_s = " +
-                                        FormatValue(params.duration_s) + ")");
-  }
+  RequireFadesFit(params.fade_in_s, params.fade_out_s, params.duration_s);
   omega_rad_per_s_ = kTwoPi * params.frequency_hz;
   displacement_amplitude_m_ =
       params.displacement_amplitude_m > 0.0

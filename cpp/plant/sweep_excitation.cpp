@@ -21,13 +21,7 @@ LogSweepExcitation::LogSweepExcitation(const LogSweepParams& params) : params_(p
   RequirePositive("acceleration_amplitude_m_per_s2", params.acceleration_amplitude_m_per_s2);
   RequireNonNegative("max_displacement_m", params.max_displacement_m);
   RequirePositive("duration_s", params.duration_s);
-  RequireNonNegative("fade_in_s", params.fade_in_s);
-  RequireNonNegative("fade_out_s", params.fade_out_s);
-  if (params.fade_in_s + params.fade_out_s > params.duration_s) {
-    throw ConfigError("fade_out_s", "= " + FormatValue(params.fade_out_s) + " (fade_in_s + " +
-                                        "fade_out_s must not exceed duration_s = " +
-                                        FormatValue(params.duration_s) + ")");
-  }
+  RequireFadesFit(params.fade_in_s, params.fade_out_s, params.duration_s);
   omega0_rad_per_s_ = kTwoPi * params.start_frequency_hz;
   kappa_per_s_ = std::log(params.end_frequency_hz / params.start_frequency_hz) / params.duration_s;
   if (params.max_displacement_m > 0.0) {

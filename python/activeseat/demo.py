@@ -42,6 +42,12 @@ def _plots(out: Path, curves, analytic, runs, h1, em_class: str) -> list[str]:
     import matplotlib.pyplot as plt
 
     files = []
+
+    def save(fig, name: str) -> None:
+        fig.tight_layout()
+        fig.savefig(out / name, dpi=120)
+        plt.close(fig)
+        files.append(name)
     fig, ax = plt.subplots(figsize=(7, 4.2))
     for c in curves:
         ax.semilogx(c.frequency, c.magnitude, "o-", ms=3, label=c.label)
@@ -59,10 +65,7 @@ def _plots(out: Path, curves, analytic, runs, h1, em_class: str) -> list[str]:
     ax.set_title(f"Stepped sine, {DEFAULT_ACCELERATION_M_PER_S2} m/s² (≤ {cap_mm:g} mm)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
-    fig.tight_layout()
-    fig.savefig(out / "transmissibility.png", dpi=120)
-    plt.close(fig)
-    files.append("transmissibility.png")
+    save(fig, "transmissibility.png")
 
     f = np.geomspace(0.1, 100, 400)
     fig, ax = plt.subplots(figsize=(7, 4))
@@ -73,10 +76,7 @@ def _plots(out: Path, curves, analytic, runs, h1, em_class: str) -> list[str]:
     ax.set_title("ISO 2631-1 frequency weightings")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
-    fig.tight_layout()
-    fig.savefig(out / "weighting.png", dpi=120)
-    plt.close(fig)
-    files.append("weighting.png")
+    save(fig, "weighting.png")
 
     fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
     first = next(iter(runs.values()))
@@ -95,10 +95,7 @@ def _plots(out: Path, curves, analytic, runs, h1, em_class: str) -> list[str]:
     for a in axes:
         a.grid(True, alpha=0.3)
         a.legend(loc="upper right", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out / "random_time.png", dpi=120)
-    plt.close(fig)
-    files.append("random_time.png")
+    save(fig, "random_time.png")
 
     est, curve = h1
     band = (est.frequency >= 0.5) & (est.frequency <= 10.0)
@@ -124,10 +121,7 @@ def _plots(out: Path, curves, analytic, runs, h1, em_class: str) -> list[str]:
     a2.set_ylabel("γ² [-]")
     a2.grid(True, which="both", alpha=0.3)
     a2.legend()
-    fig.tight_layout()
-    fig.savefig(out / "h1_transmissibility.png", dpi=120)
-    plt.close(fig)
-    files.append("h1_transmissibility.png")
+    save(fig, "h1_transmissibility.png")
     return files
 
 
