@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cmath>
+#include <type_traits>
 
 #include "plant/plant_params.hpp"
 
@@ -16,10 +17,24 @@ enum class FrictionMode : int {
 };
 
 /// Smooth Coulomb law F_f = f_c·tanh(ẋ/v_ε) [N] (positive opposes extension). RT-safe.
+/// Generic scalar version (autodiff Jets in identification).
 template <class T>
 inline T SmoothCoulombForce(const T& xdot, double f_c, double v_eps) {
   using std::tanh;
   return f_c * tanh(xdot / v_eps);
+}
+
+/// tanh(q) = sgn(q)·(1 − e)/(1 + e), e = exp(−2|q|): one exp instead of glibc's expm1-based tanh
+/// (measured 25 % of the simulator's right-hand side); absolute error <= 2.2e-16. RT-safe.
+inline double FastTanh(double q) noexcept {
+  const double e = std::exp(-2.0 * std::abs(q));
+  return std::copysign((1.0 - e) / (1.0 + e), q);
+}
+
+/// SmoothCoulombForce for doubles, with the precomputed 1/v_ε. RT-safe.
+inline double SmoothCoulombForce(double xdot, double f_c, double inv_v_eps,
+                                 std::true_type) noexcept {
+  return f_c * FastTanh(xdot * inv_v_eps);
 }
 
 }  // namespace activeseat

@@ -9,6 +9,9 @@ SeatPlant::SeatPlant(const PlantParams& params) : p_(params), scissor_(params.sc
   Validate(p_);
   const auto& ds = p_.driver_seat;
   seat_mass_ = ds.rigid_driver ? ds.m_s_kg + ds.m_d_kg : ds.m_s_kg;
+  inv_seat_mass_ = 1.0 / seat_mass_;
+  inv_driver_mass_ = 1.0 / ds.m_d_kg;
+  inv_v_eps_ = 1.0 / p_.friction.v_eps_m_per_s;
   x_contact_ = p_.end_stop.x_max_m + p_.end_stop.clearance_m;
   f_static_ = p_.friction.static_ratio * p_.friction.f_c_N;
   const double f_lp = p_.actuator.lowpass_hz;
@@ -121,19 +124,19 @@ void SeatPlant::Derivative(const PlantState& s, FrictionMode mode, double u_dela
       case FrictionModel::kOff:
         break;
       case FrictionModel::kSmooth:
-        f_fric = SmoothCoulombForce(v, p_.friction.f_c_N, p_.friction.v_eps_m_per_s);
+        f_fric = SmoothCoulombForce(v, p_.friction.f_c_N, inv_v_eps_, std::true_type{});
         break;
       case FrictionModel::kStickSlip:
         f_fric = mode == FrictionMode::kSlipNegative ? -p_.friction.f_c_N : p_.friction.f_c_N;
         break;
     }
-    xdd = (f_other - f_fric) / seat_mass_kg() - ab;
+    xdd = (f_other - f_fric) * inv_seat_mass_ - ab;
   }
   const double seat_acc = xdd + ab;
   const double driver_acc =
-      dsp.rigid_driver
-          ? seat_acc
-          : -(dsp.k_d_N_per_m * st[kCushion] + dsp.c_d_N_s_per_m * st[kCushionRate]) / dsp.m_d_kg;
+      dsp.rigid_driver ? seat_acc
+                       : -(dsp.k_d_N_per_m * st[kCushion] + dsp.c_d_N_s_per_m * st[kCushionRate]) *
+                             inv_driver_mass_;
 
   (*ds)[kDeformation] = v;
   (*ds)[kDeformationRate] = xdd;

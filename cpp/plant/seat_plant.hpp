@@ -96,6 +96,9 @@ class SeatPlant {
   PlantParams p_;
   Scissor scissor_;
   double seat_mass_;
+  double inv_seat_mass_;    // 1/seat_mass_
+  double inv_driver_mass_;  // 1/m_d
+  double inv_v_eps_;        // 1/v_ε
   double x_contact_;
   double f_static_;
   double lowpass_rad_per_s_;  // 0 = disabled
