@@ -58,7 +58,8 @@ class DelaySource {
  public:
   DelaySource(const DelayProfile& d, double tau_bar)
       : d_(d), tau_(std::isnan(d.tau_s) ? tau_bar : d.tau_s), rng_(d.seed) {}
-  double max_delay() const { return d_.kind == DelayKind::kConstant ? tau_ : tau_; }
+  // Every profile stays within [tau_min_s, tau_s], so tau_s bounds the commands in flight.
+  double max_delay() const { return tau_; }
   double Next(double t_k) noexcept {
     switch (d_.kind) {
       case DelayKind::kConstant:
