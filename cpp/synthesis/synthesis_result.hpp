@@ -1,0 +1,77 @@
+// Outcome of one Theorem 2 synthesis (math.md §3.4): status, the fixed scalars of the solve, the
+// gain and the certificate, and the verified (recomputed) LMI margins.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace activeseat {
+
+/// Outcome of a synthesis. Starts at kNotRun.
+enum class SynthesisStatus {
+  kNotRun,    ///< nothing solved yet
+  kFeasible,  ///< the returned certificate satisfies every LMI by recomputed eigenvalues
+  /// the SDP was solved and its optimum violates (32) (no certificate at this γ, ε, τ̄)
+  kInfeasible,
+  /// the backend stopped without a verified solution and without a verified optimum
+  kNumericalTrouble,
+};
+
+/// Short lower-case name of `status`, e.g. "numerical_trouble".
+inline const char* SynthesisStatusName(SynthesisStatus status) {
+  switch (status) {
+    case SynthesisStatus::kNotRun:
+      return "not_run";
+    case SynthesisStatus::kFeasible:
+      return "feasible";
+    case SynthesisStatus::kInfeasible:
+      return "infeasible";
+    case SynthesisStatus::kNumericalTrouble:
+      return "numerical_trouble";
+  }
+  return "unknown";
+}
+
+/// Recomputed margin of one LMI of the synthesis at the returned point, in the convention of
+/// LmiMargin: λ_min(−M) for M ≺ 0 (= −λ_max(M)), λ_min(M) for M ≻ 0. Positive means it holds.
+struct SynthesisMargin {
+  std::string name;  ///< "X", "Zbar", "phi[i]" (vertex i), "u_max", "x_max"
+  double margin = std::nan("");
+};
+
+/// Result of SolveTheorem2 / MinimizeGamma.
+struct SynthesisResult {
+  SynthesisStatus status = SynthesisStatus::kNotRun;
+  std::string message = "synthesis not run";
+  double gamma = std::nan("");    ///< γ of the solve [-]
+  double epsilon = std::nan("");  ///< ε of the bound −XZ̄⁻¹X ≤ ε²Z̄ − 2εX [-]
+  double tau_bar = std::nan("");  ///< τ̄ [s]
+  /// K = Ỹ X̃⁻¹ S⁻¹, the physical gain u = K x [V/m, V·s/m, V·s²/m, V/-] (NaN unless feasible or
+  /// a point was computed).
+  Eigen::RowVector4d K = Eigen::RowVector4d::Constant(std::nan(""));
+  // Certificate on the scaled system (x = S x̃, w = W w̃); empty if no point was computed.
+  Eigen::Matrix4d X = Eigen::Matrix4d::Constant(std::nan(""));
+  Eigen::Matrix4d Zbar = Eigen::Matrix4d::Constant(std::nan(""));
+  Eigen::RowVector4d Y = Eigen::RowVector4d::Constant(std::nan(""));
+  Eigen::Matrix4d N1bar = Eigen::Matrix4d::Constant(std::nan(""));
+  Eigen::Matrix4d N2bar = Eigen::Matrix4d::Constant(std::nan(""));
+  /// The recomputed margin of every LMI (see SynthesisMargin), in the order stated.
+  std::vector<SynthesisMargin> margins;
+  int iterations = 0;         ///< interior-point iterations (summed over solves for MinimizeGamma)
+  double solve_time_s = 0.0;  ///< wall-clock time (summed over solves for MinimizeGamma) [s]
+  int vertex_count = 0;       ///< number of vertices of the parameter box
+  int solve_count = 0;        ///< number of SDP solves behind this result
+
+  bool feasible() const { return status == SynthesisStatus::kFeasible; }
+  /// Smallest recomputed margin (NaN if none).
+  double MinMargin() const {
+    double m = std::nan("");
+    for (const auto& x : margins)
+      if (!(m <= x.margin)) m = x.margin;
+    return m;
+  }
+};
+
+}  // namespace activeseat

@@ -1,0 +1,284 @@
+#include "synthesis/theorem2.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "common/config_error.hpp"
+#include "synthesis/augmented_system.hpp"
+#include "synthesis/dsdp_solver.hpp"
+#include "synthesis/lmi_builder.hpp"
+
+namespace activeseat {
+namespace {
+
+using Eigen::MatrixXd;
+
+MatrixXd Eye(int n) { return MatrixXd::Identity(n, n); }
+
+// λ_max of the symmetric part of m.
+double MaxEigenvalue(const MatrixXd& m) {
+  const MatrixXd s = 0.5 * (m + m.transpose());
+  if (!s.allFinite()) return std::nan("");
+  Eigen::SelfAdjointEigenSolver<MatrixXd> es(s, Eigen::EigenvaluesOnly);
+  return es.eigenvalues().maxCoeff();
+}
+double MinEigenvalue(const MatrixXd& m) { return -MaxEigenvalue(-m); }
+
+std::string Fmt(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.6g", v);
+  return buf;
+}
+
+// True if the margin problem stopped early at a point that satisfies its blocks, with a gap so
+// small compared with the objective t that the optimal t is certainly above −margin/2: the
+// backend's dual bound d ≥ t − rel_gap·(1 + |t| + |d|) then excludes a certificate.
+bool InfeasibleByDualBound(const LmiSolution& sol, double margin) {
+  const double t = sol.objective();
+  const double gap = sol.sdp.relative_gap;
+  if (!std::isfinite(t) || !std::isfinite(gap) || gap < 0.0 || gap > 1e-3) return false;
+  if (!sol.sdp.SatisfiesBlocks(1e-7)) return false;
+  // |d| ≤ |t| + 1 for a small gap, so the gap in absolute terms is at most gap·(2 + 2|t|).
+  const double lower = t - gap * (2.0 + 2.0 * std::abs(t));
+  return lower > -0.5 * margin;
+}
+
+}  // namespace
+
+SynthesisResult SolveTheorem2(const PlantParams& plant, const DesignSpec& spec, double gamma,
+                              double epsilon, const SdpOptions& options) {
+  Validate(plant);
+  Validate(spec);
+  Validate(options);
+  RequirePositive("gamma", gamma);
+  RequirePositive("epsilon", epsilon);
+
+  constexpr int n = kAugmentedStateDim;
+  constexpr int nw = kDisturbanceDim;
+  const int nz = OutputCount(spec);
+  const double tau = spec.tau_bar_s;
+  const bool delayed = tau > 0.0;
+  const double beta = gamma * gamma * spec.w_max;
+  const double sqrt_beta = std::sqrt(beta);
+  const double u_max = UMax(spec);
+  const double x_max = spec.x_max_m;
+  const double margin = kTheorem2StrictMargin;
+
+  const std::vector<Vertex> vertices = EnumerateVertices(spec);
+
+  SynthesisResult result;
+  result.gamma = gamma;
+  result.epsilon = epsilon;
+  result.tau_bar = tau;
+  result.vertex_count = static_cast<int>(vertices.size());
+  result.solve_count = 1;
+
+  LmiBuilder lmi;
+  lmi.SetDefaultStrictMargin(margin);
+  const LmiVar X = lmi.Symmetric(n, "X");
+  const LmiVar Zb = lmi.Symmetric(n, "Zbar");
+  const LmiVar Y = lmi.Full(1, n, "Y");
+  const LmiVar N1 = lmi.Full(n, n, "N1bar");
+  const LmiVar N2 = lmi.Full(n, n, "N2bar");
+  const LmiVar t = lmi.Scalar("t");
+  const LmiExpr Xe = X, Ze = Zb, Ye = Y, N1e = N1, N2e = N2, te = t;
+
+  lmi.AddLmi(Xe, LmiRelation::kPositiveDefinite, "X");
+  if (delayed) lmi.AddLmi(Ze, LmiRelation::kPositiveDefinite, "Zbar");
+
+  std::vector<LmiExpr> phis;
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    const AugmentedSystem& s = vertices[i].scaled;
+    const MatrixXd A = s.A, B = s.B, E = s.E, C = s.C, D = s.D, F = s.F;
+    LmiExpr phi;
+    if (delayed) {
+      const LmiExpr r11 = A * Xe + Xe * MatrixXd(A.transpose()) + N1e + N1e.Transpose();
+      const LmiExpr r21 = Ye.Transpose() * MatrixXd(B.transpose()) - N1e.Transpose() + N2e;
+      const LmiExpr r22 = -(N2e + N2e.Transpose());
+      const LmiExpr r33 = LmiExpr(MatrixXd(-gamma * gamma * Eye(nw)));
+      const LmiExpr r44 = tau * (epsilon * epsilon * Ze - 2.0 * epsilon * Xe);
+      phi = SymmetricBlockMatrix({
+          {r11},
+          {r21, r22},
+          {LmiExpr(MatrixXd(E.transpose())), LmiExpr::Zero(nw, n), r33},
+          {tau * N1e.Transpose(), tau * N2e.Transpose(), LmiExpr::Zero(n, nw), r44},
+          {tau * (A * Xe), tau * (B * Ye), LmiExpr(MatrixXd(tau * E)), LmiExpr::Zero(n, n),
+           -tau * Ze},
+          {C * Xe, D * Ye, LmiExpr(F), LmiExpr::Zero(nz, n), LmiExpr::Zero(nz, n),
+           LmiExpr(MatrixXd(-Eye(nz)))},
+      });
+    } else {
+      // τ̄ = 0: x(t − τ) = x(t); bounded-real lemma of A + BK with Y = K X.
+      const LmiExpr r11 =
+          A * Xe + Xe * MatrixXd(A.transpose()) + B * Ye + Ye.Transpose() * MatrixXd(B.transpose());
+      phi = SymmetricBlockMatrix({
+          {r11},
+          {LmiExpr(MatrixXd(E.transpose())), LmiExpr(MatrixXd(-gamma * gamma * Eye(nw)))},
+          {C * Xe + D * Ye, LmiExpr(F), LmiExpr(MatrixXd(-Eye(nz)))},
+      });
+    }
+    const int size = phi.rows();
+    lmi.AddLmi(phi - te * Eye(size), LmiRelation::kNegativeSemidefinite,
+               "phi[" + std::to_string(i) + "]");
+    phis.push_back(phi);
+  }
+  // (33): |u| ≤ u_max and |x| ≤ x_max for ‖w̃‖₂² ≤ w_max, β = γ² w_max.
+  const MatrixXd Cx = vertices.front().scaled.C_x;  // 1×n, C_x S
+  const LmiExpr con_u = SymmetricBlockMatrix(
+      {{-Xe}, {sqrt_beta * Ye, LmiExpr(MatrixXd::Constant(1, 1, -u_max * u_max))}});
+  const LmiExpr con_x = SymmetricBlockMatrix(
+      {{-Xe}, {sqrt_beta * (Cx * Xe), LmiExpr(MatrixXd::Constant(1, 1, -x_max * x_max))}});
+  lmi.AddLmi(con_u, LmiRelation::kNegativeDefinite, "u_max");
+  lmi.AddLmi(con_x, LmiRelation::kNegativeDefinite, "x_max");
+  lmi.Minimize(te);
+
+  const LmiSolution sol = lmi.Solve(DsdpSolver(), options);
+  result.iterations = sol.sdp.iterations;
+  result.solve_time_s = sol.sdp.solve_time_s;
+  const std::string sdp_info =
+      std::string("SDP ") + SdpStatusName(sol.status()) + " (" + sol.message() + ")";
+  if (sol.sdp.y.size() == 0) {
+    result.status = SynthesisStatus::kNumericalTrouble;
+    result.message = "no point computed: " + sdp_info;
+    return result;
+  }
+
+  result.X = sol.Value(X);
+  result.Y = sol.Value(Y);
+  if (delayed) {
+    result.Zbar = sol.Value(Zb);
+    result.N1bar = sol.Value(N1);
+    result.N2bar = sol.Value(N2);
+  } else {
+    result.Zbar.setZero();
+    result.N1bar.setZero();
+    result.N2bar.setZero();
+  }
+  const Eigen::Matrix4d Xs = 0.5 * (result.X + result.X.transpose());
+  bool ok = true;
+  double worst_phi = -std::numeric_limits<double>::infinity();
+  auto add = [&](const std::string& name, double m, double required) {
+    result.margins.push_back({name, m});
+    if (!(m >= required)) ok = false;
+  };
+  // Strict LMIs: X, Z̄ ≻ 0 and (33) ≺ 0 need a positive recomputed margin; Φ̄_i needs λ_max(Φ̄_i)
+  // ≤ −margin/2 (the reference's tolerance for the margin problem's floating-point optimum).
+  add("X", MinEigenvalue(Xs), std::numeric_limits<double>::min());
+  if (delayed) add("Zbar", MinEigenvalue(result.Zbar), std::numeric_limits<double>::min());
+  for (size_t i = 0; i < phis.size(); ++i) {
+    const double m = -MaxEigenvalue(sol.Value(phis[i]));
+    worst_phi = std::max(worst_phi, -m);
+    add("phi[" + std::to_string(i) + "]", m, 0.5 * margin);
+  }
+  add("u_max", -MaxEigenvalue(sol.Value(con_u)), std::numeric_limits<double>::min());
+  add("x_max", -MaxEigenvalue(sol.Value(con_x)), std::numeric_limits<double>::min());
+
+  if (result.X.allFinite() && result.Y.allFinite() && MinEigenvalue(Xs) > 0.0) {
+    const Eigen::RowVector4d K_scaled = result.Y * Xs.inverse();
+    result.K = UnscaleGain(K_scaled, spec);
+  } else {
+    ok = false;
+  }
+
+  const std::string where = "gamma = " + Fmt(gamma) + ", epsilon = " + Fmt(epsilon) +
+                            ", tau_bar = " + Fmt(tau) + " s, " + std::to_string(vertices.size()) +
+                            " vertices";
+  if (ok) {
+    result.status = SynthesisStatus::kFeasible;
+    result.message =
+        "feasible (" + where + "): max eig of phi = " + Fmt(worst_phi) + "; " + sdp_info;
+  } else if (sol.status() == SdpStatus::kSolved || sol.status() == SdpStatus::kIterationLimit ||
+             sol.status() == SdpStatus::kInfeasible) {
+    // The margin problem is always feasible; at its (verified) optimum some Φ̄_i is not
+    // negative definite, so no certificate exists at these scalars.
+    result.status = SynthesisStatus::kInfeasible;
+    result.message = "infeasible (" + where + "): min margin " + Fmt(result.MinMargin()) +
+                     ", max eig of phi = " + Fmt(worst_phi) + "; " + sdp_info;
+  } else if (InfeasibleByDualBound(sol, margin)) {
+    result.status = SynthesisStatus::kInfeasible;
+    result.message = "infeasible (" + where + "): min margin " + Fmt(result.MinMargin()) +
+                     ", max eig of phi = " + Fmt(worst_phi) +
+                     ", and the optimal t is > 0 by the relative gap; " + sdp_info;
+  } else {
+    result.status = SynthesisStatus::kNumericalTrouble;
+    result.message = "no verified certificate (" + where + "): min margin " +
+                     Fmt(result.MinMargin()) + "; " + sdp_info;
+  }
+  return result;
+}
+
+SynthesisResult MinimizeGamma(const PlantParams& plant, const DesignSpec& spec, double rel_tol) {
+  Validate(plant);
+  Validate(spec);
+  RequirePositive("rel_tol", rel_tol);
+  static const double kGrid[] = {1.0, 1.25, 1.6, 2.0, 3.0, 5.0, 10.0, 30.0, 100.0};
+
+  SynthesisResult best;
+  int iterations = 0, solves = 0;
+  double time_s = 0.0;
+  std::string per_eps;
+  auto test = [&](double g, double eps) {
+    SynthesisResult r = SolveTheorem2(plant, spec, g, eps);
+    iterations += r.iterations;
+    time_s += r.solve_time_s;
+    ++solves;
+    return r;
+  };
+
+  for (double eps : spec.epsilon_grid) {
+    double lo = 0.0;
+    SynthesisResult hi_result;
+    for (double g : kGrid) {
+      SynthesisResult r = test(g, eps);
+      if (r.feasible()) {
+        hi_result = std::move(r);
+        break;
+      }
+      lo = g;
+    }
+    if (!hi_result.feasible()) {
+      per_eps += " eps=" + Fmt(eps) + ":inf";
+      continue;
+    }
+    if (best.feasible() && lo >= best.gamma) {
+      per_eps += " eps=" + Fmt(eps) + ":<=" + Fmt(hi_result.gamma);
+      continue;  // cannot beat the incumbent
+    }
+    lo = std::max(lo, 1e-3);
+    double hi = hi_result.gamma;
+    while (hi - lo > rel_tol * hi) {
+      const double mid = std::sqrt(lo * hi);
+      SynthesisResult r = test(mid, eps);
+      if (r.feasible()) {
+        hi = mid;
+        hi_result = std::move(r);
+      } else {
+        lo = mid;
+      }
+    }
+    per_eps += " eps=" + Fmt(eps) + ":" + Fmt(hi);
+    if (!best.feasible() || hi_result.gamma < best.gamma) best = std::move(hi_result);
+  }
+
+  if (!best.feasible()) {
+    best = SynthesisResult{};
+    best.status = SynthesisStatus::kInfeasible;
+    best.tau_bar = spec.tau_bar_s;
+    best.vertex_count = static_cast<int>(EnumerateVertices(spec).size());
+    best.message = "no feasible gamma in [1, 100] for any epsilon:" + per_eps;
+  } else {
+    best.message = "gamma_min = " + Fmt(best.gamma) + " at epsilon = " + Fmt(best.epsilon) +
+                   " (per epsilon:" + per_eps + "); " + best.message;
+  }
+  best.iterations = iterations;
+  best.solve_time_s = time_s;
+  best.solve_count = solves;
+  return best;
+}
+
+}  // namespace activeseat

@@ -1,0 +1,38 @@
+// Theorem 2 of math.md §3.4: state-feedback synthesis u = K x for the delayed, constrained,
+// vertex-robust H∞ problem, as an SDP on the scaled system (§3.5), solved with DSDP.
+#pragma once
+
+#include "plant/plant_params.hpp"
+#include "synthesis/design_spec.hpp"
+#include "synthesis/sdp_solver.hpp"
+#include "synthesis/synthesis_result.hpp"
+
+namespace activeseat {
+
+/// Strictness margin of the LMIs of SolveTheorem2 (after scaling): X, Z̄ ⪰ margin·I, the
+/// constraints (33) ⪯ −margin·I, and Φ̄_i counts as negative definite iff λ_max(Φ̄_i) ≤ −margin.
+inline constexpr double kTheorem2StrictMargin = 1e-8;
+
+/// Solves (32)–(33) at the given γ, ε (and the spec's τ̄, w_max, u_max = UMax(spec), x_max) over
+/// every vertex of `spec` (EnumerateVertices) with one common (X, Z̄, Y, N̄1, N̄2) on the scaled
+/// system. The SDP is the always-feasible margin problem: minimise t s.t. Φ̄_i ⪯ t·I for all i,
+/// X, Z̄ ≻ 0, (33) ≺ 0; the status is kFeasible iff the recomputed λ_max(Φ̄_i) ≤ −margin for
+/// every vertex and the other LMIs hold by recomputed eigenvalues, whatever DSDP reports. K =
+/// Y X⁻¹ is unscaled (UnscaleGain). For τ̄ = 0 the N- and Z̄-columns are dropped (delay-free
+/// bounded-real LMI with A + BK; Z̄, N̄1, N̄2 are then zero). `plant` is validated together with
+/// `spec` (its data are already in `spec`; kept for the API of later slices). Throws ConfigError
+/// only for invalid input (spec, γ ≤ 0, ε ≤ 0, non-finite, options); an infeasible problem is a
+/// status.
+SynthesisResult SolveTheorem2(const PlantParams& plant, const DesignSpec& spec, double gamma,
+                              double epsilon, const SdpOptions& options = {});
+
+/// γ_min of Theorem 2: for each ε of spec.epsilon_grid, a coarse γ scan (1, 1.25, 1.6, 2, 3, 5,
+/// 10, 30, 100) finds the first feasible γ (feasibility is not monotone in γ since β = γ²w_max),
+/// then a geometric bisection between it and the previous grid value to relative width
+/// `rel_tol`. An ε whose bracket cannot beat the incumbent is not bisected. Returns the best
+/// (smallest γ) verified-feasible result, with iterations, solve_time_s and solve_count summed
+/// over all solves; kInfeasible (message naming the search) if no γ of the grid is feasible.
+SynthesisResult MinimizeGamma(const PlantParams& plant, const DesignSpec& spec,
+                              double rel_tol = 1e-3);
+
+}  // namespace activeseat
