@@ -232,6 +232,15 @@ def weighted_rms(
     )
 
 
+def _running(fn, a, fs, weighting, tau, integration, discretization, timepts):
+    """Weights `a`, then calls a running-r.m.s. based C++ metric `fn(a_w, fs, tau, method)`."""
+    arr = _signal("a", a)
+    fs_ = _sample_rate(fs, timepts, arr.size)
+    a_w = _weighted(arr, fs_, weighting, discretization)
+    method = _enum(_core.RunningRmsMethod, integration, "integration")
+    return _call(fn, a_w, fs_, _positive("tau", tau), method)
+
+
 def running_rms(
     a,
     fs=None,
@@ -244,11 +253,7 @@ def running_rms(
 ) -> np.ndarray:
     """Running r.m.s. a_w(t0) [m/s²] at every sample (ISO 2631-1 Eq. 2 ``"linear"`` or Eq. 3
     ``"exponential"``), integration time `tau` [s] (1 s = "slow")."""
-    arr = _signal("a", a)
-    fs_ = _sample_rate(fs, timepts, arr.size)
-    a_w = _weighted(arr, fs_, weighting, discretization)
-    method = _enum(_core.RunningRmsMethod, integration, "integration")
-    return _call(_core.running_rms, a_w, fs_, _positive("tau", tau), method)
+    return _running(_core.running_rms, a, fs, weighting, tau, integration, discretization, timepts)
 
 
 def mtvv(
@@ -308,11 +313,7 @@ def mtvv_ratio(
     timepts=None,
 ) -> float:
     """MTVV / a_w; above :data:`MTVV_RATIO_THRESHOLD` (1.5) ISO 2631-1 asks for more methods."""
-    arr = _signal("a", a)
-    fs_ = _sample_rate(fs, timepts, arr.size)
-    a_w = _weighted(arr, fs_, weighting, discretization)
-    method = _enum(_core.RunningRmsMethod, integration, "integration")
-    return _call(_core.mtvv_ratio, a_w, fs_, _positive("tau", tau), method)
+    return _running(_core.mtvv_ratio, a, fs, weighting, tau, integration, discretization, timepts)
 
 
 def vdv_ratio(
