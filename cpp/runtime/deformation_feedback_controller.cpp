@@ -8,7 +8,7 @@
 namespace activeseat {
 
 DeformationFeedbackController::DeformationFeedbackController(const DeformationFeedbackParams& p)
-    : p_(p) {
+    : p_(p), rate_(p.rate_filter_hz) {
   RequireFinite("k_x_V_per_m", p.k_x_V_per_m);
   RequireFinite("k_xdot_V_s_per_m", p.k_xdot_V_s_per_m);
   RequireFinite("k_skyhook_V_s_per_m", p.k_skyhook_V_s_per_m);
@@ -18,8 +18,9 @@ DeformationFeedbackController::DeformationFeedbackController(const DeformationFe
 }
 
 void DeformationFeedbackController::Reset() noexcept {
+  rate_.Reset();
   primed_ = false;
-  x_prev_ = xdot_ = raw_prev_ = v_abs_ = a_prev_ = 0.0;
+  v_abs_ = a_prev_ = 0.0;
 }
 
 ControlOutput DeformationFeedbackController::Step(const SensorSignals& s) noexcept {
@@ -32,23 +33,16 @@ ControlOutput DeformationFeedbackController::Step(const SensorSignals& s) noexce
     return out;
   }
   if (!primed_) {
-    x_prev_ = x;
     a_prev_ = a;
     primed_ = true;
   }
-  // Tustin first-order low-pass on the backward difference (x_k − x_{k−1})/T_s.
-  const double raw = (x - x_prev_) / Ts;
-  const double wc = 2.0 * M_PI * p_.rate_filter_hz;
-  const double kf = wc * Ts / (2.0 + wc * Ts);
-  xdot_ = xdot_ + kf * (raw + raw_prev_ - 2.0 * xdot_);
-  raw_prev_ = raw;
-  x_prev_ = x;
+  const double xdot = rate_.Step(x, Ts);
   // Leaky trapezoidal integration of the seat acceleration: v̇ = a − ω_l·v.
   const double wl = 2.0 * M_PI * p_.leak_hz;
   v_abs_ = ((2.0 - wl * Ts) * v_abs_ + Ts * (a + a_prev_)) / (2.0 + wl * Ts);
   a_prev_ = a;
   const double u =
-      p_.k_x_V_per_m * x + p_.k_xdot_V_s_per_m * xdot_ + p_.k_skyhook_V_s_per_m * v_abs_;
+      p_.k_x_V_per_m * x + p_.k_xdot_V_s_per_m * xdot + p_.k_skyhook_V_s_per_m * v_abs_;
   out.command_V = std::clamp(u, -p_.u_max_V, p_.u_max_V);
   if (out.command_V != u) out.status = ControlStatus::kSaturated;
   return out;

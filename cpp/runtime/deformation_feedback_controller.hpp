@@ -2,6 +2,7 @@
 #pragma once
 
 #include "runtime/controller.hpp"
+#include "runtime/rate_filter.hpp"
 
 namespace activeseat {
 
@@ -10,8 +11,8 @@ struct DeformationFeedbackParams {
   double k_x_V_per_m = 0.0;          ///< gain on deformation x = x_s − x_b [V/m]
   double k_xdot_V_s_per_m = 0.0;     ///< gain on the filtered deformation rate [V·s/m]
   double k_skyhook_V_s_per_m = 0.0;  ///< gain on the absolute seat velocity estimate [V·s/m]
-  /// Cut-off of the first-order filter on the differentiated deformation [Hz], > 0. The rig has
-  /// no velocity sensor: ẋ̂ is the backward difference of x passed through this low-pass (Tustin).
+  /// Cut-off f_f of the band-limited differentiator ω_f·s/(s + ω_f) (Tustin) that estimates the
+  /// deformation rate [Hz], > 0: the rig has no velocity sensor (see BandLimitedDifferentiator).
   double rate_filter_hz = 50.0;
   /// Corner of the leaky integrator that turns seat acceleration into absolute velocity [Hz] > 0
   /// (a high-pass at this frequency removes the integrator drift).
@@ -30,13 +31,13 @@ class DeformationFeedbackController final : public Controller {
   std::string name() const override { return "deformation_feedback"; }
   const DeformationFeedbackParams& params() const noexcept { return p_; }
   /// The current filtered deformation-rate estimate ẋ̂ [m/s].
-  double rate_estimate() const noexcept { return xdot_; }
+  double rate_estimate() const noexcept { return rate_.rate(); }
 
  private:
   DeformationFeedbackParams p_;
   // Working memory (reset by Reset()).
+  BandLimitedDifferentiator rate_;
   bool primed_ = false;
-  double x_prev_ = 0.0, xdot_ = 0.0, raw_prev_ = 0.0;
   double v_abs_ = 0.0, a_prev_ = 0.0;
 };
 

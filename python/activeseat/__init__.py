@@ -2,7 +2,7 @@
 
 The C++ core (``activeseat._core``) holds the models and algorithms; the modules here are thin:
 ``params`` (TOML parameter sets), ``plant`` (models), ``excitation`` (platform motions),
-``sim`` (the sampled-data simulator), ``metrics`` (ISO 2631 weighting, VDV, SEAT,
+``sim`` (the sampled-data simulator and the runtime controllers), ``metrics`` (ISO 2631 weighting, VDV, SEAT,
 transmissibility).
 """
 
@@ -21,15 +21,29 @@ from activeseat.sim import (
     simulate,
 )
 
+# Runtime controllers of cpp/runtime (the same classes the rig daemon runs).
+AdaptiveWeightedController = _core.AdaptiveWeightedController
+AdaptiveWeightedConfig = _core.AdaptiveWeightedConfig
+AdaptiveWeightedSignals = _core.AdaptiveWeightedSignals
+AccelerationSource = _core.AccelerationSource
+FilterVariant = _core.FilterVariant
+RhoForm = _core.RhoForm
+
 __version__ = _core.__version__
 
 __all__ = [
+    "AccelerationSource",
+    "AdaptiveWeightedConfig",
+    "AdaptiveWeightedController",
+    "AdaptiveWeightedSignals",
     "ControlOutput",
     "Controller",
     "DeformationFeedbackController",
     "DeformationFeedbackParams",
+    "FilterVariant",
     "PassiveController",
     "PlantParams",
+    "RhoForm",
     "SeatPlant",
     "SensorSignals",
     "SimulationOptions",

@@ -9,14 +9,16 @@ void DefineExcitation(py::module_& m);
 void DefineSim(py::module_& m);
 void DefineMetrics(py::module_& m);
 void DefineSynthesis(py::module_& m);
+void DefineRuntime(py::module_& m);
 }  // namespace activeseat::bindings
 
 PYBIND11_MODULE(_core, m) {
-  m.doc() = "activeseat C++ core (plant, excitation, simulator, metrics, synthesis)";
+  m.doc() = "activeseat C++ core (plant, excitation, simulator, metrics, synthesis, runtime)";
   m.attr("__version__") = ACTIVESEAT_VERSION;
   activeseat::bindings::DefinePlant(m);
   activeseat::bindings::DefineExcitation(m);
   activeseat::bindings::DefineSim(m);
   activeseat::bindings::DefineMetrics(m);
   activeseat::bindings::DefineSynthesis(m);
+  activeseat::bindings::DefineRuntime(m);  // after Sim (Controller) and Synthesis (enums)
 }

@@ -1,11 +1,11 @@
-// Bindings for cpp/sim and the controller interface of cpp/runtime.
+// Bindings for cpp/sim and the controller interface of cpp/runtime (the controllers themselves
+// are bound in runtime_py.cpp).
 #include <pybind11/eigen.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
 #include "binding_util.hpp"
 #include "runtime/controller.hpp"
-#include "runtime/deformation_feedback_controller.hpp"
 #include "sim/simulator.hpp"
 
 namespace py = pybind11;
@@ -88,26 +88,6 @@ void DefineSim(py::module_& m) {
       .def("reset", &Controller::Reset)
       .def("step", &Controller::Step, py::arg("sensors"))
       .def("name", &Controller::name);
-  py::class_<PassiveController, Controller, std::shared_ptr<PassiveController>>(
-      m, "PassiveController", "Always commands 0 V.")
-      .def(py::init<>());
-
-  py::class_<DeformationFeedbackParams> dfp(m, "DeformationFeedbackParams",
-                                            "Gains of DeformationFeedbackController.");
-  DefKeywordInit(dfp);
-  dfp.def_readwrite("k_x_V_per_m", &DeformationFeedbackParams::k_x_V_per_m)
-      .def_readwrite("k_xdot_V_s_per_m", &DeformationFeedbackParams::k_xdot_V_s_per_m)
-      .def_readwrite("k_skyhook_V_s_per_m", &DeformationFeedbackParams::k_skyhook_V_s_per_m)
-      .def_readwrite("rate_filter_hz", &DeformationFeedbackParams::rate_filter_hz)
-      .def_readwrite("leak_hz", &DeformationFeedbackParams::leak_hz)
-      .def_readwrite("u_max_V", &DeformationFeedbackParams::u_max_V);
-  py::class_<DeformationFeedbackController, Controller,
-             std::shared_ptr<DeformationFeedbackController>>(
-      m, "DeformationFeedbackController",
-      "u = sat(k_x·x + k_ẋ·ẋ̂ + k_sky·v̂_s) on measured signals (PD + skyhook).")
-      .def(py::init<const DeformationFeedbackParams&>(), py::arg("params"))
-      .def_property_readonly("params", &DeformationFeedbackController::params);
-
   py::enum_<IntegratorKind>(m, "IntegratorKind")
       .value("rk4", IntegratorKind::kFixedStepRk4)
       .value("cvode", IntegratorKind::kCvode);

@@ -7,16 +7,20 @@
 #include <cstdlib>
 #include <new>
 
+#include "allocation_counter.hpp"
 #include "metrics/iso2631_weighting.hpp"
 #include "plant/sine_excitation.hpp"
 #include "runtime/controller.hpp"
 #include "runtime/deformation_feedback_controller.hpp"
 #include "sim/simulator.hpp"
 
-namespace {
+namespace activeseat::test_support {
 thread_local bool g_counting = false;
 thread_local long g_allocations = 0;
-}  // namespace
+}  // namespace activeseat::test_support
+
+using activeseat::test_support::g_allocations;
+using activeseat::test_support::g_counting;
 
 void* operator new(std::size_t n) {
   if (g_counting) ++g_allocations;
@@ -36,20 +40,15 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 namespace activeseat {
 namespace {
 
-struct AllocationCounter {
-  AllocationCounter() {
-    g_allocations = 0;
-    g_counting = true;
-  }
-  ~AllocationCounter() { g_counting = false; }
-  long count() const { return g_allocations; }
-};
+using test_support::AllocationCounter;
 
 TEST(RtSafety, CounterDetectsAllocations) {
   // The hook itself must work, or the tests below prove nothing.
   AllocationCounter c;
-  auto* p = new double[8];
-  delete[] p;
+  // A direct call, not a new-expression: the compiler may elide a new-expression together with
+  // the side effects of the replaced operator new (C++14 [expr.new]), but not a function call.
+  void* p = ::operator new[](8 * sizeof(double));
+  ::operator delete[](p);
   EXPECT_EQ(c.count(), 1);
 }
 
