@@ -26,6 +26,7 @@ AdaptiveWeightedController = _core.AdaptiveWeightedController
 AdaptiveWeightedConfig = _core.AdaptiveWeightedConfig
 AdaptiveWeightedSignals = _core.AdaptiveWeightedSignals
 AccelerationSource = _core.AccelerationSource
+ControlStatus = _core.ControlStatus
 FilterVariant = _core.FilterVariant
 RhoForm = _core.RhoForm
 
@@ -37,6 +38,7 @@ __all__ = [
     "AdaptiveWeightedController",
     "AdaptiveWeightedSignals",
     "ControlOutput",
+    "ControlStatus",
     "Controller",
     "DeformationFeedbackController",
     "DeformationFeedbackParams",

@@ -134,33 +134,48 @@ def rel_err(a, b):
     return np.abs(np.asarray(a) - np.asarray(b)) / np.abs(np.asarray(b))
 
 
+# Tolerances of the comparisons (reasons in the tests below).
+CONTINUOUS_MAG_TOL, CONTINUOUS_PHASE_TOL_DEG = 0.05, 6.0
+SAMPLED_TOL = 5e-4
+
+
+def assert_near_continuous(sim, ref):
+    mag_err = np.abs(sim) / np.abs(ref) - 1
+    phase_err = np.degrees(np.angle(sim / ref))
+    print("|T| rel err", mag_err, "phase err [deg]", phase_err)
+    assert np.all(np.abs(mag_err) < CONTINUOUS_MAG_TOL), mag_err
+    assert np.all(np.abs(phase_err) < CONTINUOUS_PHASE_TOL_DEG), phase_err
+
+
 @pytest.fixture(scope="module")
 def fixed_weight_T():
     return simulated_T(config(adaptive_rho=False))
 
 
 def test_closed_loop_matches_the_continuous_augmented_law(fixed_weight_T):
-    # Continuous loop vs the sampled, held, filtered implementation: the residual comes from the
-    # hold (a T/2 = 1 ms lag of the force), the 50 Hz rate filter (≈ 3.2 ms lag of ẋ̂), the
-    # half-sample lead of x3/x4 and the one-sample-old force in the measured a. Their effect on
-    # |T| grows with ωT; the sampled model below accounts for them. 3 % leaves room for the
-    # measured 1.9 % at 5 Hz, while a wrong sign or a missing state changes |T| by tens of %.
+    # The continuous loop ignores what the sampled implementation adds. Replacing one element
+    # at a time by its sampled form in the model of sampled_T gives, for |T| (phase) at 5 Hz: the
+    # 50 Hz rate filter +2.4 % (−3.3°), the command hold +1.0 % (−0.6°), the one-sample-old force
+    # in the sampled acceleration +0.8 % (−1.7°), the discrete x3/x4 filters −0.01 % (−0.4°);
+    # all of them +3.7 % (−5.1°), +1.2 % at 1 Hz. The tolerances, 5 % and 6° up to 5 Hz, cover
+    # this; a wrong sign, a missing state or a wrong filter pole changes |T| by tens of %
+    # (the passive seat differs by > 15 %). test_closed_loop_matches_the_sampled_model removes
+    # the residual.
     ref = np.array([continuous_T(f, K_NOMINAL) for f in FREQS])
-    err = rel_err(fixed_weight_T, ref)
-    print("continuous |T|", np.abs(ref), "simulated", np.abs(fixed_weight_T), "rel err", err)
-    assert np.all(err < 0.03), err
-    # The controller does act: the passive 1-DOF seat differs by far more than the tolerance.
+    print("continuous |T|", np.abs(ref), "simulated", np.abs(fixed_weight_T))
+    assert_near_continuous(fixed_weight_T, ref)
     passive = np.array([continuous_T(f, np.zeros(4)) for f in FREQS])
-    assert np.all(rel_err(passive, ref) > 0.15)
+    assert np.all(rel_err(passive, ref) > 0.15)  # the controller does act
 
 
 def test_closed_loop_matches_the_sampled_model(fixed_weight_T):
-    # With the hold and the discrete filters accounted for, only the ignored aliasing and the
-    # lock-in's finite record remain.
+    # With the hold, the sampled acceleration and the discrete filters accounted for, only the
+    # ignored aliasing, the simulator's RK4 error and the lock-in's finite record remain
+    # (measured: 3e-5 at 5 Hz).
     ref = np.array([sampled_T(f, K_NOMINAL) for f in FREQS])
     err = rel_err(fixed_weight_T, ref)
     print("sampled-model rel err", err)
-    assert np.all(err < 2e-3), err
+    assert np.all(err < SAMPLED_TOL), err
 
 
 @pytest.mark.parametrize(
@@ -171,16 +186,19 @@ def test_fixed_rho_enters_as_in_the_augmented_matrices(variant, rho):
     sim = simulated_T(config(adaptive_rho=False, fixed_rho=rho, filter_variant=fv), (2.0, 5.0))
     ref = np.array([sampled_T(f, K_NOMINAL, rho=rho, variant=variant) for f in (2.0, 5.0)])
     err = rel_err(sim, ref)
-    assert np.all(err < 2e-3), err
+    assert np.all(err < SAMPLED_TOL), err
     cont = np.array([continuous_T(f, K_NOMINAL, rho=rho, variant=variant) for f in (2.0, 5.0)])
-    assert np.all(rel_err(sim, cont) < 0.03)
+    assert_near_continuous(sim, cont)
+    # ρ = 0.3 is visibly not the ρ = 1 loop (by 2–20 %), so the check discriminates.
+    rho_one = np.array([continuous_T(f, K_NOMINAL, variant=variant) for f in (2.0, 5.0)])
+    assert np.all(rel_err(cont, rho_one) > 0.02)
 
 
 def test_adaptive_weight_at_small_deformation_is_the_rho_one_loop():
     # 0.05 m/s² keeps |x| below 0.5 mm, where ρ(x) > 0.9994: the adaptive loop is the ρ = 1 loop.
     sim = simulated_T(config(), (2.0, 5.0), amplitude=0.05)
     ref = np.array([sampled_T(f, K_NOMINAL) for f in (2.0, 5.0)])
-    assert np.all(rel_err(sim, ref) < 3e-3)
+    assert np.all(rel_err(sim, ref) < 2 * SAMPLED_TOL), rel_err(sim, ref)
 
 
 def test_closed_loop_with_delay_and_actuator_lag():
@@ -189,7 +207,7 @@ def test_closed_loop_with_delay_and_actuator_lag():
     freqs = (2.0, 5.0)
     sim = simulated_T(config(adaptive_rho=False), freqs, delay_s=0.010, lowpass_hz=30.0)
     ref = np.array([sampled_T(f, K_NOMINAL, delay_s=0.010, f_lp=30.0) for f in freqs])
-    assert np.all(rel_err(sim, ref) < 3e-3), rel_err(sim, ref)
+    assert np.all(rel_err(sim, ref) < SAMPLED_TOL), rel_err(sim, ref)
 
 
 # ------------------------------------------------------------------------------------------------
