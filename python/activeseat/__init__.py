@@ -2,8 +2,8 @@
 
 The C++ core (``activeseat._core``) holds the models and algorithms; the modules here are thin:
 ``params`` (TOML parameter sets), ``plant`` (models), ``excitation`` (platform motions),
-``sim`` (the sampled-data simulator and the runtime controllers), ``metrics`` (ISO 2631 weighting, VDV, SEAT,
-transmissibility).
+``sim`` (the sampled-data simulator; the runtime controllers are exported here), ``metrics``
+(ISO 2631 weighting, VDV, SEAT, transmissibility).
 """
 
 from activeseat import _core

@@ -352,9 +352,9 @@ TEST(AdaptiveWeighted, BumplessEnableRampsFromZero) {
 // -----------------------------------------------------------------------------------
 
 TEST(AdaptiveWeighted, RateFilterMatchesTheSineDerivativeWithinItsDocumentedError) {
-  // x = X sin(ωt) = Im{X e^{jωt}}: in steady state ẋ̂ = Im{G·jωX e^{jωt}}, G = (ω_a/ω)/(1 + jω_a/ω_f) with the
-  // Tustin warping ω_a = (2/T) tan(ωT/2). The header documents gain −0.5 %, lag 5.7° at 5 Hz and
-  // −1.8 %, lag 11.3° at 10 Hz for f_f = 50 Hz.
+  // x = X sin(ωt) = Im{X e^{jωt}}: in steady state ẋ̂ = Im{G·jωX e^{jωt}}, G = (ω_a/ω)/(1 +
+  // jω_a/ω_f) with the Tustin warping ω_a = (2/T) tan(ωT/2). The header documents gain −0.5 %,
+  // lag 5.7° at 5 Hz and −1.8 %, lag 11.3° at 10 Hz for f_f = 50 Hz.
   const double X = 0.01, wf = 2 * M_PI * 50.0;
   for (double f : {1.0, 5.0, 10.0}) {
     const double w = 2 * M_PI * f, wa = 2.0 / kTs * std::tan(w * kTs / 2.0);

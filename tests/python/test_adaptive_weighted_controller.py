@@ -16,12 +16,12 @@ import math
 
 import numpy as np
 import pytest
+from lmi_reference import augmented, nominal_spec, scissor_force_gain
 
 import activeseat as aseat
 from activeseat import experiments
 from activeseat.excitation import sine
 from activeseat.sim import DelayKind, DelayProfile, SimulationOptions
-from lmi_reference import augmented, nominal_spec, scissor_force_gain
 
 TS = 0.002
 # The γ-optimal nominal design of the reference (math.md §5 spec, τ̄ = 10 ms), physical units
