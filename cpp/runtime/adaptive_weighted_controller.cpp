@@ -8,6 +8,8 @@
 
 namespace activeseat {
 
+static_assert(std::atomic<bool>::is_always_lock_free, "SetEnabled must be lock-free (RT-safe)");
+
 AdaptiveWeightedConfig AdaptiveWeightedConfigFromSpec(const DesignSpec& spec,
                                                       const std::array<double, 4>& K,
                                                       double sample_time_s) {
@@ -86,8 +88,8 @@ std::string AdaptiveWeightedController::name() const {
 
 void AdaptiveWeightedController::Reset() noexcept {
   rate_.Reset();
-  enabled_ = cfg_.start_enabled;
-  alpha_ = enabled_ ? 1.0 : 0.0;
+  enabled_.store(cfg_.start_enabled, std::memory_order_relaxed);
+  alpha_ = cfg_.start_enabled ? 1.0 : 0.0;
   primed_ = false;
   x3_ = x4_ = u_prev_ = 0.0;
   sig_ = AdaptiveWeightedSignals{};
@@ -150,7 +152,7 @@ ControlOutput AdaptiveWeightedController::Step(const SensorSignals& s) noexcept 
   x4_ = x4;
 
   const double u_sat = std::clamp(u_law, -cfg_.u_max_V, cfg_.u_max_V);
-  alpha_ = enabled_ ? std::min(1.0, alpha_ + alpha_step_) : std::max(0.0, alpha_ - alpha_step_);
+  alpha_ = enabled() ? std::min(1.0, alpha_ + alpha_step_) : std::max(0.0, alpha_ - alpha_step_);
   const double u_ramped = alpha_ * u_sat;
   double u = u_ramped;
   if (std::isfinite(slew_step_V_))

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <string>
 
@@ -154,10 +155,12 @@ class AdaptiveWeightedController final : public Controller {
   /// "adaptive_weighted", or "fixed_weight" when adaptive_rho is false.
   std::string name() const override;
 
-  /// Requests enable (α ramps to 1) or disable (α ramps to 0), see the class comment. RT-safe.
-  void SetEnabled(bool enabled) noexcept { enabled_ = enabled; }
+  /// Requests enable (α ramps to 1) or disable (α ramps to 0), see the class comment. RT-safe
+  /// and lock-free; may be called from another thread than Step (the request is an atomic flag
+  /// that the next Step reads).
+  void SetEnabled(bool enabled) noexcept { enabled_.store(enabled, std::memory_order_relaxed); }
   /// The requested state (α may still be ramping).
-  bool enabled() const noexcept { return enabled_; }
+  bool enabled() const noexcept { return enabled_.load(std::memory_order_relaxed); }
   /// Internal signals of the latest Step. RT-safe.
   const AdaptiveWeightedSignals& signals() const noexcept { return sig_; }
   const AdaptiveWeightedConfig& config() const noexcept { return cfg_; }
@@ -176,7 +179,7 @@ class AdaptiveWeightedController final : public Controller {
   double slew_step_V_;  // slew·T (inf if off)
   // Working memory (reset by Reset()).
   BandLimitedDifferentiator rate_;
-  bool enabled_ = true;
+  std::atomic<bool> enabled_{true};
   bool primed_ = false;
   double alpha_ = 1.0;
   double x3_ = 0.0, x4_ = 0.0;
