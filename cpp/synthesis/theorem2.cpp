@@ -11,6 +11,7 @@
 #include "common/config_error.hpp"
 #include "synthesis/augmented_system.hpp"
 #include "synthesis/dsdp_solver.hpp"
+#include "synthesis/gamma_search.hpp"
 #include "synthesis/lmi_builder.hpp"
 
 namespace activeseat {
@@ -28,12 +29,6 @@ double MaxEigenvalue(const MatrixXd& m) {
   return es.eigenvalues().maxCoeff();
 }
 double MinEigenvalue(const MatrixXd& m) { return -MaxEigenvalue(-m); }
-
-std::string Fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.6g", v);
-  return buf;
-}
 
 // True if the margin problem stopped early at a point that satisfies its blocks, with a gap so
 // small compared with the objective t that the optimal t is certainly above −margin/2: the
@@ -185,29 +180,29 @@ SynthesisResult SolveTheorem2(const PlantParams& plant, const DesignSpec& spec, 
     ok = false;
   }
 
-  const std::string where = "gamma = " + Fmt(gamma) + ", epsilon = " + Fmt(epsilon) +
-                            ", tau_bar = " + Fmt(tau) + " s, " + std::to_string(vertices.size()) +
-                            " vertices";
+  const std::string where = "gamma = " + FormatG(gamma) + ", epsilon = " + FormatG(epsilon) +
+                            ", tau_bar = " + FormatG(tau) + " s, " +
+                            std::to_string(vertices.size()) + " vertices";
   if (ok) {
     result.status = SynthesisStatus::kFeasible;
     result.message =
-        "feasible (" + where + "): max eig of phi = " + Fmt(worst_phi) + "; " + sdp_info;
+        "feasible (" + where + "): max eig of phi = " + FormatG(worst_phi) + "; " + sdp_info;
   } else if (sol.status() == SdpStatus::kSolved || sol.status() == SdpStatus::kIterationLimit ||
              sol.status() == SdpStatus::kInfeasible) {
     // The margin problem is always feasible; at its (verified) optimum some Φ̄_i is not
     // negative definite, so no certificate exists at these scalars.
     result.status = SynthesisStatus::kInfeasible;
-    result.message = "infeasible (" + where + "): min margin " + Fmt(result.MinMargin()) +
-                     ", max eig of phi = " + Fmt(worst_phi) + "; " + sdp_info;
+    result.message = "infeasible (" + where + "): min margin " + FormatG(result.MinMargin()) +
+                     ", max eig of phi = " + FormatG(worst_phi) + "; " + sdp_info;
   } else if (InfeasibleByDualBound(sol, margin)) {
     result.status = SynthesisStatus::kInfeasible;
-    result.message = "infeasible (" + where + "): min margin " + Fmt(result.MinMargin()) +
-                     ", max eig of phi = " + Fmt(worst_phi) +
+    result.message = "infeasible (" + where + "): min margin " + FormatG(result.MinMargin()) +
+                     ", max eig of phi = " + FormatG(worst_phi) +
                      ", and the optimal t is > 0 by the relative gap; " + sdp_info;
   } else {
     result.status = SynthesisStatus::kNumericalTrouble;
     result.message = "no verified certificate (" + where + "): min margin " +
-                     Fmt(result.MinMargin()) + "; " + sdp_info;
+                     FormatG(result.MinMargin()) + "; " + sdp_info;
   }
   return result;
 }
@@ -216,53 +211,27 @@ SynthesisResult MinimizeGamma(const PlantParams& plant, const DesignSpec& spec, 
   Validate(plant);
   Validate(spec);
   RequirePositive("rel_tol", rel_tol);
-  static const double kGrid[] = {1.0, 1.25, 1.6, 2.0, 3.0, 5.0, 10.0, 30.0, 100.0};
+  static const std::vector<double> kGrid = {1.0, 1.25, 1.6, 2.0, 3.0, 5.0, 10.0, 30.0, 100.0};
 
   SynthesisResult best;
   int iterations = 0, solves = 0;
   double time_s = 0.0;
   std::string per_eps;
-  auto test = [&](double g, double eps) {
-    SynthesisResult r = SolveTheorem2(plant, spec, g, eps);
-    iterations += r.iterations;
-    time_s += r.solve_time_s;
-    ++solves;
-    return r;
-  };
-
   for (double eps : spec.epsilon_grid) {
-    double lo = 0.0;
-    SynthesisResult hi_result;
-    for (double g : kGrid) {
-      SynthesisResult r = test(g, eps);
-      if (r.feasible()) {
-        hi_result = std::move(r);
-        break;
-      }
-      lo = g;
-    }
-    if (!hi_result.feasible()) {
-      per_eps += " eps=" + Fmt(eps) + ":inf";
-      continue;
-    }
-    if (best.feasible() && lo >= best.gamma) {
-      per_eps += " eps=" + Fmt(eps) + ":<=" + Fmt(hi_result.gamma);
-      continue;  // cannot beat the incumbent
-    }
-    lo = std::max(lo, 1e-3);
-    double hi = hi_result.gamma;
-    while (hi - lo > rel_tol * hi) {
-      const double mid = std::sqrt(lo * hi);
-      SynthesisResult r = test(mid, eps);
-      if (r.feasible()) {
-        hi = mid;
-        hi_result = std::move(r);
-      } else {
-        lo = mid;
-      }
-    }
-    per_eps += " eps=" + Fmt(eps) + ":" + Fmt(hi);
-    if (!best.feasible() || hi_result.gamma < best.gamma) best = std::move(hi_result);
+    SynthesisResult eps_best;
+    const GammaSearch s = SmallestFeasibleGamma(
+        [&](double g) {
+          SynthesisResult r = SolveTheorem2(plant, spec, g, eps);
+          iterations += r.iterations;
+          time_s += r.solve_time_s;
+          ++solves;
+          const bool ok = r.feasible();
+          if (ok && (!eps_best.feasible() || g < eps_best.gamma)) eps_best = std::move(r);
+          return ok;
+        },
+        kGrid, rel_tol, 1e-3, best.feasible() ? best.gamma : 0.0);
+    per_eps += " eps=" + FormatG(eps) + ":" + (s.found ? FormatG(s.gamma) : std::string("-"));
+    if (s.found && (!best.feasible() || eps_best.gamma < best.gamma)) best = std::move(eps_best);
   }
 
   if (!best.feasible()) {
@@ -272,7 +241,7 @@ SynthesisResult MinimizeGamma(const PlantParams& plant, const DesignSpec& spec, 
     best.vertex_count = static_cast<int>(EnumerateVertices(spec).size());
     best.message = "no feasible gamma in [1, 100] for any epsilon:" + per_eps;
   } else {
-    best.message = "gamma_min = " + Fmt(best.gamma) + " at epsilon = " + Fmt(best.epsilon) +
+    best.message = "gamma_min = " + FormatG(best.gamma) + " at epsilon = " + FormatG(best.epsilon) +
                    " (per epsilon:" + per_eps + "); " + best.message;
   }
   best.iterations = iterations;

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass, field
 
@@ -127,7 +128,8 @@ def _options(
     substeps: int | None,
     delay_s: float | None,
 ) -> SimulationOptions:
-    opt = options if options is not None else SimulationOptions()
+    # A copy: the caller's object is never modified (it may be shared between threads).
+    opt = copy.copy(options) if options is not None else SimulationOptions()
     if sample_time_s is not None:
         opt.sample_time_s = float(sample_time_s)
     if t_end_s is not None:

@@ -1,0 +1,302 @@
+#include "synthesis/theorem1.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "common/config_error.hpp"
+#include "synthesis/augmented_system.hpp"
+#include "synthesis/dsdp_solver.hpp"
+#include "synthesis/gamma_search.hpp"
+#include "synthesis/lmi_builder.hpp"
+
+namespace activeseat {
+namespace {
+
+using Eigen::MatrixXd;
+
+MatrixXd Eye(int n) { return MatrixXd::Identity(n, n); }
+
+double MaxEigenvalue(const MatrixXd& m) {
+  const MatrixXd s = 0.5 * (m + m.transpose());
+  if (!s.allFinite()) return std::nan("");
+  Eigen::SelfAdjointEigenSolver<MatrixXd> es(s, Eigen::EigenvaluesOnly);
+  return es.eigenvalues().maxCoeff();
+}
+double MinEigenvalue(const MatrixXd& m) { return -MaxEigenvalue(-m); }
+
+void RequireFiniteGain(const Eigen::RowVector4d& K) {
+  for (int i = 0; i < 4; ++i) RequireFinite("K[" + std::to_string(i) + "]", K(i));
+}
+
+// The variables and LMIs of Theorem 1 for a fixed gain. `neg_gamma2` is the (3,3) block −γ²·I
+// (a constant, or −g·I with g a decision scalar).
+struct Theorem1Lmis {
+  LmiVar P, Z, N1, N2;
+  std::vector<LmiExpr> phis;
+  LmiExpr con_u, con_x;
+};
+
+Theorem1Lmis AddTheorem1(LmiBuilder& lmi, const DesignSpec& spec,
+                         const std::vector<Vertex>& vertices, const Eigen::RowVector4d& Ks,
+                         const LmiExpr& neg_gamma2, const LmiExpr* t) {
+  constexpr int n = kAugmentedStateDim;
+  constexpr int nw = kDisturbanceDim;
+  const int nz = OutputCount(spec);
+  const double tau = spec.tau_bar_s;
+  const bool delayed = tau > 0.0;
+  Theorem1Lmis out;
+  out.P = lmi.Symmetric(n, "P");
+  out.Z = lmi.Symmetric(n, "Z");
+  out.N1 = lmi.Full(n, n, "N1");
+  out.N2 = lmi.Full(n, n, "N2");
+  const LmiExpr P = out.P, Z = out.Z, N1 = out.N1, N2 = out.N2;
+  lmi.AddLmi(P, LmiRelation::kPositiveDefinite, "P");
+  if (delayed) lmi.AddLmi(Z, LmiRelation::kPositiveDefinite, "Z");
+  const MatrixXd K = Ks;  // 1×n, on the scaled system
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    const AugmentedSystem& s = vertices[i].scaled;
+    const MatrixXd A = s.A, B = s.B, E = s.E, C = s.C, D = s.D, F = s.F;
+    const MatrixXd BK = B * K, DK = D * K;
+    LmiExpr phi;
+    if (delayed) {
+      // (15) in lower-triangular block form; columns [x | x(t−τ) | w | N | Z | z].
+      phi = SymmetricBlockMatrix({
+          {P * A + MatrixXd(A.transpose()) * P + N1 + N1.Transpose()},
+          {MatrixXd(BK.transpose()) * P - N1.Transpose() + N2, -(N2 + N2.Transpose())},
+          {MatrixXd(E.transpose()) * P, LmiExpr::Zero(nw, n), neg_gamma2},
+          {tau * N1.Transpose(), tau * N2.Transpose(), LmiExpr::Zero(n, nw), -tau * Z},
+          {tau * (Z * A), tau * (Z * BK), tau * (Z * E), LmiExpr::Zero(n, n), -tau * Z},
+          {LmiExpr(C), LmiExpr(DK), LmiExpr(F), LmiExpr::Zero(nz, n), LmiExpr::Zero(nz, n),
+           LmiExpr(MatrixXd(-Eye(nz)))},
+      });
+    } else {
+      const MatrixXd Acl = A + BK, Ccl = C + DK;
+      phi = SymmetricBlockMatrix({
+          {P * Acl + MatrixXd(Acl.transpose()) * P},
+          {MatrixXd(E.transpose()) * P, neg_gamma2},
+          {LmiExpr(Ccl), LmiExpr(F), LmiExpr(MatrixXd(-Eye(nz)))},
+      });
+    }
+    const std::string name = "phi[" + std::to_string(i) + "]";
+    if (t != nullptr) {
+      lmi.AddLmi(phi - (*t) * Eye(phi.rows()), LmiRelation::kNegativeSemidefinite, name);
+    } else {
+      lmi.AddLmi(phi, LmiRelation::kNegativeDefinite, name);
+    }
+    out.phis.push_back(phi);
+  }
+  return out;
+}
+
+// Theorem 1 implies stability at τ = 0, so an unstable A_i + B_i K at some vertex excludes any
+// certificate. Returns a message naming the vertex, or "" if every vertex is stable.
+std::string UnstableDelayFreeVertex(const std::vector<Vertex>& vertices,
+                                    const Eigen::RowVector4d& K) {
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    const Eigen::Matrix4d Acl = vertices[i].system.A + vertices[i].system.B * K;
+    const double re = Acl.eigenvalues().real().maxCoeff();
+    if (!(re < 0.0))
+      return "the delay-free closed loop A + BK at vertex " + std::to_string(i) +
+             " has an eigenvalue with real part " + FormatG(re) + " >= 0";
+  }
+  return "";
+}
+
+}  // namespace
+
+CertificationResult CheckTheorem1(const DesignSpec& spec, const Eigen::RowVector4d& K, double gamma,
+                                  bool with_constraints, const SdpOptions& options) {
+  Validate(spec);
+  Validate(options);
+  RequirePositive("gamma", gamma);
+  RequireFiniteGain(K);
+  const std::vector<Vertex> vertices = EnumerateVertices(spec);
+  const Eigen::RowVector4d Ks = ScaleGain(K, spec);
+  const double margin = kTheorem1StrictMargin;
+  const bool delayed = spec.tau_bar_s > 0.0;
+  const double beta = gamma * gamma * spec.w_max;
+  const double u_max = UMax(spec), x_max = spec.x_max_m;
+
+  CertificationResult result;
+  result.gamma = gamma;
+  result.tau_bar = spec.tau_bar_s;
+  result.with_constraints = with_constraints;
+  result.K = K;
+  result.vertex_count = static_cast<int>(vertices.size());
+  result.solve_count = 1;
+
+  LmiBuilder lmi;
+  lmi.SetDefaultStrictMargin(margin);
+  const LmiVar t = lmi.Scalar("t");
+  const LmiExpr te = t;
+  Theorem1Lmis v = AddTheorem1(lmi, spec, vertices, Ks,
+                               LmiExpr(MatrixXd(-gamma * gamma * Eye(kDisturbanceDim))), &te);
+  // (16) as K̃ P⁻¹ K̃ᵀ ≤ u_max²/β and C̃_x P⁻¹ C̃_xᵀ ≤ x_max²/β (Schur complements, strict).
+  const LmiExpr P = v.P;
+  const MatrixXd Cx = vertices.front().scaled.C_x;
+  if (with_constraints) {
+    v.con_u = SymmetricBlockMatrix({{LmiExpr(MatrixXd::Constant(1, 1, -u_max * u_max / beta))},
+                                    {LmiExpr(MatrixXd(Ks.transpose())), -P}});
+    v.con_x = SymmetricBlockMatrix({{LmiExpr(MatrixXd::Constant(1, 1, -x_max * x_max / beta))},
+                                    {LmiExpr(MatrixXd(Cx.transpose())), -P}});
+    lmi.AddLmi(v.con_u, LmiRelation::kNegativeDefinite, "u_max");
+    lmi.AddLmi(v.con_x, LmiRelation::kNegativeDefinite, "x_max");
+  }
+  lmi.Minimize(te);
+  const LmiSolution sol = lmi.Solve(DsdpSolver(), options);
+  result.iterations = sol.sdp.iterations;
+  result.solve_time_s = sol.sdp.solve_time_s;
+  const std::string sdp_info =
+      std::string("SDP ") + SdpStatusName(sol.status()) + " (" + sol.message() + ")";
+  const std::string where = "gamma = " + FormatG(gamma) + ", tau_bar = " + FormatG(spec.tau_bar_s) +
+                            " s, " + std::to_string(vertices.size()) + " vertices" +
+                            (with_constraints ? "" : ", without (16)");
+  if (sol.sdp.y.size() == 0) {
+    result.status = SynthesisStatus::kNumericalTrouble;
+    result.message = "no point computed (" + where + "): " + sdp_info;
+    return result;
+  }
+  result.P = sol.Value(v.P);
+  if (delayed) {
+    result.Z = sol.Value(v.Z);
+    result.N1 = sol.Value(v.N1);
+    result.N2 = sol.Value(v.N2);
+  } else {
+    result.Z.setZero();
+    result.N1.setZero();
+    result.N2.setZero();
+  }
+  bool ok = true;
+  double worst_phi = -std::numeric_limits<double>::infinity();
+  auto add = [&](const std::string& name, double m, double required) {
+    result.margins.push_back({name, m});
+    if (!(m >= required)) ok = false;
+  };
+  const double tiny = std::numeric_limits<double>::min();
+  add("P", MinEigenvalue(result.P), tiny);
+  if (delayed) add("Z", MinEigenvalue(result.Z), tiny);
+  for (size_t i = 0; i < v.phis.size(); ++i) {
+    const double m = -MaxEigenvalue(sol.Value(v.phis[i]));
+    worst_phi = std::max(worst_phi, -m);
+    add("phi[" + std::to_string(i) + "]", m, 0.5 * margin);
+  }
+  if (with_constraints) {
+    add("u_max", -MaxEigenvalue(sol.Value(v.con_u)), tiny);
+    add("x_max", -MaxEigenvalue(sol.Value(v.con_x)), tiny);
+  }
+  if (ok) {
+    result.status = SynthesisStatus::kFeasible;
+    result.message =
+        "certified (" + where + "): max eig of phi = " + FormatG(worst_phi) + "; " + sdp_info;
+  } else if (sol.status() == SdpStatus::kSolved || sol.status() == SdpStatus::kIterationLimit ||
+             sol.status() == SdpStatus::kInfeasible) {
+    result.status = SynthesisStatus::kInfeasible;
+    result.message = "not certified (" + where + "): min margin " + FormatG(result.MinMargin()) +
+                     ", max eig of phi = " + FormatG(worst_phi) + "; " + sdp_info;
+  } else if (const std::string why = UnstableDelayFreeVertex(vertices, K); !why.empty()) {
+    result.status = SynthesisStatus::kInfeasible;
+    result.message = "not certified (" + where + "): " + why + "; " + sdp_info;
+  } else {
+    result.status = SynthesisStatus::kNumericalTrouble;
+    result.message = "no verified certificate (" + where + "): min margin " +
+                     FormatG(result.MinMargin()) + "; " + sdp_info;
+  }
+  return result;
+}
+
+CertificationResult CertifyGain(const DesignSpec& spec, const Eigen::RowVector4d& K,
+                                bool with_constraints, double rel_tol) {
+  Validate(spec);
+  RequireFiniteGain(K);
+  RequirePositive("rel_tol", rel_tol);
+  const std::vector<Vertex> vertices = EnumerateVertices(spec);
+  const Eigen::RowVector4d Ks = ScaleGain(K, spec);
+  if (const std::string why = UnstableDelayFreeVertex(vertices, K); !why.empty()) {
+    CertificationResult r;
+    r.status = SynthesisStatus::kInfeasible;
+    r.message = "no gamma certifies this gain: " + why;
+    r.tau_bar = spec.tau_bar_s;
+    r.with_constraints = with_constraints;
+    r.K = K;
+    r.vertex_count = static_cast<int>(vertices.size());
+    return r;
+  }
+
+  // Lower bound: min γ² s.t. (15) at every vertex (no constraints).
+  LmiBuilder lmi;
+  lmi.SetDefaultStrictMargin(kTheorem1StrictMargin);
+  const LmiVar g2 = lmi.Scalar("gamma2");
+  const LmiExpr g2e = g2;
+  const Theorem1Lmis v =
+      AddTheorem1(lmi, spec, vertices, Ks, -(g2e * Eye(kDisturbanceDim)), nullptr);
+  lmi.Minimize(g2e);
+  const LmiSolution sol = lmi.Solve(DsdpSolver());
+  int iterations = sol.sdp.iterations, solves = 1;
+  double time_s = sol.sdp.solve_time_s;
+  double gamma_lb = std::nan("");
+  bool lb_ok = sol.sdp.y.size() > 0;
+  if (lb_ok) {
+    for (const LmiExpr& phi : v.phis) lb_ok = lb_ok && MaxEigenvalue(sol.Value(phi)) < 0.0;
+    lb_ok = lb_ok && MinEigenvalue(sol.Value(v.P)) > 0.0;
+    const double g = sol.Value(g2)(0, 0);
+    lb_ok = lb_ok && std::isfinite(g) && g > 0.0;
+    if (lb_ok) gamma_lb = std::sqrt(g);
+  }
+
+  auto finish = [&](CertificationResult r) {
+    r.iterations = iterations;
+    r.solve_time_s = time_s;
+    r.solve_count = solves;
+    return r;
+  };
+  if (!lb_ok) {
+    // No γ at all: confirm with the margin problem at a huge γ (its message says why).
+    CertificationResult r = CheckTheorem1(spec, K, 1e6, false);
+    iterations += r.iterations;
+    time_s += r.solve_time_s;
+    ++solves;
+    if (r.certified()) {
+      r.status = SynthesisStatus::kNumericalTrouble;
+      r.message = "the gamma minimisation failed (" + std::string(SdpStatusName(sol.status())) +
+                  ") although gamma = 1e6 is certified; " + r.message;
+    } else {
+      r.message = "no gamma certifies this gain: (15) fails at gamma = 1e6; " + r.message;
+    }
+    return finish(r);
+  }
+
+  // From the lower bound upwards, with the constraints (or just (15) to confirm γ_lb).
+  std::vector<double> grid;
+  for (double f : {1.0 + rel_tol, 1.01, 1.03, 1.1, 1.3, 1.6, 2.0, 3.0, 5.0, 10.0, 30.0, 100.0})
+    grid.push_back(gamma_lb * f);
+  CertificationResult best;
+  const GammaSearch s = SmallestFeasibleGamma(
+      [&](double g) {
+        CertificationResult r = CheckTheorem1(spec, K, g, with_constraints);
+        iterations += r.iterations;
+        time_s += r.solve_time_s;
+        ++solves;
+        const bool ok = r.certified();
+        if (ok && (!best.certified() || g < best.gamma)) best = std::move(r);
+        return ok;
+      },
+      grid, rel_tol, gamma_lb);
+  if (!s.found) {
+    CertificationResult r = CheckTheorem1(spec, K, grid.back(), with_constraints);
+    ++solves;
+    r.message = "gamma >= " + FormatG(gamma_lb) + " is needed by (15), and " +
+                (with_constraints ? "the constraints (16) fail" : "(15) fails") +
+                " for every gamma in [" + FormatG(grid.front()) + ", " + FormatG(grid.back()) +
+                "]; " + r.message;
+    return finish(r);
+  }
+  best.message = "smallest certified gamma = " + FormatG(best.gamma) + " (lower bound from (15) " +
+                 FormatG(gamma_lb) + "); " + best.message;
+  return finish(best);
+}
+
+}  // namespace activeseat
