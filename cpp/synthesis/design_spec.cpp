@@ -50,6 +50,39 @@ DesignSpec NominalDesignSpec(const PlantParams& plant) {
   return spec;
 }
 
+DesignSpec RhoRobustBox(const DesignSpec& spec, const PlantParams& plant) {
+  const DesignSpec nominal = NominalDesignSpec(plant);
+  DesignSpec out = spec;
+  out.m_s_kg = nominal.m_s_kg;
+  out.m_d_kg = nominal.m_d_kg;
+  out.k_s_N_per_m = nominal.k_s_N_per_m;
+  out.c_s_N_s_per_m = nominal.c_s_N_s_per_m;
+  out.k_u_N_per_V = DesignSpecFromPlant(plant).k_u_N_per_V;
+  Validate(out);
+  return out;
+}
+
+DesignSpec FullBox(const DesignSpec& spec, const PlantParams& plant) {
+  const DesignSpec box = DesignSpecFromPlant(plant);
+  DesignSpec out = spec;
+  out.m_s_kg = box.m_s_kg;
+  out.m_d_kg = box.m_d_kg;
+  out.k_s_N_per_m = box.k_s_N_per_m;
+  out.c_s_N_s_per_m = box.c_s_N_s_per_m;
+  out.k_u_N_per_V = box.k_u_N_per_V;
+  Validate(out);
+  return out;
+}
+
+DesignSpec IsolationDesignSpec(const PlantParams& plant) {
+  DesignSpec spec = DesignSpecFromPlant(plant);
+  spec.filter_variant = FilterVariant::kB;
+  spec.k1 = 0.02;
+  spec.k2 = 0.02;
+  spec.w_max = 0.01;
+  return RhoRobustBox(spec, plant);
+}
+
 void Validate(const DesignSpec& s) {
   RequirePositive("omega_c_rad_per_s", s.omega_c_rad_per_s);
   RequirePositive("k1", s.k1);

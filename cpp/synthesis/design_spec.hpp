@@ -139,6 +139,28 @@ DesignSpec DesignSpecFromPlant(const PlantParams& plant);
 /// k̄_u = k_u(h0 + x_max) and hence u_max are unchanged.
 DesignSpec NominalDesignSpec(const PlantParams& plant);
 
+/// Level 1 of the certification (issue 3): `spec`'s weights and scalars with the box reduced to
+/// the ρ interval and the k_u range over the stroke, on the plant's nominal m_d, k_s, c_s
+/// (4 vertices). Validates `plant` and the result.
+DesignSpec RhoRobustBox(const DesignSpec& spec, const PlantParams& plant);
+
+/// Level 2: `spec`'s weights and scalars with the full box of DesignSpecFromPlant(plant): ρ, m_d,
+/// k_s, c_s and k_u (32 vertices). Validates `plant` and the result.
+DesignSpec FullBox(const DesignSpec& spec, const PlantParams& plant);
+
+/// The shipped default of the isolation-oriented design mode (see DesignController). Weights
+/// chosen by a study of the linear and nonlinear closed loop (issue 3, "isolation, not only γ"):
+///  - filter variant B with k1 = k2 = 0.02: the acceleration filter's pole moves to
+///    k2·ω_c = 1.0 rad/s, so above 0.16 Hz x3 ≈ k1·ω_c·ρ·∫a is the absolute velocity and K3 acts
+///    as a skyhook damper whose strength follows ρ(x); the DC gain k1/k2 = 1 is kept (k1 = 1 with
+///    k2 = 0.02 gives γ_min ≈ 89). Variant A with this pole loses certifiability as ρ_min → 0.1
+///    (its pole −k2ρω_c → 0.1 rad/s): Theorem 1 needs γ ≈ 885 for an isolating gain, against 1.18
+///    with variant B;
+///  - w_max = 0.01: with the default 0.05 the constraints (33) admit no isolating gain;
+///  - the level-1 box (RhoRobustBox): ρ ∈ [0.1, 1] and k_u over the stroke on the nominal plant.
+/// Everything else is DesignSpecFromPlant(plant). Validates.
+DesignSpec IsolationDesignSpec(const PlantParams& plant);
+
 /// Throws ConfigError naming the first invalid field (e.g. "a_rho", "tau_bar_s",
 /// "k_s_N_per_m", "m_d_kg.min", "epsilon_grid[3]") and its value: NaN or infinite values,
 /// ω_c or k1..k4 <= 0, a_ρ outside (0, 1] (ρ_min <= 0), b_ρ <= 0, τ̄ < 0, w_max <= 0, an empty

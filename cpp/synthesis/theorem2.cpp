@@ -45,8 +45,12 @@ bool InfeasibleByDualBound(const LmiSolution& sol, double margin) {
 
 }  // namespace
 
-SynthesisResult SolveTheorem2(const PlantParams& plant, const DesignSpec& spec, double gamma,
-                              double epsilon, const SdpOptions& options) {
+namespace {
+
+// Theorem 2 at (γ, ε): the margin problem (target == nullptr) or the target-gain second pass.
+SynthesisResult SolveTheorem2Impl(const PlantParams& plant, const DesignSpec& spec, double gamma,
+                                  double epsilon, const Eigen::RowVector4d* target,
+                                  const SdpOptions& options) {
   Validate(plant);
   Validate(spec);
   Validate(options);
@@ -118,8 +122,12 @@ SynthesisResult SolveTheorem2(const PlantParams& plant, const DesignSpec& spec, 
       });
     }
     const int size = phi.rows();
-    lmi.AddLmi(phi - te * Eye(size), LmiRelation::kNegativeSemidefinite,
-               "phi[" + std::to_string(i) + "]");
+    if (target == nullptr) {
+      lmi.AddLmi(phi - te * Eye(size), LmiRelation::kNegativeSemidefinite,
+                 "phi[" + std::to_string(i) + "]");
+    } else {
+      lmi.AddLmi(phi, LmiRelation::kNegativeDefinite, "phi[" + std::to_string(i) + "]");
+    }
     phis.push_back(phi);
   }
   // (33): |u| ≤ u_max and |x| ≤ x_max for ‖w̃‖₂² ≤ w_max, β = γ² w_max.
@@ -130,7 +138,17 @@ SynthesisResult SolveTheorem2(const PlantParams& plant, const DesignSpec& spec, 
       {{-Xe}, {sqrt_beta * (Cx * Xe), LmiExpr(MatrixXd::Constant(1, 1, -x_max * x_max))}});
   lmi.AddLmi(con_u, LmiRelation::kNegativeDefinite, "u_max");
   lmi.AddLmi(con_x, LmiRelation::kNegativeDefinite, "x_max");
-  lmi.Minimize(te);
+  LmiExpr con_target;
+  if (target == nullptr) {
+    lmi.Minimize(te);
+  } else {
+    // (K̃ − K̃_t) X (K̃ − K̃_t)ᵀ ≤ μ as [[μ, Ỹ − K̃_t X], [*, X]] ⪰ 0; t is unused (fixed by t = 0).
+    for (int i = 0; i < 4; ++i) RequireFinite("target_gain[" + std::to_string(i) + "]", (*target)(i));
+    const MatrixXd Kt = ScaleGain(*target, spec);
+    con_target = SymmetricBlockMatrix({{te}, {(Ye - Kt * Xe).Transpose(), Xe}});
+    lmi.AddLmi(con_target, LmiRelation::kPositiveSemidefinite, "target");
+    lmi.Minimize(te);
+  }
 
   const LmiSolution sol = lmi.Solve(DsdpSolver(), options);
   result.iterations = sol.sdp.iterations;
@@ -172,6 +190,7 @@ SynthesisResult SolveTheorem2(const PlantParams& plant, const DesignSpec& spec, 
   }
   add("u_max", -MaxEigenvalue(sol.Value(con_u)), std::numeric_limits<double>::min());
   add("x_max", -MaxEigenvalue(sol.Value(con_x)), std::numeric_limits<double>::min());
+  if (target != nullptr) result.margins.push_back({"target", sol.Value(te)(0, 0)});
 
   if (result.X.allFinite() && result.Y.allFinite() && MinEigenvalue(Xs) > 0.0) {
     const Eigen::RowVector4d K_scaled = result.Y * Xs.inverse();
@@ -186,7 +205,20 @@ SynthesisResult SolveTheorem2(const PlantParams& plant, const DesignSpec& spec, 
   if (ok) {
     result.status = SynthesisStatus::kFeasible;
     result.message =
-        "feasible (" + where + "): max eig of phi = " + FormatG(worst_phi) + "; " + sdp_info;
+        "feasible (" + where + "): max eig of phi = " + FormatG(worst_phi) +
+        (target != nullptr ? ", X-weighted distance to the target gain mu = " +
+                                 FormatG(sol.Value(te)(0, 0))
+                           : std::string()) +
+        "; " + sdp_info;
+  } else if (target != nullptr) {
+    // Strict LMIs without a margin variable: DSDP's verified infeasibility is the evidence.
+    result.status = sol.status() == SdpStatus::kInfeasible ? SynthesisStatus::kInfeasible
+                                                           : SynthesisStatus::kNumericalTrouble;
+    result.message = std::string(result.status == SynthesisStatus::kInfeasible
+                                     ? "infeasible"
+                                     : "no verified point") +
+                     " (" + where + ", target-gain pass): min margin " +
+                     FormatG(result.MinMargin()) + "; " + sdp_info;
   } else if (sol.status() == SdpStatus::kSolved || sol.status() == SdpStatus::kIterationLimit ||
              sol.status() == SdpStatus::kInfeasible) {
     // The margin problem is always feasible; at its (verified) optimum some Φ̄_i is not
@@ -205,6 +237,20 @@ SynthesisResult SolveTheorem2(const PlantParams& plant, const DesignSpec& spec, 
                      FormatG(result.MinMargin()) + "; " + sdp_info;
   }
   return result;
+}
+
+}  // namespace
+
+SynthesisResult SolveTheorem2(const PlantParams& plant, const DesignSpec& spec, double gamma,
+                              double epsilon, const SdpOptions& options) {
+  return SolveTheorem2Impl(plant, spec, gamma, epsilon, nullptr, options);
+}
+
+SynthesisResult SolveTheorem2TargetGain(const PlantParams& plant, const DesignSpec& spec,
+                                        double gamma, double epsilon,
+                                        const Eigen::RowVector4d& target_gain,
+                                        const SdpOptions& options) {
+  return SolveTheorem2Impl(plant, spec, gamma, epsilon, &target_gain, options);
 }
 
 SynthesisResult MinimizeGamma(const PlantParams& plant, const DesignSpec& spec, double rel_tol) {

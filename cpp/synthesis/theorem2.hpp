@@ -26,6 +26,20 @@ inline constexpr double kTheorem2StrictMargin = 1e-8;
 SynthesisResult SolveTheorem2(const PlantParams& plant, const DesignSpec& spec, double gamma,
                               double epsilon, const SdpOptions& options = {});
 
+/// The second pass of the design (math.md §3.7 step 2, §6 item 10): at a fixed γ (typically
+/// (1 + δ)·γ_min) and ε, among all points of (32)–(33) — imposed strictly, Φ̄_i ⪯ −margin·I —
+/// pick the one whose gain is closest to `target_gain` K_t in the X-weighted sense:
+///   minimise μ  s.t.  [[μ, Ỹ − K̃_t X], [*, X]] ⪰ 0   ⇔   (K̃ − K̃_t) X (K̃ − K̃_t)ᵀ ≤ μ,
+/// with K̃ = Ỹ X⁻¹ and K̃_t = K_t S on the scaled system. The problem is convex; X is bounded below
+/// by the bounded-real part of (32), so μ is a genuine distance. K_t = 0 gives the minimum
+/// X-weighted gain (a gain bound that keeps K away from the high-gain limit of the feasible set).
+/// `target_gain` is physical [V/m, V·s/m, V·s²/m, V/m]. The result is kFeasible iff every LMI holds
+/// by recomputed eigenvalues; an empty feasible set is kInfeasible. `margins` adds "target" (μ).
+SynthesisResult SolveTheorem2TargetGain(const PlantParams& plant, const DesignSpec& spec,
+                                        double gamma, double epsilon,
+                                        const Eigen::RowVector4d& target_gain,
+                                        const SdpOptions& options = {});
+
 /// γ_min of Theorem 2: for each ε of spec.epsilon_grid, a coarse γ scan (1, 1.25, 1.6, 2, 3, 5,
 /// 10, 30, 100) finds the first feasible γ (feasibility is not monotone in γ since β = γ²w_max),
 /// then a geometric bisection between it and the previous grid value to relative width
