@@ -1,18 +1,18 @@
 """A posteriori checks of a gain (C++ cpp/synthesis/posterior_check) against independent
 references: scipy's Lambert W for the scalar delay equation, the numpy/cvxpy reference module
 lmi_reference.py (rightmost_root, hinf_sweep, posterior_check) on the seat problem over the full
-32-vertex box, scipy's bounded scalar optimiser for the peak frequency, and Lyapunov gramians of
-Padé closed loops (python-control, scipy) for the worst-case |u| and |x|."""
+32-vertex box, scipy's bounded scalar optimiser for the peak frequency, and Parseval's integral of
+the exact-delay frequency response (the reference's closed_loop_response) for the worst-case |u|
+and |x|."""
 
 from __future__ import annotations
 
 import math
 
-import control
 import lmi_reference as ref
 import numpy as np
 import pytest
-from scipy.linalg import solve_continuous_lyapunov
+from scipy.integrate import simpson
 from scipy.optimize import minimize_scalar
 from scipy.special import lambertw
 
@@ -99,7 +99,7 @@ def test_seat_vertices_and_roots_match_reference(box, checked):
     np.testing.assert_allclose(checked.tau_grid_s, taus, rtol=0, atol=1e-15)
     K = K_NOMINAL.reshape(1, 4)
     worst = 0.0
-    for v, s in zip(checked.vertices, rverts):
+    for v, s in zip(checked.vertices, rverts, strict=True):
         assert _match(v, s)
         for k, tau in enumerate(taus):
             r_ref = ref.rightmost_root(s.A, s.B @ K, float(tau))
@@ -115,7 +115,7 @@ def test_seat_hinf_matches_reference_sweep(box, checked):
     K = K_NOMINAL.reshape(1, 4)
     taus = np.linspace(0.0, rspec.tau_bar, 5)
     rel = []
-    for v, s in zip(checked.vertices, ref.vertices(rspec)):
+    for v, s in zip(checked.vertices, ref.vertices(rspec), strict=True):
         if not v.stable:
             assert math.isinf(v.hinf)
             continue
@@ -156,33 +156,37 @@ def test_seat_summary_matches_reference_posterior_check(box, checked):
     print(checked.message)
 
 
-def _pade_peaks(K, s: ref.System, tau: float, W, w_max: float, order: int = 10):
-    """sqrt(w_max · c P cᵀ) for u = K x and x1, with u(t − τ) replaced by a Padé approximant
-    (python-control) and P the controllability gramian of the closed loop from w̃ (scipy)."""
+def _parseval_peaks(K, s: ref.System, tau: float, W, w_max: float):
+    """sqrt(w_max · ∫‖h_i‖²) for u = K x and x1 in the frequency domain with the exact delay:
+    ∫‖h_i‖² dt = (1/π) ∫₀^∞ ‖G_i(jω)‖² dω (Parseval), G from the reference's closed-loop response.
+    Simpson on ln ω ∈ [ln 1e-4, ln 1e5]; [0, 1e-4] as ‖G(0)‖²·1e-4; above 1e5 the leading term
+    ‖C E W‖²/ω² of the strictly proper response (tail ‖C E W‖²/Ω)."""
     K = K.reshape(1, 4)
-    if tau > 0:
-        Ad, Bd, Cd, Dd = control.ssdata(control.ss(control.tf(*control.pade(tau, order))))
-    else:
-        Ad, Bd, Cd, Dd = np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.ones((1, 1))
-    q = Ad.shape[0]
-    A = np.block([[s.A + s.B @ Dd @ K, s.B @ Cd], [Bd @ K, Ad]])
-    B = np.vstack([s.E @ np.diag(W), np.zeros((q, 2))])
-    P = solve_continuous_lyapunov(A, -B @ B.T)
-    cu = np.hstack([K, np.zeros((1, q))])
-    cx = np.hstack([s.Cx, np.zeros((1, q))])
-    return (math.sqrt(w_max * (c @ P @ c.T).item()) for c in (cu, cx))
+    C = np.vstack([K, s.Cx])
+    sys_out = ref.System(s.params, s.A, s.B, s.E, C, np.zeros((2, 1)), s.Cx)
+    lo, hi = 1e-4, 1e5
+    nu = np.linspace(math.log(lo), math.log(hi), 40001)
+    om = np.exp(nu)
+    G = ref.closed_loop_response(K, sys_out, tau, om, W)  # (n_om, 2 outputs, 2 channels)
+    f = (np.abs(G) ** 2).sum(axis=2) * om[:, None]
+    integral = simpson(f, x=nu, axis=0)
+    G0 = ref.closed_loop_response(K, sys_out, tau, np.array([0.0]), W)[0]
+    low = (np.abs(G0) ** 2).sum(axis=1) * lo
+    tail = ((C @ s.E @ np.diag(W)) ** 2).sum(axis=1) / hi
+    energy = (integral + low + tail) / math.pi
+    return np.sqrt(w_max * energy)
 
 
-def test_seat_worst_case_peaks_match_pade_gramian(box, checked):
+def test_seat_worst_case_peaks_match_parseval_integral(box, checked):
     spec, rspec = box
     errs = []
-    for v, s in zip(checked.vertices, ref.vertices(rspec)):
+    for v, s in zip(checked.vertices, ref.vertices(rspec), strict=True):
         if not v.stable:
             continue
         assert [p.tau_s for p in v.peaks] == [rspec.tau_bar, 0.0]
         for p in v.peaks:
             assert p.converged
-            u_ref, x_ref = _pade_peaks(K_NOMINAL, s, p.tau_s, rspec.W, rspec.w_max)
+            u_ref, x_ref = _parseval_peaks(K_NOMINAL, s, p.tau_s, rspec.W, rspec.w_max)
             assert p.u_peak_V == pytest.approx(u_ref, rel=1e-6)
             assert p.x_peak_m == pytest.approx(x_ref, rel=1e-6)
             # The time-reversed impulse response attains the bound in simulation.
@@ -192,7 +196,7 @@ def test_seat_worst_case_peaks_match_pade_gramian(box, checked):
         assert v.u_peak_V == max(p.u_peak_V for p in v.peaks)
         assert v.within_limits == (v.u_peak_V <= _core.u_max(spec) and v.x_peak_m <= spec.x_max_m)
     assert checked.u_max_V == pytest.approx(rspec.u_max, rel=1e-12)
-    print(f"worst-case peaks vs Padé gramian: max rel. error {max(errs):.2e}")
+    print(f"worst-case peaks vs Parseval integral: max rel. error {max(errs):.2e}")
 
 
 @pytest.mark.parametrize("K", [[0.0, 50.0, 0.0, 0.0], [500.0, 0.0, 0.0, 0.0]])
