@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <complex>
+#include <vector>
 
 #include "common/config_error.hpp"
 #include "plant/plant_params.hpp"
@@ -429,6 +430,36 @@ TEST(PosteriorCheck, HinfOnTauGridTakesTheWorstDelay) {
     EXPECT_DOUBLE_EQ(v.hinf_tau_s, tau_mx);
     // Each entry is the sweep of the physical loop with E W at that τ.
   }
+}
+
+TEST(PosteriorCheck, DelayFreeSpecUsesOneDelayAndTheClosedLoopEigenvalues) {
+  DesignSpec spec = NominalDesignSpec(PlantParams{});
+  spec.tau_bar_s = 0.0;
+  const PosteriorCheckResult r = CheckPosterior(kNominalGain, spec);
+  ASSERT_EQ(r.tau_grid_s, std::vector<double>{0.0});
+  const auto vertices = EnumerateVertices(spec);
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    const auto& v = r.vertices[i];
+    ASSERT_EQ(v.roots.size(), 1u);
+    ASSERT_EQ(v.peaks.size(), 1u);
+    const Eigen::Matrix4d Acl = vertices[i].system.A + vertices[i].system.B * kNominalGain;
+    const double re = Eigen::EigenSolver<Eigen::Matrix4d>(Acl).eigenvalues().real().maxCoeff();
+    EXPECT_NEAR(v.roots[0].real, re, 1e-9 * std::max(1.0, std::abs(re)));
+  }
+}
+
+TEST(PosteriorCheck, UnconvergedPeaksGiveNotConvergedStatus) {
+  DesignSpec spec = NominalDesignSpec(PlantParams{});
+  PosteriorCheckOptions o;
+  o.tau_grid_points = 2;
+  o.peak.tolerance = 1e-300;  // unattainable: h vs h/2 never agree to this
+  o.peak.max_refinements = 0;
+  const PosteriorCheckResult r = CheckPosterior(kNominalGain, spec, o);
+  ASSERT_TRUE(r.all_stable);
+  ASSERT_TRUE(r.within_limits);
+  EXPECT_FALSE(r.all_converged);
+  EXPECT_EQ(r.status, PosteriorStatus::kNotConverged);
+  EXPECT_NE(r.message.find("not converged"), std::string::npos) << r.message;
 }
 
 TEST(PosteriorCheck, ValidationNamesTheField) {
