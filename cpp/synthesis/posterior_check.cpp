@@ -395,8 +395,7 @@ std::string Fmt(double v) { return FormatValue(v); }
 
 }  // namespace
 
-// ---- validation
-// -----------------------------------------------------------------------------------
+// ---- validation ---------------------------------------------------------------------------------
 
 void Validate(const DelaySystem& sys, bool need_io) {
   RequireSquare("A0", sys.A0);
@@ -481,8 +480,7 @@ const char* PosteriorStatusName(PosteriorStatus status) {
   return "unknown";
 }
 
-// ---- 1. rightmost root
-// ------------------------------------------------------------------------------
+// ---- 1. rightmost root --------------------------------------------------------------------------
 
 RightmostRoot DelayRightmostRoot(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& A1, double tau_s,
                                  const SpectralOptions& options) {
@@ -535,8 +533,7 @@ RightmostRoot DelayRightmostRoot(const Eigen::MatrixXd& A0, const Eigen::MatrixX
   return out;
 }
 
-// ---- 2. H∞
-// -------------------------------------------------------------------------------------------
+// ---- 2. H∞ --------------------------------------------------------------------------------------
 
 double DelaySigmaMax(const DelaySystem& sys, double tau_s, double omega_rad_per_s) {
   Validate(sys);
@@ -602,8 +599,7 @@ HinfPeak DelayHinfNorm(const DelaySystem& sys, double tau_s, const FrequencySwee
   return best;
 }
 
-// ---- 3. energy-to-peak
-// -----------------------------------------------------------------------------
+// ---- 3. energy-to-peak --------------------------------------------------------------------------
 
 namespace {
 
@@ -699,8 +695,7 @@ EnergyToPeakResult DelayEnergyToPeak(const DelaySystem& sys, double tau_s, doubl
   return EnergyToPeakImpl<Eigen::Dynamic>(sys, tau_s, energy, decay_rate_per_s, o);
 }
 
-// ---- the seat check
-// ------------------------------------------------------------------------------
+// ---- the seat check -----------------------------------------------------------------------------
 
 PosteriorCheckResult CheckPosterior(const Eigen::RowVector4d& K, const DesignSpec& spec,
                                     const PosteriorCheckOptions& options) {

@@ -108,8 +108,7 @@ double DelaySigmaMax(const DelaySystem& sys, double tau_s, double omega_rad_per_
 HinfPeak DelayHinfNorm(const DelaySystem& sys, double tau_s,
                        const FrequencySweepOptions& options = {});
 
-// ---- 3. Energy-to-peak gain and worst-case input
-// -------------------------------------------------
+// ---- 3. Energy-to-peak gain and worst-case input ------------------------------------------------
 
 /// Options of DelayEnergyToPeak.
 struct EnergyToPeakOptions {
@@ -161,8 +160,7 @@ EnergyToPeakResult DelayEnergyToPeak(const DelaySystem& sys, double tau_s, doubl
                                      double decay_rate_per_s,
                                      const EnergyToPeakOptions& options = {});
 
-// ---- The seat check
-// ------------------------------------------------------------------------------
+// ---- The seat check -----------------------------------------------------------------------------
 
 /// Options of CheckPosterior.
 struct PosteriorCheckOptions {

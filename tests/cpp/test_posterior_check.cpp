@@ -244,8 +244,7 @@ TEST(PosteriorPeak, RejectsFeedThroughAndBadInput) {
   }
 }
 
-// ---- the seat
-// ------------------------------------------------------------------------------------
+// ---- the seat -----------------------------------------------------------------------------------
 
 // A gain of the nominal Theorem-2 design (u = K x, physical units), as in the brief.
 const Eigen::RowVector4d kNominalGain(52.07, -23.94, -0.8065, 0.0047);
