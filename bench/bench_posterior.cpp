@@ -1,5 +1,6 @@
 // A posteriori checks of one gain over the full 32-vertex box of math.md §3.5 (τ̄ = 10 ms): the
-// rightmost root on an 11-point τ grid, the H∞ sweep at τ̄ and the worst-case peaks at τ̄ and 0.
+// rightmost root on an 11-point τ grid, the H∞ sweep at τ̄ (Arg 0) or on the whole grid (Arg 1,
+// the default) and the worst-case peaks at τ̄ and 0.
 // Also the three stages on their own, per vertex.
 #include <benchmark/benchmark.h>
 

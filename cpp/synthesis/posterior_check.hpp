@@ -176,9 +176,10 @@ struct PosteriorCheckOptions {
   /// The box of the certificate: a vertex is covered iff its (ρ, m_d, k_s, c_s, k_u) lie in
   /// RhoBounds(certified_spec) and its intervals (relative slack 1e-12).
   std::optional<DesignSpec> certified_spec;
-  /// Also sweep the H∞ norm at every τ of the grid (max over the grid, worst τ reported);
-  /// otherwise only at τ = τ̄. [A] false.
-  bool hinf_on_tau_grid = false;
+  /// Sweep the H∞ norm at every τ of the grid (max over the grid, worst τ reported); otherwise
+  /// only at τ = τ̄. [A] true: the certificate covers every τ ∈ [0, τ̄], and the norm need not
+  /// grow with τ (for the nominal gain of the tests the worst delay is τ = 0).
+  bool hinf_on_tau_grid = true;
   /// Also compute the worst-case peaks at τ = 0 (besides τ̄). [A] true.
   bool peak_at_zero_delay = true;
   /// x_max of the stroke check [m]; NaN = spec.x_max_m. u_max is UMax(spec).

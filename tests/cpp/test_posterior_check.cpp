@@ -298,7 +298,9 @@ TEST(PosteriorCheck, DelayFreeSeatPeaksMatchGramianAtEveryVertex) {
 
 TEST(PosteriorCheck, SeatRootsAgreeWithNewtonOnTheQuasiPolynomialAndTauGrid) {
   DesignSpec spec;
-  const PosteriorCheckResult r = CheckPosterior(kNominalGain, spec);
+  PosteriorCheckOptions o;
+  o.hinf_on_tau_grid = false;  // H∞ at τ̄ only
+  const PosteriorCheckResult r = CheckPosterior(kNominalGain, spec, o);
   ASSERT_EQ(r.tau_grid_s.size(), 11u);
   EXPECT_DOUBLE_EQ(r.tau_grid_s.front(), 0.0);
   EXPECT_DOUBLE_EQ(r.tau_grid_s.back(), spec.tau_bar_s);
