@@ -45,7 +45,8 @@ file(GLOB ACTIVESEAT_CORE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/cpp/sim/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/cpp/metrics/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/cpp/runtime/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/cpp/synthesis/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/cpp/synthesis/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/cpp/ident/*.cpp)
 add_library(activeseat_core STATIC ${ACTIVESEAT_CORE_SOURCES})
 target_include_directories(activeseat_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
 target_compile_options(activeseat_core PRIVATE -Wall -Wextra -Wno-unused-parameter)
@@ -54,7 +55,7 @@ target_compile_definitions(activeseat_core PUBLIC ACTIVESEAT_VERSION="${PROJECT_
 target_link_libraries(activeseat_core
   PUBLIC Eigen3::Eigen
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
-          DSDP::dsdp tomlplusplus::tomlplusplus Threads::Threads)
+          DSDP::dsdp tomlplusplus::tomlplusplus Threads::Threads Ceres::ceres)
 
 # ---- C++ tests ---------------------------------------------------------------------------------
 if(ACTIVESEAT_BUILD_TESTS)

@@ -10,6 +10,7 @@ void DefineSim(py::module_& m);
 void DefineMetrics(py::module_& m);
 void DefineSynthesis(py::module_& m);
 void DefineRuntime(py::module_& m);
+void DefineIdent(py::module_& m);
 }  // namespace activeseat::bindings
 
 PYBIND11_MODULE(_core, m) {
@@ -21,4 +22,5 @@ PYBIND11_MODULE(_core, m) {
   activeseat::bindings::DefineMetrics(m);
   activeseat::bindings::DefineSynthesis(m);
   activeseat::bindings::DefineRuntime(m);  // after Sim (Controller) and Synthesis (enums)
+  activeseat::bindings::DefineIdent(m);
 }

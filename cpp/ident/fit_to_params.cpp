@@ -1,0 +1,66 @@
+#include "ident/fit_to_params.hpp"
+
+#include <cmath>
+
+#include "common/config_error.hpp"
+
+namespace activeseat {
+
+namespace {
+void ApplyDissipation(const FitResult& r, PlantParams* p) {
+  p->friction.f_c_N = r.Value("f_c_N");
+  p->friction.v_eps_m_per_s = r.Value("v_eps_m_per_s");
+  if (p->friction.model == FrictionModel::kOff) p->friction.model = FrictionModel::kSmooth;
+  auto& bw = p->bouc_wen;
+  bw.enabled = true;
+  bw.alpha_N_per_m = r.Value("alpha_N_per_m");
+  bw.A = r.Value("A");
+  bw.beta_per_m = r.Value("beta_per_m");
+  bw.gamma_per_m = r.Value("gamma_per_m");
+  bw.n = r.Value("n");
+}
+}  // namespace
+
+PlantParams ApplyFitToPlantParams(const FitResult& r, const PlantParams& base,
+                                  const std::string& name) {
+  if (r.status != FitStatus::kConverged)
+    throw ConfigError("result.status", std::string("= ") + FitStatusName(r.status) +
+                                           " (only a converged fit can be written back)");
+  PlantParams p = base;
+  if (!name.empty()) p.name = name;
+  if (r.model == "component") {
+    ApplyDissipation(r, &p);
+    p.bouc_wen.c_h_N_s_per_m = r.Value("c_h_N_s_per_m");
+    p.suspension.c_s_N_s_per_m = p.bouc_wen.c_h_N_s_per_m + p.suspension.c_viscous_N_s_per_m;
+  } else if (r.model == "plant_1dof") {
+    ApplyDissipation(r, &p);
+    const double m = r.Value("m_kg");
+    if (!(m > p.driver_seat.m_s_kg))
+      throw ConfigError("result.m_kg", "= " + FormatValue(m) + " (must exceed m_s = " +
+                                           FormatValue(p.driver_seat.m_s_kg) + ")");
+    p.driver_seat.m_d_kg = m - p.driver_seat.m_s_kg;
+    p.driver_seat.rigid_driver = true;
+    p.suspension.k_s_N_per_m = r.Value("k_N_per_m");
+    p.suspension.elastic_model = ElasticModel::kLinear;
+    const double c = r.Value("c_N_s_per_m");
+    const double c_h = c - p.suspension.c_viscous_N_s_per_m;
+    if (c_h < 0.0)
+      throw ConfigError("result.c_N_s_per_m",
+                        "= " + FormatValue(c) + " (below the base's c_viscous = " +
+                            FormatValue(p.suspension.c_viscous_N_s_per_m) + ")");
+    p.bouc_wen.c_h_N_s_per_m = c_h;
+    p.suspension.c_s_N_s_per_m = c;
+    const auto& sc = p.scissor;
+    const double factor = sc.motor_at_centre_pivot ? 2.0 : 1.0;
+    p.scissor.k_T_N_m_per_V = r.Value("k_u_N_per_V") *
+                              std::sqrt(sc.arm_length_m * sc.arm_length_m - sc.h0_m * sc.h0_m) /
+                              (factor * sc.gear_ratio);
+    p.actuator.gain_model = ActuatorGainModel::kConstant;
+  } else {
+    throw ConfigError("result.model", "= '" + r.model + "' (unknown model)");
+  }
+  Validate(p);
+  return p;
+}
+
+}  // namespace activeseat

@@ -1,0 +1,96 @@
+// Plant fit by output error: the 1-DOF reduced seat (math.md eq. 2 with the friction and
+// Bouc–Wen elements of §4), driven by platform motion and/or the actuator command.
+#pragma once
+
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
+#include "ident/fit_options.hpp"
+#include "ident/fit_parameter.hpp"
+#include "ident/fit_result.hpp"
+
+namespace activeseat {
+
+/// One experiment on the seat (log schema "plant", see python/activeseat/io.py). Uniformly
+/// sampled, strictly increasing time; the record starts at rest (ẋ = 0, z = 0).
+struct PlantRecord {
+  std::string name;            ///< label for messages
+  std::vector<double> time_s;  ///< t_k [s]
+  /// ẍ_b, platform acceleration [m/s²]; empty = no platform motion.
+  std::vector<double> platform_acceleration_m_per_s2;
+  /// u_k, actuator command [V], zero-order held over [t_k, t_k+1); empty = no actuator drive.
+  std::vector<double> command_V;
+  std::vector<double> deformation_m;  ///< measured response x = x_s − x_b [m]
+};
+
+/// Which terms of the 1-DOF model are present; a term switched off has its parameters fixed at
+/// zero (friction: f_c; bouc_wen: α, with β, γ, A, n fixed), whatever config.parameters says.
+struct Plant1DofTerms {
+  bool friction = true;  ///< f_c·tanh(ẋ/v_ε)
+  bool bouc_wen = true;  ///< α·z with the Bouc–Wen state
+};
+
+/// Parameters of the 1-DOF model in order, with defaults from data/params/paper_nominal.toml
+/// (rigid driver m = m_d + m_s, c = c_h, k_u = k_u(h0)):
+///
+/// | name          | value  | bounds      | fixed | scale | start range  |
+/// |---------------|--------|-------------|-------|-------|--------------|
+/// | m_kg          | 80     | [1, 1000]   | yes   | 50    | [20, 300]    |
+/// | k_N_per_m     | 4500   | [0, 1e6]    | no    | 1000  | [500, 5e4]   |
+/// | c_N_s_per_m   | 426    | [0, 1e5]    | no    | 100   | [20, 3000]   |
+/// | f_c_N         | 40     | [0, 1e4]    | no    | 10    | [2, 200]     |
+/// | v_eps_m_per_s | 0.005  | [1e-5, 0.1] | yes   | 0.005 | [1e-3, 0.02] |
+/// | alpha_N_per_m | 4000   | [0, 1e6]    | no    | 1000  | [200, 2e4]   |
+/// | A             | 1      | [1e-3, 1e3] | yes   | 1     | [0.5, 2]     |
+/// | beta_per_m    | 150    | [-1e4, 1e4] | no    | 100   | [0, 1000]    |
+/// | gamma_per_m   | 50     | [-1e4, 1e4] | no    | 100   | [-500, 500]  |
+/// | n             | 1      | [1, 4]      | yes   | 1     | [1, 2]       |
+/// | k_u_N_per_V   | 40.99  | [0, 1e5]    | no    | 10    | [5, 200]     |
+///
+/// The response x(t) depends on the forces only through their ratios to m (ẍ = F/m − ẍ_b, also
+/// for platform-only records): scaling m, k, c, f_c, α and k_u together changes nothing. One of
+/// them must be known; by default m_kg is fixed (set it to the weighed driver + seat mass).
+/// Alternatively fix k_u_N_per_V (from the drive's data) and free m_kg. k_u is fixed
+/// automatically when no record has a command.
+std::vector<FitParameter> DefaultPlant1DofParameters();
+
+/// The 1-DOF model and its discretisation:
+///   m·(ẍ + ẍ_b) = k_u·u − k·x − c·ẋ − f_c·tanh(ẋ/v_ε) − α·z,
+///   ż = A·ẋ − β·|ẋ|·|z|^(n−1)·z − γ·ẋ·|z|^n,
+/// from x(t_0) = measured x_0, ẋ(t_0) = 0, z(t_0) = 0, by `substeps` classical RK4 steps per
+/// sample interval; ẍ_b between samples from the Catmull–Rom cubic, u zero-order held.
+/// The output is x̂_k; the residual x̂_k − x_k [m].
+struct Plant1DofConfig {
+  std::vector<FitParameter> parameters = DefaultPlant1DofParameters();
+  Plant1DofTerms terms;
+  int substeps = 2;  ///< RK4 steps per sample interval, 1..100
+};
+
+/// The simulated response along one record.
+struct Plant1DofPrediction {
+  std::vector<double> deformation_m;             ///< x̂_k [m]
+  std::vector<double> deformation_rate_m_per_s;  ///< ẋ̂_k [m/s]
+  std::vector<double> hysteresis_state;          ///< z_k
+};
+
+/// Fits the 1-DOF plant to the `fit` records jointly (e.g. several sweep amplitudes) by output
+/// error; NRMSE and R² of the deformation on `validation` records (may be empty). Throws
+/// ConfigError naming the field for NaN, unsorted or repeated time, non-uniform sampling,
+/// mismatched lengths, a record shorter than 8 samples, a constant deformation, a constant
+/// (non-empty) command or platform acceleration, a record with neither input, and invalid
+/// parameters, config or options.
+FitResult FitPlant1Dof(const std::vector<PlantRecord>& fit,
+                       const std::vector<PlantRecord>& validation, const Plant1DofConfig& config,
+                       const FitOptions& options);
+
+/// Simulates the 1-DOF model along `record`'s inputs at `values` (one per config.parameters).
+Plant1DofPrediction SimulatePlant1Dof(const PlantRecord& record, const Plant1DofConfig& config,
+                                      const std::vector<double>& values);
+
+/// Residuals and autodiff Jacobian (free parameters, physical units) at the parameters'
+/// `value`s, as ComponentResiduals.
+void Plant1DofResiduals(const std::vector<PlantRecord>& records, const Plant1DofConfig& config,
+                        std::vector<double>* residuals, Eigen::MatrixXd* jacobian);
+
+}  // namespace activeseat

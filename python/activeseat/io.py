@@ -1,0 +1,283 @@
+"""Rig logs: load and save the logged-data schema that identification reads (CSV and HDF5).
+
+This is the format the rig daemon writes. A log is one record (one experiment) with a
+``schema``:
+
+``component`` (force–motion test of the friction/hysteresis element, math.md §4, eqs. 42–43)
+    ``time`` [s], ``deformation`` [m], ``force`` [N] (positive opposing extension), and optionally
+    ``deformation_rate`` [m/s] (otherwise derived by the smoothing differentiator).
+``plant`` (the seat driven by the platform and/or the actuator)
+    ``time`` [s], ``deformation`` [m] (x = x_s − x_b), and at least one input:
+    ``platform_acceleration`` [m/s²] and/or ``command`` [V]. Optional extra columns use the
+    simulator's signal names and units (:data:`activeseat.sim.SIGNAL_UNITS`), e.g.
+    ``platform_displacement``, ``seat_acceleration``.
+
+Column names are the simulator's signal names; units are SI and fixed per column
+(:data:`COLUMN_UNITS`). Time is strictly increasing and uniformly sampled.
+
+Metadata is a JSON-serialisable dict with at least ``schema`` and ``format_version`` (1), plus
+free keys such as ``sample_rate_hz``, ``provenance`` (how the data were made) and ``true_values``
+(for synthetic logs).
+
+File layouts:
+
+CSV
+    ``#``-comment lines first, one ``# key = <JSON value>`` per metadata key, then a header row of
+    column names and the data rows (comma separated).
+HDF5 (``.h5``/``.hdf5``)
+    root attribute ``metadata`` (the JSON text) and one 1-D float64 dataset per column in the
+    group ``/signals``, each with a ``unit`` attribute.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+FORMAT_VERSION = 1
+
+#: The unit of every known column (SI).
+COLUMN_UNITS: dict[str, str] = {
+    "time": "s",
+    "deformation": "m",
+    "deformation_rate": "m/s",
+    "force": "N",
+    "platform_acceleration": "m/s²",
+    "platform_velocity": "m/s",
+    "platform_displacement": "m",
+    "seat_displacement": "m",
+    "seat_acceleration": "m/s²",
+    "driver_acceleration": "m/s²",
+    "command": "V",
+    "actuator_force": "N",
+}
+
+#: Required columns per schema, and the groups of which at least one column is required.
+SCHEMAS: dict[str, dict[str, tuple[str, ...]]] = {
+    "component": {"required": ("time", "deformation", "force"), "any_of": ()},
+    "plant": {
+        "required": ("time", "deformation"),
+        "any_of": ("platform_acceleration", "command"),
+    },
+}
+
+
+@dataclass
+class RigLog:
+    """One logged record: ``data`` (a DataFrame with one column per signal, units in
+    ``data.attrs["units"]``), ``metadata`` (dict) and the ``path`` it came from.
+
+    Unpacks as ``data, metadata = load_log(path)``.
+    """
+
+    data: pd.DataFrame
+    metadata: dict[str, Any] = field(default_factory=dict)
+    path: Path | None = None
+
+    def __iter__(self):
+        yield self.data
+        yield self.metadata
+
+    @property
+    def schema(self) -> str:
+        return self.metadata["schema"]
+
+    @property
+    def name(self) -> str:
+        return self.path.name if self.path is not None else self.metadata.get("name", "log")
+
+    def column(self, name: str) -> np.ndarray | None:
+        """The column as a float array, or None if absent."""
+        if name not in self.data.columns:
+            return None
+        return self.data[name].to_numpy(dtype=float)
+
+
+def _check(data: pd.DataFrame, metadata: dict[str, Any], origin: str) -> None:
+    schema = metadata.get("schema")
+    if schema not in SCHEMAS:
+        raise ValueError(
+            f"{origin}: metadata schema = {schema!r} (allowed: {', '.join(SCHEMAS)})"
+        )
+    version = metadata.get("format_version", FORMAT_VERSION)
+    if version != FORMAT_VERSION:
+        raise ValueError(f"{origin}: format_version = {version!r} (supported: {FORMAT_VERSION})")
+    spec = SCHEMAS[schema]
+    missing = [c for c in spec["required"] if c not in data.columns]
+    if missing:
+        raise ValueError(
+            f"{origin}: missing column(s) {', '.join(missing)} for schema '{schema}' "
+            f"(columns: {', '.join(map(str, data.columns))})"
+        )
+    if spec["any_of"] and not any(c in data.columns for c in spec["any_of"]):
+        raise ValueError(
+            f"{origin}: schema '{schema}' needs at least one of {', '.join(spec['any_of'])}"
+        )
+    unknown = [c for c in data.columns if c not in COLUMN_UNITS]
+    if unknown:
+        raise ValueError(
+            f"{origin}: unknown column(s) {', '.join(map(str, unknown))} "
+            f"(known: {', '.join(COLUMN_UNITS)})"
+        )
+    units = metadata.get("units", {})
+    for col, unit in units.items():
+        if col in COLUMN_UNITS and unit != COLUMN_UNITS[col]:
+            raise ValueError(
+                f"{origin}: column '{col}' has unit '{unit}' (the schema's unit is "
+                f"'{COLUMN_UNITS[col]}')"
+            )
+    for col in data.columns:
+        if not pd.api.types.is_numeric_dtype(data[col]):
+            raise ValueError(f"{origin}: column '{col}' is not numeric")
+
+
+def _finish(data: pd.DataFrame, metadata: dict[str, Any], path: Path | None) -> RigLog:
+    origin = str(path) if path is not None else "log"
+    _check(data, metadata, origin)
+    data = data.astype(float)
+    data.attrs["units"] = {c: COLUMN_UNITS[c] for c in data.columns}
+    return RigLog(data=data, metadata=dict(metadata), path=path)
+
+
+def make_log(data: pd.DataFrame | dict[str, Any], metadata: dict[str, Any]) -> RigLog:
+    """A RigLog from columns (DataFrame or dict of arrays) and metadata, checked against the
+    schema (ValueError naming the problem)."""
+    frame = pd.DataFrame(data).reset_index(drop=True)
+    meta = {"format_version": FORMAT_VERSION, **metadata}
+    return _finish(frame, meta, None)
+
+
+def _read_csv(path: Path) -> RigLog:
+    metadata: dict[str, Any] = {}
+    with path.open(encoding="utf-8") as fh:
+        for lineno, line in enumerate(fh, start=1):
+            if not line.startswith("#"):
+                break
+            body = line[1:].strip()
+            if not body:
+                continue
+            key, sep, value = body.partition("=")
+            if not sep:
+                raise ValueError(f"{path}:{lineno}: metadata line without '=': {line.strip()}")
+            try:
+                metadata[key.strip()] = json.loads(value)
+            except json.JSONDecodeError as exc:
+                raise ValueError(f"{path}:{lineno}: metadata value is not JSON ({exc})") from None
+    data = pd.read_csv(path, comment="#")
+    data.columns = [str(c).strip() for c in data.columns]
+    return _finish(data, metadata, path)
+
+
+def _read_hdf5(path: Path) -> RigLog:
+    import h5py
+
+    with h5py.File(path, "r") as fh:
+        if "metadata" not in fh.attrs:
+            raise ValueError(f"{path}: no 'metadata' attribute at the root")
+        raw = fh.attrs["metadata"]
+        metadata = json.loads(raw.decode() if isinstance(raw, bytes) else str(raw))
+        if "signals" not in fh:
+            raise ValueError(f"{path}: no '/signals' group")
+        group = fh["signals"]
+        order = metadata.get("columns", list(group.keys()))
+        columns = {}
+        for name in order:
+            if name not in group:
+                raise ValueError(f"{path}: metadata lists column '{name}' missing in /signals")
+            ds = group[name]
+            unit = ds.attrs.get("unit")
+            if isinstance(unit, bytes):
+                unit = unit.decode()
+            if unit is not None and name in COLUMN_UNITS and unit != COLUMN_UNITS[name]:
+                raise ValueError(
+                    f"{path}: column '{name}' has unit '{unit}' (the schema's unit is "
+                    f"'{COLUMN_UNITS[name]}')"
+                )
+            columns[name] = np.asarray(ds[()], dtype=float)
+    lengths = {len(v) for v in columns.values()}
+    if len(lengths) > 1:
+        raise ValueError(f"{path}: the /signals datasets have different lengths {sorted(lengths)}")
+    return _finish(pd.DataFrame(columns), metadata, path)
+
+
+def load_log(path: str | Path) -> RigLog:
+    """Loads a rig log (``.csv``, ``.h5`` or ``.hdf5``) into a :class:`RigLog` — a DataFrame of
+    the columns plus the metadata; ``data, meta = load_log(path)`` also works. Raises
+    ValueError for an unknown format or schema, missing or unknown columns, wrong units or
+    non-numeric data. NaN values and bad time bases are left for the fits to report."""
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"log file not found: {path}")
+    suffix = path.suffix.lower()
+    if suffix == ".csv":
+        return _read_csv(path)
+    if suffix in (".h5", ".hdf5"):
+        return _read_hdf5(path)
+    raise ValueError(f"{path}: unknown log format '{suffix}' (use .csv, .h5 or .hdf5)")
+
+
+def _json_default(obj):
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
+
+
+def save_log(
+    path: str | Path,
+    log: RigLog | pd.DataFrame | dict[str, Any],
+    metadata: dict[str, Any] | None = None,
+    *,
+    float_format: str = "%.9g",
+    compression: str | None = "gzip",
+) -> Path:
+    """Writes a log as CSV or HDF5 (by the file suffix), after checking it against the schema.
+
+    ``log`` is a RigLog, or columns with ``metadata``. CSV numbers use ``float_format``; HDF5
+    datasets are float64 with ``compression`` (gzip, lossless) and shuffle.
+    """
+    if not isinstance(log, RigLog):
+        log = make_log(log, metadata or {})
+    elif metadata:
+        log = make_log(log.data, {**log.metadata, **metadata})
+    path = Path(path)
+    meta = {"format_version": FORMAT_VERSION, **log.metadata}
+    meta["units"] = {c: COLUMN_UNITS[c] for c in log.data.columns}
+    meta["columns"] = list(log.data.columns)
+    suffix = path.suffix.lower()
+    if suffix == ".csv":
+        lines = [f"# {k} = {json.dumps(v, default=_json_default, ensure_ascii=False)}" for k, v in meta.items()]
+        with path.open("w", encoding="utf-8", newline="") as fh:
+            fh.write("\n".join(lines) + "\n")
+            log.data.to_csv(fh, index=False, float_format=float_format, lineterminator="\n")
+    elif suffix in (".h5", ".hdf5"):
+        import h5py
+
+        with h5py.File(path, "w") as fh:
+            fh.attrs["metadata"] = json.dumps(meta, default=_json_default, ensure_ascii=False)
+            group = fh.create_group("signals")
+            for col in log.data.columns:
+                values = log.data[col].to_numpy(dtype=float)
+                kwargs = {}
+                if compression and len(values) > 1:
+                    kwargs = {"compression": compression, "shuffle": True}
+                ds = group.create_dataset(col, data=values, **kwargs)
+                ds.attrs["unit"] = COLUMN_UNITS[col]
+    else:
+        raise ValueError(f"{path}: unknown log format '{suffix}' (use .csv, .h5 or .hdf5)")
+    return path
+
+
+def sample_rate_hz(log: RigLog) -> float:
+    """The mean sample rate of a log [Hz] (NaN for fewer than two samples)."""
+    t = log.column("time")
+    if t is None or len(t) < 2:
+        return math.nan
+    return (len(t) - 1) / float(t[-1] - t[0])
