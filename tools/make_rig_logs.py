@@ -32,7 +32,9 @@ SENSORS = {
     "deformation": (5e-6, 1e-6),  # laser pair: 5 µm noise, 1 µm resolution
     "deformation_rate": (2e-4, 1e-5),  # velocity channel: 0.2 mm/s noise
     "force": (1.0, 0.05),  # load cell: 1 N noise, 0.05 N resolution
-    "platform_acceleration": (0.01, 0.001),  # accelerometer
+    # The shaker controller's acceleration reference, logged quantised: output-error fits take
+    # the input as exact, and accelerometer noise would bias them (errors in variables).
+    "platform_acceleration": (0.0, 1e-4),
     "command": (0.0, 0.0),  # the logged command is the command sent (exact)
 }
 
@@ -202,7 +204,7 @@ def make_all(out: Path) -> list[Path]:
     truth = true_values(plant)
     logs = []
     sweep = ex.log_sweep(
-        0.5, 6.0, acceleration_amplitude_m_per_s2=2.0, duration_s=6.0, fade_in_s=0.5,
+        1.0, 6.0, acceleration_amplitude_m_per_s2=1.5, duration_s=6.0, fade_in_s=0.5,
         fade_out_s=0.5,
     )
     logs.append(
@@ -210,30 +212,30 @@ def make_all(out: Path) -> list[Path]:
             "component_sweep_1khz.h5",
             component_log(
                 plant, truth, "component_sweep_1khz", sweep,
-                "log sweep 0.5-6 Hz, 2 m/s², 6 s", 1000.0, 6.0, 11,
+                "log sweep 1-6 Hz, 1.5 m/s², 6 s", 1000.0, 6.0, 11,
             ),
         )
     )
-    sine = ex.sine(1.8, 2.5)
+    sine = ex.sine(1.8, 2.0)
     logs.append(
         (
             "component_sine_500hz.csv",
             component_log(
-                plant, truth, "component_sine_500hz", sine, "sine 1.8 Hz, 2.5 m/s², 4 s",
+                plant, truth, "component_sine_500hz", sine, "sine 1.8 Hz, 2 m/s², 4 s",
                 500.0, 4.0, 12,
             ),
         )
     )
-    cmd_small = MultisineCommand([1.5, 1.0, 0.8], [0.9, 2.3, 4.7], [0.0, 1.1, 2.2])
-    cmd_large = MultisineCommand([3.0, 2.0, 1.6], [0.9, 2.3, 4.7], [0.0, 1.1, 2.2])
+    cmd_small = MultisineCommand([1.0, 0.7, 0.5], [0.9, 2.3, 4.7], [0.0, 1.1, 2.2])
+    cmd_large = MultisineCommand([2.0, 1.4, 1.0], [0.9, 2.3, 4.7], [0.0, 1.1, 2.2])
     logs.append(
         (
             "plant_sweep_small_1khz.h5",
             plant_log(
                 plant, truth, "plant_sweep_small_1khz",
-                ex.log_sweep(0.5, 8.0, acceleration_amplitude_m_per_s2=1.0, duration_s=6.0,
+                ex.log_sweep(1.0, 8.0, acceleration_amplitude_m_per_s2=0.6, duration_s=6.0,
                              fade_in_s=0.5, fade_out_s=0.5),
-                "log sweep 0.5-8 Hz, 1 m/s², 6 s", 1000.0, 6.0, 21, cmd_small,
+                "log sweep 1-8 Hz, 0.6 m/s², 6 s", 1000.0, 6.0, 21, cmd_small,
             ),
         )
     )
@@ -242,9 +244,9 @@ def make_all(out: Path) -> list[Path]:
             "plant_sweep_large_1khz.h5",
             plant_log(
                 plant, truth, "plant_sweep_large_1khz",
-                ex.log_sweep(0.5, 8.0, acceleration_amplitude_m_per_s2=2.0, duration_s=6.0,
+                ex.log_sweep(1.0, 8.0, acceleration_amplitude_m_per_s2=1.2, duration_s=6.0,
                              fade_in_s=0.5, fade_out_s=0.5),
-                "log sweep 0.5-8 Hz, 2 m/s², 6 s", 1000.0, 6.0, 22, cmd_large,
+                "log sweep 1-8 Hz, 1.2 m/s², 6 s", 1000.0, 6.0, 22, cmd_large,
             ),
         )
     )
@@ -260,8 +262,8 @@ def make_all(out: Path) -> list[Path]:
     )
     paths = []
     for fname, log in logs:
-        fmt = "%.6g" if fname.endswith(".csv") else None
-        kwargs = {"float_format": fmt} if fmt else {}
+        csv = fname.endswith(".csv")
+        kwargs = {"float_format": "%.6g"} if csv else {"signal_dtype": "float32"}
         paths.append(io.save_log(out / fname, log, **kwargs))
     return paths
 

@@ -72,6 +72,7 @@ class RecordCost final : public ceres::CostFunction {
     if (jacobians == nullptr || jacobians[0] == nullptr) return EvaluateDouble(x[0], residuals);
     if (nf <= 4) return EvaluateJet<4>(x[0], residuals, jacobians[0]);
     if (nf <= 8) return EvaluateJet<8>(x[0], residuals, jacobians[0]);
+    if (nf <= 12) return EvaluateJet<12>(x[0], residuals, jacobians[0]);
     return EvaluateJet<kMaxFreeParameters>(x[0], residuals, jacobians[0]);
   }
 
@@ -262,28 +263,38 @@ FitResult RunFit(const Model& model, const Model* validation, std::vector<FitPar
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
 
+  // One Levenberg–Marquardt run from theta (updated in place), at most `iterations`.
+  auto solve = [&](std::vector<double>* theta, int iterations, ceres::Solver::Summary* summary) {
+    ceres::Problem problem;
+    for (int b = 0; b < model.NumBlocks(); ++b)
+      problem.AddResidualBlock(new RecordCost<Model>(&model, b, &params, &free, options.loss,
+                                                     options.loss_scale),
+                               nullptr, theta->data());
+    for (int j = 0; j < nf; ++j) {
+      const FitParameter& p = params[free[j]];
+      if (p.lower > -1e29) problem.SetParameterLowerBound(theta->data(), j, p.lower / p.scale);
+      if (p.upper < 1e29) problem.SetParameterUpperBound(theta->data(), j, p.upper / p.scale);
+    }
+    so.max_num_iterations = iterations;
+    ceres::Solve(so, &problem, summary);
+    res.total_iterations += std::max(0, static_cast<int>(summary->iterations.size()) - 1);
+    return summary->termination_type == ceres::CONVERGENCE ||
+           summary->termination_type == ceres::NO_CONVERGENCE;
+  };
+
   std::vector<double> best;
   double best_cost = INFINITY;
   ceres::TerminationType best_term = ceres::FAILURE;
   std::string last_failure;
-  for (int s = 0; s < static_cast<int>(starts.size()); ++s) {
+  const int num = static_cast<int>(starts.size());
+  const int first_budget =
+      num > 1 ? std::min(options.screening_iterations, options.max_iterations)
+              : options.max_iterations;
+  for (int s = 0; s < num; ++s) {
     std::vector<double> theta = starts[s];
-    ceres::Problem problem;
-    for (int b = 0; b < model.NumBlocks(); ++b)
-      problem.AddResidualBlock(
-          new RecordCost<Model>(&model, b, &params, &free, options.loss, options.loss_scale),
-          nullptr, theta.data());
-    for (int j = 0; j < nf; ++j) {
-      const FitParameter& p = params[free[j]];
-      if (p.lower > -1e29) problem.SetParameterLowerBound(theta.data(), j, p.lower / p.scale);
-      if (p.upper < 1e29) problem.SetParameterUpperBound(theta.data(), j, p.upper / p.scale);
-    }
     ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
-    res.total_iterations += static_cast<int>(summary.iterations.size()) - 1;
+    const bool usable = solve(&theta, first_budget, &summary);
     ++res.num_starts;
-    const bool usable = summary.termination_type == ceres::CONVERGENCE ||
-                        summary.termination_type == ceres::NO_CONVERGENCE;
     if (usable && std::isfinite(summary.final_cost) && summary.final_cost < best_cost) {
       best_cost = summary.final_cost;
       best = theta;
@@ -293,7 +304,19 @@ FitResult RunFit(const Model& model, const Model* validation, std::vector<FitPar
     } else if (!usable) {
       last_failure = summary.message;
     }
-    if (options.progress) options.progress(s + 1, static_cast<int>(starts.size()), best_cost);
+    if (options.progress) options.progress(s + 1, num, best_cost);
+  }
+  if (num > 1 && !best.empty() && best_term != ceres::CONVERGENCE) {
+    // Refinement: the best screened start continues to convergence.
+    std::vector<double> theta = best;
+    ceres::Solver::Summary summary;
+    if (solve(&theta, options.max_iterations, &summary) && std::isfinite(summary.final_cost) &&
+        summary.final_cost <= best_cost) {
+      best_cost = summary.final_cost;
+      best = theta;
+      best_term = summary.termination_type;
+      res.iterations += static_cast<int>(summary.iterations.size()) - 1;
+    }
   }
 
   auto finish = [&](FitResult& r) {

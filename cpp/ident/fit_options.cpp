@@ -20,6 +20,9 @@ void Validate(const FitOptions& o) {
   if (o.num_starts < 1)
     throw ConfigError("options.num_starts",
                       "= " + std::to_string(o.num_starts) + " (must be >= 1)");
+  if (o.screening_iterations < 1)
+    throw ConfigError("options.screening_iterations",
+                      "= " + std::to_string(o.screening_iterations) + " (must be >= 1)");
   if (!(o.identifiability_rcond > 0.0 && o.identifiability_rcond < 1.0))
     throw ConfigError("options.identifiability_rcond",
                       "= " + FormatValue(o.identifiability_rcond) + " (must be in (0, 1))");

@@ -27,8 +27,11 @@ struct FitOptions {
   double parameter_tolerance = 1e-12;  ///< Ceres: stop when |Δθ| < this·(|θ| + this), > 0
   /// Number of starts, >= 1: the first is the parameters' `value`, the others are drawn from
   /// [start_lower, start_upper] of each free parameter with a std::mt19937_64 seeded by `seed`.
-  /// The start with the lowest final cost wins.
+  /// With several starts the search has two phases: every start runs at most
+  /// `screening_iterations`, then the start with the lowest cost continues to convergence (up to
+  /// max_iterations more). A single start runs to convergence directly.
   int num_starts = 1;
+  int screening_iterations = 15;  ///< iterations per start in the screening phase, >= 1
   std::uint64_t seed = 1;  ///< seed of the multi-start draws
   /// Identifiability threshold: the fit is "not identifiable" when σ_min/σ_max of the Jacobian
   /// with unit-norm columns (free parameters) is below this, in (0, 1). 1e-6 means a parameter

@@ -23,8 +23,15 @@ struct PreparedPlant {
 
 class PlantModel {
  public:
-  PlantModel(std::vector<PreparedPlant> recs, int substeps, bool n_free, bool bouc_wen)
-      : recs_(std::move(recs)), substeps_(substeps), n_free_(n_free), bouc_wen_(bouc_wen) {}
+  // With `fitted_x0`, record b starts from x = p[kCount + b] (a fitted nuisance parameter),
+  // otherwise from its first measured sample.
+  PlantModel(std::vector<PreparedPlant> recs, int substeps, bool n_free, bool bouc_wen,
+             bool fitted_x0)
+      : recs_(std::move(recs)),
+        substeps_(substeps),
+        n_free_(n_free),
+        bouc_wen_(bouc_wen),
+        fitted_x0_(fitted_x0) {}
 
   int NumBlocks() const { return static_cast<int>(recs_.size()); }
   int BlockSize(int b) const { return static_cast<int>(recs_[b].time.size()); }
@@ -37,7 +44,8 @@ class PlantModel {
     const int s_per = substeps_;
     const int p_fine = 2 * s_per;
     const T inv_m = T(1.0) / p[kM];
-    T x(r.x[0]), v(0.0), z(0.0);
+    T x = fitted_x0_ ? p[kCount + b] : T(r.x[0]);
+    T v(0.0), z(0.0);
     for (int k = 0; k < n; ++k) {
       x_out[k] = x;
       if (v_out) v_out[k] = v;
@@ -92,6 +100,7 @@ class PlantModel {
   int substeps_;
   bool n_free_;
   bool bouc_wen_;
+  bool fitted_x0_;
 };
 
 FitParameter Param(const char* name, double value, double lo, double hi, bool fixed, double scale,
@@ -175,11 +184,24 @@ PreparedPlant Prepare(const PlantRecord& r, const std::string& field, int subste
 }
 
 PlantModel MakeModel(const std::vector<PlantRecord>& recs, const std::string& field,
-                     const Plant1DofConfig& c, const std::vector<FitParameter>& eff) {
+                     const Plant1DofConfig& c, const std::vector<FitParameter>& eff,
+                     bool fitted_x0 = false) {
   std::vector<PreparedPlant> prepared;
   for (std::size_t i = 0; i < recs.size(); ++i)
     prepared.push_back(Prepare(recs[i], field + "[" + std::to_string(i) + "]", c.substeps));
-  return PlantModel(std::move(prepared), c.substeps, !eff[kN].fixed, c.terms.bouc_wen);
+  return PlantModel(std::move(prepared), c.substeps, !eff[kN].fixed, c.terms.bouc_wen,
+                    fitted_x0);
+}
+
+// One nuisance parameter x0_m[b] per fit record: its initial deformation, started at the first
+// measured sample, free unless config.estimate_initial_deformation is false.
+void AppendInitialDeformations(const std::vector<PlantRecord>& recs, const Plant1DofConfig& c,
+                               std::vector<FitParameter>* params) {
+  for (std::size_t b = 0; b < recs.size(); ++b) {
+    const double x0 = recs[b].deformation_m[0];
+    params->push_back(Param("", x0, -1.0, 1.0, !c.estimate_initial_deformation, 1e-3, x0, x0));
+    params->back().name = "x0_m[" + std::to_string(b) + "]";
+  }
 }
 
 bool AnyCommand(const std::vector<PlantRecord>& recs) {
@@ -215,8 +237,9 @@ FitResult FitPlant1Dof(const std::vector<PlantRecord>& fit,
   ValidateConfig(config);
   Validate(options);
   if (fit.empty()) throw ConfigError("fit", "no record given");
-  const auto eff = EffectiveParameters(config, AnyCommand(fit));
-  const PlantModel model = MakeModel(fit, "fit", config, eff);
+  auto eff = EffectiveParameters(config, AnyCommand(fit));
+  const PlantModel model = MakeModel(fit, "fit", config, eff, true);
+  AppendInitialDeformations(fit, config, &eff);
   if (validation.empty())
     return ident_detail::RunFit<PlantModel>(model, nullptr, eff, options, "plant_1dof");
   const PlantModel val = MakeModel(validation, "validation", config, eff);

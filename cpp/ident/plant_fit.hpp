@@ -58,13 +58,18 @@ std::vector<FitParameter> DefaultPlant1DofParameters();
 /// The 1-DOF model and its discretisation:
 ///   m·(ẍ + ẍ_b) = k_u·u − k·x − c·ẋ − f_c·tanh(ẋ/v_ε) − α·z,
 ///   ż = A·ẋ − β·|ẋ|·|z|^(n−1)·z − γ·ẋ·|z|^n,
-/// from x(t_0) = measured x_0, ẋ(t_0) = 0, z(t_0) = 0, by `substeps` classical RK4 steps per
+/// from x(t_0) = x0 (fitted, or the first measured sample), ẋ(t_0) = 0, z(t_0) = 0, by `substeps` classical RK4 steps per
 /// sample interval; ẍ_b between samples from the Catmull–Rom cubic, u zero-order held.
 /// The output is x̂_k; the residual x̂_k − x_k [m].
 struct Plant1DofConfig {
   std::vector<FitParameter> parameters = DefaultPlant1DofParameters();
   Plant1DofTerms terms;
   int substeps = 2;  ///< RK4 steps per sample interval, 1..100
+  /// Fit the initial deformation of every fit record as a nuisance parameter "x0_m[b]" [m]
+  /// (appended to FitResult's parameters), started at the first measured sample. Otherwise the
+  /// first (noisy) sample is taken as exact, which biases the fit by its noise. Validation
+  /// records and SimulatePlant1Dof start from their first sample.
+  bool estimate_initial_deformation = true;
 };
 
 /// The simulated response along one record.

@@ -388,7 +388,7 @@ def fit_plant(
 
 def _values(result: FitResult, defaults: list) -> list[float]:
     names = [p.name for p in defaults]
-    if list(result.params) != names:
+    if list(result.params)[: len(names)] != names:
         raise ValueError(f"result of model '{result.model}' does not match this model")
     return [result.params[n] for n in names]
 

@@ -25,8 +25,9 @@ CSV
     ``#``-comment lines first, one ``# key = <JSON value>`` per metadata key, then a header row of
     column names and the data rows (comma separated).
 HDF5 (``.h5``/``.hdf5``)
-    root attribute ``metadata`` (the JSON text) and one 1-D float64 dataset per column in the
-    group ``/signals``, each with a ``unit`` attribute.
+    root attribute ``metadata`` (the JSON text) and one 1-D float dataset per column in the
+    group ``/signals`` (``time`` float64; others float64 or float32), each with a ``unit``
+    attribute.
 """
 
 from __future__ import annotations
@@ -237,11 +238,14 @@ def save_log(
     *,
     float_format: str = "%.9g",
     compression: str | None = "gzip",
+    signal_dtype: str = "float64",
 ) -> Path:
     """Writes a log as CSV or HDF5 (by the file suffix), after checking it against the schema.
 
     ``log`` is a RigLog, or columns with ``metadata``. CSV numbers use ``float_format``; HDF5
-    datasets are float64 with ``compression`` (gzip, lossless) and shuffle.
+    datasets use ``compression`` (gzip, lossless) and shuffle; ``time`` is always float64, the
+    other columns ``signal_dtype`` ("float64", or "float32": half the size, relative rounding
+    6e-8, far below sensor noise).
     """
     if not isinstance(log, RigLog):
         log = make_log(log, metadata or {})
@@ -264,7 +268,8 @@ def save_log(
             fh.attrs["metadata"] = json.dumps(meta, default=_json_default, ensure_ascii=False)
             group = fh.create_group("signals")
             for col in log.data.columns:
-                values = log.data[col].to_numpy(dtype=float)
+                dtype = "float64" if col == "time" else signal_dtype
+                values = log.data[col].to_numpy(dtype=dtype)
                 kwargs = {}
                 if compression and len(values) > 1:
                     kwargs = {"compression": compression, "shuffle": True}

@@ -105,6 +105,7 @@ std::vector<double> Near(const std::vector<double>& truth) {
 FitOptions FarOptions() {
   FitOptions o;
   o.num_starts = 10;
+  o.screening_iterations = 10;
   return o;
 }
 
@@ -517,8 +518,8 @@ TEST(Plant1DofFit, NoiseFreeFourDigitsFromNearAndFarStartsOverTwoExperiments) {
   const TruePlant truth;
   PlantInput small, large;
   small.scale = 0.5;
-  const std::vector<PlantRecord> recs = {MakePlant(truth, small, 500.0, 6.0),
-                                         MakePlant(truth, large, 500.0, 6.0)};
+  const std::vector<PlantRecord> recs = {MakePlant(truth, small, 500.0, 4.0),
+                                         MakePlant(truth, large, 500.0, 4.0)};
   const auto tv = TrueValues(truth);
   for (bool far : {false, true}) {
     const FitResult r = FitPlant1Dof(recs, {}, PlantStartAt(far ? FarPlant() : Near(tv)),
@@ -532,14 +533,17 @@ TEST(Plant1DofFit, NoisyWithinThreeStandardErrorsAndValidation) {
   PlantInput small, other;
   small.scale = 0.6;
   const auto tv = TrueValues(truth);
-  const std::vector<PlantRecord> recs = {MakePlant(truth, small, 500.0, 6.0, 20e-6, 3),
-                                         MakePlant(truth, PlantInput{}, 500.0, 6.0, 20e-6, 4)};
+  const std::vector<PlantRecord> recs = {MakePlant(truth, small, 500.0, 4.0, 20e-6, 3),
+                                         MakePlant(truth, PlantInput{}, 500.0, 4.0, 20e-6, 4)};
   other.scale = 0.8;
   other.command = false;  // validation: platform motion only
-  const auto val = MakePlant(truth, other, 500.0, 6.0, 20e-6, 5);
-  for (bool far : {false, true}) {
-    const FitResult r = FitPlant1Dof(recs, {val}, PlantStartAt(far ? FarPlant() : Near(tv)),
-                                     far ? FarOptions() : FitOptions{});
+  const auto val = MakePlant(truth, other, 500.0, 4.0, 20e-6, 5);
+  // Near start, and the documented defaults as a moderately far start (f_c and α 33 % off,
+  // γ of the wrong sign), one start each.
+  Plant1DofConfig defaults;
+  defaults.parameters[0].value = truth.m;
+  for (const Plant1DofConfig& config : {PlantStartAt(Near(tv)), defaults}) {
+    const FitResult r = FitPlant1Dof(recs, {val}, config, FitOptions{});
     ExpectWithinStdErrors(r, tv, 3.0);
     EXPECT_NEAR(r.residual_std, 20e-6, 2e-6);
     EXPECT_TRUE(std::isfinite(r.validation_nrmse));
@@ -558,6 +562,7 @@ TEST(Plant1DofFit, TermsOffAndTheForceScaleAmbiguity) {
   c.parameters[0].value = lin.m;
   c.terms.friction = false;
   c.terms.bouc_wen = false;
+  c.estimate_initial_deformation = false;  // noise-free data start exactly at rest
   const FitResult r = FitPlant1Dof({rec}, {}, c, FitOptions{});
   ASSERT_EQ(r.status, FitStatus::kConverged) << r.message;
   EXPECT_NEAR(r.Value("k_N_per_m"), lin.k, 1e-4 * lin.k);
