@@ -204,15 +204,25 @@ def make_all(out: Path) -> list[Path]:
     truth = true_values(plant)
     logs = []
     sweep = ex.log_sweep(
-        1.0, 6.0, acceleration_amplitude_m_per_s2=1.5, duration_s=6.0, fade_in_s=0.5,
+        1.0,
+        6.0,
+        acceleration_amplitude_m_per_s2=1.5,
+        duration_s=6.0,
+        fade_in_s=0.5,
         fade_out_s=0.5,
     )
     logs.append(
         (
             "component_sweep_1khz.h5",
             component_log(
-                plant, truth, "component_sweep_1khz", sweep,
-                "log sweep 1-6 Hz, 1.5 m/s², 6 s", 1000.0, 6.0, 11,
+                plant,
+                truth,
+                "component_sweep_1khz",
+                sweep,
+                "log sweep 1-6 Hz, 1.5 m/s², 6 s",
+                1000.0,
+                6.0,
+                11,
             ),
         )
     )
@@ -221,8 +231,14 @@ def make_all(out: Path) -> list[Path]:
         (
             "component_sine_500hz.csv",
             component_log(
-                plant, truth, "component_sine_500hz", sine, "sine 1.8 Hz, 2 m/s², 4 s",
-                500.0, 4.0, 12,
+                plant,
+                truth,
+                "component_sine_500hz",
+                sine,
+                "sine 1.8 Hz, 2 m/s², 4 s",
+                500.0,
+                4.0,
+                12,
             ),
         )
     )
@@ -232,10 +248,22 @@ def make_all(out: Path) -> list[Path]:
         (
             "plant_sweep_small_1khz.h5",
             plant_log(
-                plant, truth, "plant_sweep_small_1khz",
-                ex.log_sweep(1.0, 8.0, acceleration_amplitude_m_per_s2=0.6, duration_s=6.0,
-                             fade_in_s=0.5, fade_out_s=0.5),
-                "log sweep 1-8 Hz, 0.6 m/s², 6 s", 1000.0, 6.0, 21, cmd_small,
+                plant,
+                truth,
+                "plant_sweep_small_1khz",
+                ex.log_sweep(
+                    1.0,
+                    8.0,
+                    acceleration_amplitude_m_per_s2=0.6,
+                    duration_s=6.0,
+                    fade_in_s=0.5,
+                    fade_out_s=0.5,
+                ),
+                "log sweep 1-8 Hz, 0.6 m/s², 6 s",
+                1000.0,
+                6.0,
+                21,
+                cmd_small,
             ),
         )
     )
@@ -243,10 +271,22 @@ def make_all(out: Path) -> list[Path]:
         (
             "plant_sweep_large_1khz.h5",
             plant_log(
-                plant, truth, "plant_sweep_large_1khz",
-                ex.log_sweep(1.0, 8.0, acceleration_amplitude_m_per_s2=1.2, duration_s=6.0,
-                             fade_in_s=0.5, fade_out_s=0.5),
-                "log sweep 1-8 Hz, 1.2 m/s², 6 s", 1000.0, 6.0, 22, cmd_large,
+                plant,
+                truth,
+                "plant_sweep_large_1khz",
+                ex.log_sweep(
+                    1.0,
+                    8.0,
+                    acceleration_amplitude_m_per_s2=1.2,
+                    duration_s=6.0,
+                    fade_in_s=0.5,
+                    fade_out_s=0.5,
+                ),
+                "log sweep 1-8 Hz, 1.2 m/s², 6 s",
+                1000.0,
+                6.0,
+                22,
+                cmd_large,
             ),
         )
     )
@@ -254,9 +294,14 @@ def make_all(out: Path) -> list[Path]:
         (
             "plant_random_500hz.csv",
             plant_log(
-                plant, truth, "plant_random_500hz",
+                plant,
+                truth,
+                "plant_random_500hz",
                 ex.band_limited_random(1.2, 0.5, 8.0, duration_s=5.0, seed=5, taper_s=0.5),
-                "band-limited random 0.5-8 Hz, 1.2 m/s² rms, 5 s (no command)", 500.0, 5.0, 23,
+                "band-limited random 0.5-8 Hz, 1.2 m/s² rms, 5 s (no command)",
+                500.0,
+                5.0,
+                23,
             ),
         )
     )

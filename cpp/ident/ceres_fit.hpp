@@ -267,9 +267,9 @@ FitResult RunFit(const Model& model, const Model* validation, std::vector<FitPar
   auto solve = [&](std::vector<double>* theta, int iterations, ceres::Solver::Summary* summary) {
     ceres::Problem problem;
     for (int b = 0; b < model.NumBlocks(); ++b)
-      problem.AddResidualBlock(new RecordCost<Model>(&model, b, &params, &free, options.loss,
-                                                     options.loss_scale),
-                               nullptr, theta->data());
+      problem.AddResidualBlock(
+          new RecordCost<Model>(&model, b, &params, &free, options.loss, options.loss_scale),
+          nullptr, theta->data());
     for (int j = 0; j < nf; ++j) {
       const FitParameter& p = params[free[j]];
       if (p.lower > -1e29) problem.SetParameterLowerBound(theta->data(), j, p.lower / p.scale);
@@ -287,9 +287,8 @@ FitResult RunFit(const Model& model, const Model* validation, std::vector<FitPar
   ceres::TerminationType best_term = ceres::FAILURE;
   std::string last_failure;
   const int num = static_cast<int>(starts.size());
-  const int first_budget =
-      num > 1 ? std::min(options.screening_iterations, options.max_iterations)
-              : options.max_iterations;
+  const int first_budget = num > 1 ? std::min(options.screening_iterations, options.max_iterations)
+                                   : options.max_iterations;
   for (int s = 0; s < num; ++s) {
     std::vector<double> theta = starts[s];
     ceres::Solver::Summary summary;

@@ -32,7 +32,7 @@ struct FitOptions {
   /// max_iterations more). A single start runs to convergence directly.
   int num_starts = 1;
   int screening_iterations = 15;  ///< iterations per start in the screening phase, >= 1
-  std::uint64_t seed = 1;  ///< seed of the multi-start draws
+  std::uint64_t seed = 1;         ///< seed of the multi-start draws
   /// Identifiability threshold: the fit is "not identifiable" when σ_min/σ_max of the Jacobian
   /// with unit-norm columns (free parameters) is below this, in (0, 1). 1e-6 means a parameter
   /// combination is determined 10⁶ times worse than the best one.

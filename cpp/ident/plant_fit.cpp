@@ -189,8 +189,7 @@ PlantModel MakeModel(const std::vector<PlantRecord>& recs, const std::string& fi
   std::vector<PreparedPlant> prepared;
   for (std::size_t i = 0; i < recs.size(); ++i)
     prepared.push_back(Prepare(recs[i], field + "[" + std::to_string(i) + "]", c.substeps));
-  return PlantModel(std::move(prepared), c.substeps, !eff[kN].fixed, c.terms.bouc_wen,
-                    fitted_x0);
+  return PlantModel(std::move(prepared), c.substeps, !eff[kN].fixed, c.terms.bouc_wen, fitted_x0);
 }
 
 // One nuisance parameter x0_m[b] per fit record: its initial deformation, started at the first

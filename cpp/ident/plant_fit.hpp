@@ -58,9 +58,9 @@ std::vector<FitParameter> DefaultPlant1DofParameters();
 /// The 1-DOF model and its discretisation:
 ///   m·(ẍ + ẍ_b) = k_u·u − k·x − c·ẋ − f_c·tanh(ẋ/v_ε) − α·z,
 ///   ż = A·ẋ − β·|ẋ|·|z|^(n−1)·z − γ·ẋ·|z|^n,
-/// from x(t_0) = x0 (fitted, or the first measured sample), ẋ(t_0) = 0, z(t_0) = 0, by `substeps` classical RK4 steps per
-/// sample interval; ẍ_b between samples from the Catmull–Rom cubic, u zero-order held.
-/// The output is x̂_k; the residual x̂_k − x_k [m].
+/// from x(t_0) = x0 (fitted, or the first measured sample), ẋ(t_0) = 0, z(t_0) = 0, by `substeps`
+/// classical RK4 steps per sample interval; ẍ_b between samples from the Catmull–Rom cubic, u
+/// zero-order held. The output is x̂_k; the residual x̂_k − x_k [m].
 struct Plant1DofConfig {
   std::vector<FitParameter> parameters = DefaultPlant1DofParameters();
   Plant1DofTerms terms;

@@ -3,10 +3,13 @@
 The C++ core (``activeseat._core``) holds the models and algorithms; the modules here are thin:
 ``params`` (TOML parameter sets), ``plant`` (models), ``excitation`` (platform motions),
 ``sim`` (the sampled-data simulator; the runtime controllers are exported here), ``metrics``
-(ISO 2631 weighting, VDV, SEAT, transmissibility).
+(ISO 2631 weighting, VDV, SEAT, transmissibility), ``io`` (rig logs, CSV/HDF5) and ``ident``
+(friction, hysteresis and plant identification from rig logs).
 """
 
-from activeseat import _core
+from activeseat import _core, ident, io
+from activeseat.ident import fit_component, fit_plant
+from activeseat.io import load_log, save_log
 from activeseat.params import PlantParams, load_params, save_params
 from activeseat.plant import SeatPlant, linear_design_model, to_statespace
 from activeseat.sim import (
@@ -50,8 +53,14 @@ __all__ = [
     "SensorSignals",
     "SimulationOptions",
     "SimulationResult",
+    "fit_component",
+    "fit_plant",
+    "ident",
+    "io",
     "linear_design_model",
+    "load_log",
     "load_params",
+    "save_log",
     "save_params",
     "simulate",
     "to_statespace",

@@ -326,9 +326,7 @@ def fit_component(
     records = [component_record(log) for log in _as_logs(logs)]
     val = [component_record(log) for log in _as_logs(validation)]
     config = ComponentFitConfig(substeps=int(substeps), rate_half_window=int(rate_half_window))
-    config.parameters = _configure(
-        config.parameters, initial, fixed, free, bounds, start_ranges
-    )
+    config.parameters = _configure(config.parameters, initial, fixed, free, bounds, start_ranges)
     options = _options(loss, loss_scale, num_starts, seed, max_iterations, identifiability_rcond)
     result = _run(_core.fit_component, records, val, config, options, progress)
     result.stats["substeps"] = substeps
@@ -372,9 +370,7 @@ def fit_plant(
     val = [plant_record(log) for log in _as_logs(validation)]
     config = Plant1DofConfig(substeps=int(substeps))
     config.terms = Plant1DofTerms(friction=bool(friction), bouc_wen=bool(bouc_wen))
-    config.parameters = _configure(
-        config.parameters, initial, fixed, free, bounds, start_ranges
-    )
+    config.parameters = _configure(config.parameters, initial, fixed, free, bounds, start_ranges)
     options = _options(loss, loss_scale, num_starts, seed, max_iterations, identifiability_rcond)
     result = _run(_core.fit_plant_1dof, records, val, config, options, progress)
     result.stats["substeps"] = substeps
@@ -430,7 +426,7 @@ def simulate_plant(log: LogLike, result: FitResult) -> dict[str, np.ndarray]:
     }
 
 
-# ---- write-back -------------------------------------------------------------------------------------
+# ---- write-back ----------------------------------------------------------------------------
 
 
 def to_plant_params(

@@ -103,9 +103,7 @@ class RigLog:
 def _check(data: pd.DataFrame, metadata: dict[str, Any], origin: str) -> None:
     schema = metadata.get("schema")
     if schema not in SCHEMAS:
-        raise ValueError(
-            f"{origin}: metadata schema = {schema!r} (allowed: {', '.join(SCHEMAS)})"
-        )
+        raise ValueError(f"{origin}: metadata schema = {schema!r} (allowed: {', '.join(SCHEMAS)})")
     version = metadata.get("format_version", FORMAT_VERSION)
     if version != FORMAT_VERSION:
         raise ValueError(f"{origin}: format_version = {version!r} (supported: {FORMAT_VERSION})")
@@ -257,7 +255,10 @@ def save_log(
     meta["columns"] = list(log.data.columns)
     suffix = path.suffix.lower()
     if suffix == ".csv":
-        lines = [f"# {k} = {json.dumps(v, default=_json_default, ensure_ascii=False)}" for k, v in meta.items()]
+        lines = [
+            f"# {k} = {json.dumps(v, default=_json_default, ensure_ascii=False)}"
+            for k, v in meta.items()
+        ]
         with path.open("w", encoding="utf-8", newline="") as fh:
             fh.write("\n".join(lines) + "\n")
             log.data.to_csv(fh, index=False, float_format=float_format, lineterminator="\n")

@@ -139,7 +139,8 @@ void DefineIdent(py::module_& m) {
   pc.def_readwrite("parameters", &Plant1DofConfig::parameters)
       .def_readwrite("terms", &Plant1DofConfig::terms)
       .def_readwrite("substeps", &Plant1DofConfig::substeps)
-      .def_readwrite("estimate_initial_deformation", &Plant1DofConfig::estimate_initial_deformation);
+      .def_readwrite("estimate_initial_deformation",
+                     &Plant1DofConfig::estimate_initial_deformation);
   py::class_<Plant1DofPrediction>(m, "Plant1DofPrediction")
       .def_readonly("deformation_m", &Plant1DofPrediction::deformation_m)
       .def_readonly("deformation_rate_m_per_s", &Plant1DofPrediction::deformation_rate_m_per_s)
