@@ -1,13 +1,16 @@
 // Identification tests (cpp/ident) following the Ceres NIST rule: a fit counts only if every
 // parameter matches its true value (noise-free data: relative error <= 1e-4, i.e. 4 significant
-// digits; noisy data: within 3 standard errors), from a near and a far start. The data are made
+// digits; noisy data: within 3 standard errors), from a near and a far start (the far start is
+// the first of a 10-start multi-start, see FarOptions; the noisy plant fit's far start is the
+// documented default parameter set with a single start). The data are made
 // here by independent references: closed-form motions with the hysteresis state integrated by a
 // fine RK4 along the analytic rate, and the 1-DOF plant integrated with 20 times smaller steps
 // on the analytic platform acceleration.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
-#include <iostream>
+#include <functional>
 #include <random>
 #include <string>
 #include <vector>

@@ -201,3 +201,21 @@ def test_progress_callback_runs_with_the_gil_released(component_logs):
     # The Python wrapper shows a tqdm bar over the starts.
     result = ident.fit_component(fit, num_starts=2, progress=True)
     assert result.stats["num_starts"] == 2
+
+
+def test_component_fit_with_the_rate_derived_by_the_smoothing_differentiator(component_logs):
+    """Without a rate channel the rate comes from the deformation (local line fit over ±5
+    samples). Its noise and smoothing enter the model input (errors in variables), so the 3-σ
+    rule does not apply; the well-determined parameters still land within 1 %, β within 3 %."""
+    fit, _ = component_logs
+    no_rate = io.make_log(fit.data.drop(columns=["deformation_rate"]), fit.metadata)
+    result = ident.fit_component(no_rate, rate_half_window=5)
+    assert result.ok, result.message
+    truth = fit.metadata["true_values"]
+    for name, tol in {"f_c_N": 0.01, "c_h_N_s_per_m": 0.01, "alpha_N_per_m": 0.01}.items():
+        assert result.params[name] == pytest.approx(truth[name], rel=tol), name
+    assert result.params["beta_per_m"] == pytest.approx(truth["beta_per_m"], rel=0.03)
+    # The rate the model used is the differentiator's output.
+    used = ident.predict_component(no_rate, result)["deformation_rate"]
+    direct = ident.smoothed_derivative(fit.column("time"), fit.column("deformation"), 5)
+    np.testing.assert_array_equal(used, direct)
