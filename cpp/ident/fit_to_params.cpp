@@ -19,6 +19,28 @@ void ApplyDissipation(const FitResult& r, PlantParams* p) {
   bw.gamma_per_m = r.Value("gamma_per_m");
   bw.n = r.Value("n");
 }
+
+// k → k_s (linear elastic model), c → c_h = c − c_viscous and c_s = c, k_u → k_T by eq. (39).
+void ApplySuspensionAndGain(const FitResult& r, PlantParams* pp) {
+  PlantParams& p = *pp;
+  p.suspension.k_s_N_per_m = r.Value("k_N_per_m");
+  p.suspension.elastic_model = ElasticModel::kLinear;
+  const double c = r.Value("c_N_s_per_m");
+  const double c_h = c - p.suspension.c_viscous_N_s_per_m;
+  if (c_h < 0.0)
+    throw ConfigError("result.c_N_s_per_m",
+                      "= " + FormatValue(c) + " (below the base's c_viscous = " +
+                          FormatValue(p.suspension.c_viscous_N_s_per_m) + ")");
+  p.bouc_wen.c_h_N_s_per_m = c_h;
+  p.suspension.c_s_N_s_per_m = c;
+  const auto& sc = p.scissor;
+  const double factor = sc.motor_at_centre_pivot ? 2.0 : 1.0;
+  p.scissor.k_T_N_m_per_V = r.Value("k_u_N_per_V") *
+                            std::sqrt(sc.arm_length_m * sc.arm_length_m - sc.h0_m * sc.h0_m) /
+                            (factor * sc.gear_ratio);
+  p.actuator.gain_model = ActuatorGainModel::kConstant;
+}
+
 }  // namespace
 
 PlantParams ApplyFitToPlantParams(const FitResult& r, const PlantParams& base,
@@ -40,22 +62,15 @@ PlantParams ApplyFitToPlantParams(const FitResult& r, const PlantParams& base,
                                            FormatValue(p.driver_seat.m_s_kg) + ")");
     p.driver_seat.m_d_kg = m - p.driver_seat.m_s_kg;
     p.driver_seat.rigid_driver = true;
-    p.suspension.k_s_N_per_m = r.Value("k_N_per_m");
-    p.suspension.elastic_model = ElasticModel::kLinear;
-    const double c = r.Value("c_N_s_per_m");
-    const double c_h = c - p.suspension.c_viscous_N_s_per_m;
-    if (c_h < 0.0)
-      throw ConfigError("result.c_N_s_per_m",
-                        "= " + FormatValue(c) + " (below the base's c_viscous = " +
-                            FormatValue(p.suspension.c_viscous_N_s_per_m) + ")");
-    p.bouc_wen.c_h_N_s_per_m = c_h;
-    p.suspension.c_s_N_s_per_m = c;
-    const auto& sc = p.scissor;
-    const double factor = sc.motor_at_centre_pivot ? 2.0 : 1.0;
-    p.scissor.k_T_N_m_per_V = r.Value("k_u_N_per_V") *
-                              std::sqrt(sc.arm_length_m * sc.arm_length_m - sc.h0_m * sc.h0_m) /
-                              (factor * sc.gear_ratio);
-    p.actuator.gain_model = ActuatorGainModel::kConstant;
+    ApplySuspensionAndGain(r, &p);
+  } else if (r.model == "plant_2dof") {
+    ApplyDissipation(r, &p);
+    p.driver_seat.m_s_kg = r.Value("m_s_kg");
+    p.driver_seat.m_d_kg = r.Value("m_d_kg");
+    p.driver_seat.k_d_N_per_m = r.Value("k_d_N_per_m");
+    p.driver_seat.c_d_N_s_per_m = r.Value("c_d_N_s_per_m");
+    p.driver_seat.rigid_driver = false;
+    ApplySuspensionAndGain(r, &p);
   } else {
     throw ConfigError("result.model", "= '" + r.model + "' (unknown model)");
   }

@@ -14,6 +14,8 @@ namespace activeseat {
 ///   linear elastic model; c_N_s_per_m → c_h = c − c_viscous and c_s = c; f_c_N, v_eps_m_per_s,
 ///   alpha_N_per_m, A, beta_per_m, gamma_per_m, n as above; k_u_N_per_V → k_T through eq. (39)
 ///   at h0, with the constant gain model.
+/// - "plant_2dof": m_s_kg, m_d_kg, k_d_N_per_m, c_d_N_s_per_m → driver_seat (rigid_driver
+///   false); the other parameters as for "plant_1dof".
 /// `name` (if non-empty) replaces params.name. The result is validated. Throws ConfigError if the
 /// status is not kConverged, the model is unknown, or a value does not fit (e.g. m <= m_s).
 PlantParams ApplyFitToPlantParams(const FitResult& result, const PlantParams& base,

@@ -194,11 +194,11 @@ PlantModel MakeModel(const std::vector<PlantRecord>& recs, const std::string& fi
 
 // One nuisance parameter x0_m[b] per fit record: its initial deformation, started at the first
 // measured sample, free unless config.estimate_initial_deformation is false.
-void AppendInitialDeformations(const std::vector<PlantRecord>& recs, const Plant1DofConfig& c,
+void AppendInitialDeformations(const std::vector<PlantRecord>& recs, bool estimate,
                                std::vector<FitParameter>* params) {
   for (std::size_t b = 0; b < recs.size(); ++b) {
     const double x0 = recs[b].deformation_m[0];
-    params->push_back(Param("", x0, -1.0, 1.0, !c.estimate_initial_deformation, 1e-3, x0, x0));
+    params->push_back(Param("", x0, -1.0, 1.0, !estimate, 1e-3, x0, x0));
     params->back().name = "x0_m[" + std::to_string(b) + "]";
   }
 }
@@ -207,6 +207,157 @@ bool AnyCommand(const std::vector<PlantRecord>& recs) {
   for (const auto& r : recs)
     if (!r.command_V.empty()) return true;
   return false;
+}
+
+// ---- 2-DOF ------------------------------------------------------------------------------------
+
+enum Plant2DofIndex : int {
+  kMs = 0,
+  kMd,
+  kKd,
+  kCd,
+  k2K,
+  k2C,
+  k2Fc,
+  k2Veps,
+  k2Alpha,
+  k2A,
+  k2Beta,
+  k2Gamma,
+  k2N,
+  k2Ku,
+  k2Count
+};
+
+// State [x, ẋ, y, ẏ, z]; the record starts at rest with y = 0.
+class Plant2DofModel {
+ public:
+  Plant2DofModel(std::vector<PreparedPlant> recs, int substeps, bool n_free, bool bouc_wen,
+                 bool fitted_x0)
+      : recs_(std::move(recs)),
+        substeps_(substeps),
+        n_free_(n_free),
+        bouc_wen_(bouc_wen),
+        fitted_x0_(fitted_x0) {}
+
+  int NumBlocks() const { return static_cast<int>(recs_.size()); }
+  int BlockSize(int b) const { return static_cast<int>(recs_[b].time.size()); }
+  const std::vector<double>& Measured(int b) const { return recs_[b].x; }
+
+  template <class T>
+  bool Predict(int b, const T* p, T* x_out, T* v_out = nullptr, T* z_out = nullptr) const {
+    const PreparedPlant& r = recs_[b];
+    const int n = static_cast<int>(r.time.size());
+    const int s_per = substeps_;
+    const int p_fine = 2 * s_per;
+    T s[5] = {fitted_x0_ ? p[k2Count + b] : T(r.x[0]), T(0.0), T(0.0), T(0.0), T(0.0)};
+    for (int k = 0; k < n; ++k) {
+      x_out[k] = s[0];
+      if (v_out) v_out[k] = s[1];
+      if (z_out) z_out[k] = s[4];
+      if (!std::isfinite(ident_detail::ScalarOf(s[0])) ||
+          !std::isfinite(ident_detail::ScalarOf(s[4])))
+        return false;
+      if (k + 1 == n) break;
+      const double h = (r.time[k + 1] - r.time[k]) / s_per;
+      const T force_u = r.command.empty() ? T(0.0) : p[k2Ku] * r.command[k];
+      const double* af = r.accel_fine.empty()
+                             ? nullptr
+                             : r.accel_fine.data() + static_cast<std::size_t>(k) * p_fine;
+      for (int j = 0; j < s_per; ++j) {
+        const double a0 = af ? af[2 * j] : 0.0, am = af ? af[2 * j + 1] : 0.0,
+                     a1 = af ? af[2 * j + 2] : 0.0;
+        T k1[5], k2[5], k3[5], k4[5], y[5];
+        Rhs(s, force_u, a0, p, k1);
+        for (int i = 0; i < 5; ++i) y[i] = s[i] + (0.5 * h) * k1[i];
+        Rhs(y, force_u, am, p, k2);
+        for (int i = 0; i < 5; ++i) y[i] = s[i] + (0.5 * h) * k2[i];
+        Rhs(y, force_u, am, p, k3);
+        for (int i = 0; i < 5; ++i) y[i] = s[i] + h * k3[i];
+        Rhs(y, force_u, a1, p, k4);
+        for (int i = 0; i < 5; ++i)
+          s[i] = s[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+      }
+    }
+    return true;
+  }
+
+ private:
+  template <class T>
+  void Rhs(const T* s, const T& force_u, double accel, const T* p, T* d) const {
+    using std::tanh;
+    const T cushion = p[kKd] * s[2] + p[kCd] * s[3];
+    T f = cushion + force_u - p[k2K] * s[0] - p[k2C] * s[1] - p[k2Fc] * tanh(s[1] / p[k2Veps]);
+    if (bouc_wen_) {
+      f = f - p[k2Alpha] * s[4];
+      d[4] = ident_detail::BoucWenRateN(s[1], s[4], p[k2A], p[k2Beta], p[k2Gamma], p[k2N], n_free_);
+    } else {
+      d[4] = T(0.0);
+    }
+    const T xdd = f / p[kMs] - accel;        // relative seat acceleration ẍ
+    const T driver_acc = -cushion / p[kMd];  // ẍ_d (absolute)
+    d[0] = s[1];
+    d[1] = xdd;
+    d[2] = s[3];
+    d[3] = driver_acc - (xdd + accel);  // ÿ = ẍ_d − ẍ_s
+  }
+
+  std::vector<PreparedPlant> recs_;
+  int substeps_;
+  bool n_free_;
+  bool bouc_wen_;
+  bool fitted_x0_;
+};
+
+void ValidateConfig(const Plant2DofConfig& c) {
+  ValidateParameters(c.parameters, "config.parameters");
+  const auto ref = DefaultPlant2DofParameters();
+  if (c.parameters.size() != ref.size())
+    throw ConfigError("config.parameters", "has " + std::to_string(c.parameters.size()) +
+                                               " entries (the 2-DOF plant model has " +
+                                               std::to_string(ref.size()) + ")");
+  for (std::size_t i = 0; i < ref.size(); ++i)
+    if (c.parameters[i].name != ref[i].name)
+      throw ConfigError("config.parameters[" + std::to_string(i) + "]",
+                        "is '" + c.parameters[i].name + "', expected '" + ref[i].name + "'");
+  for (int i : {kMs, kMd})
+    if (c.parameters[i].lower <= 0.0)
+      throw ConfigError("config.parameters." + c.parameters[i].name + ".lower",
+                        "= " + FormatValue(c.parameters[i].lower) + " (must be > 0)");
+  if (c.parameters[k2Veps].lower <= 0.0)
+    throw ConfigError("config.parameters.v_eps_m_per_s.lower",
+                      "= " + FormatValue(c.parameters[k2Veps].lower) + " (must be > 0)");
+  if (c.parameters[k2N].value < 1.0 || (!c.parameters[k2N].fixed && c.parameters[k2N].lower < 1.0))
+    throw ConfigError("config.parameters.n", "must be >= 1 (value and lower bound)");
+  if (c.substeps < 1 || c.substeps > 100)
+    throw ConfigError("config.substeps", "= " + std::to_string(c.substeps) + " (must be 1..100)");
+}
+
+std::vector<FitParameter> EffectiveParameters(const Plant2DofConfig& c, bool any_command) {
+  std::vector<FitParameter> p = c.parameters;
+  if (!c.terms.friction) {
+    p[k2Fc].value = 0.0;
+    p[k2Fc].lower = std::min(p[k2Fc].lower, 0.0);
+    p[k2Fc].fixed = true;
+    p[k2Veps].fixed = true;
+  }
+  if (!c.terms.bouc_wen) {
+    p[k2Alpha].value = 0.0;
+    p[k2Alpha].lower = std::min(p[k2Alpha].lower, 0.0);
+    for (int i : {k2Alpha, k2A, k2Beta, k2Gamma, k2N}) p[i].fixed = true;
+  }
+  if (!any_command) p[k2Ku].fixed = true;
+  return p;
+}
+
+Plant2DofModel Make2DofModel(const std::vector<PlantRecord>& recs, const std::string& field,
+                             const Plant2DofConfig& c, const std::vector<FitParameter>& eff,
+                             bool fitted_x0 = false) {
+  std::vector<PreparedPlant> prepared;
+  for (std::size_t i = 0; i < recs.size(); ++i)
+    prepared.push_back(Prepare(recs[i], field + "[" + std::to_string(i) + "]", c.substeps));
+  return Plant2DofModel(std::move(prepared), c.substeps, !eff[k2N].fixed, c.terms.bouc_wen,
+                        fitted_x0);
 }
 
 }  // namespace
@@ -238,7 +389,7 @@ FitResult FitPlant1Dof(const std::vector<PlantRecord>& fit,
   if (fit.empty()) throw ConfigError("fit", "no record given");
   auto eff = EffectiveParameters(config, AnyCommand(fit));
   const PlantModel model = MakeModel(fit, "fit", config, eff, true);
-  AppendInitialDeformations(fit, config, &eff);
+  AppendInitialDeformations(fit, config.estimate_initial_deformation, &eff);
   if (validation.empty())
     return ident_detail::RunFit<PlantModel>(model, nullptr, eff, options, "plant_1dof");
   const PlantModel val = MakeModel(validation, "validation", config, eff);
@@ -275,6 +426,83 @@ void Plant1DofResiduals(const std::vector<PlantRecord>& records, const Plant1Dof
   if (records.empty()) throw ConfigError("records", "no record given");
   const auto eff = EffectiveParameters(config, AnyCommand(records));
   const PlantModel model = MakeModel(records, "records", config, eff);
+  std::vector<double> r;
+  Eigen::MatrixXd j;
+  if (!ident_detail::EvaluateModel(model, eff, &r, nullptr, &j))
+    throw ConfigError("config.parameters", "the model output is not finite at these values");
+  if (residuals) *residuals = r;
+  if (jacobian) *jacobian = j;
+}
+
+}  // namespace activeseat
+
+namespace activeseat {
+
+std::vector<FitParameter> DefaultPlant2DofParameters() {
+  const double ku = 2.0 * 20.0 * 0.38 / std::sqrt(0.40 * 0.40 - 0.15 * 0.15);
+  return {
+      Param("m_s_kg", 15.0, 0.1, 500.0, false, 10.0, 3.0, 60.0),
+      Param("m_d_kg", 65.0, 1.0, 500.0, true, 50.0, 20.0, 200.0),
+      Param("k_d_N_per_m", 50000.0, 0.0, 1e7, false, 1e4, 5e3, 5e5),
+      Param("c_d_N_s_per_m", 800.0, 0.0, 1e5, false, 100.0, 50.0, 5000.0),
+      Param("k_N_per_m", 4500.0, 0.0, 1e6, false, 1000.0, 500.0, 5e4),
+      Param("c_N_s_per_m", 426.0, 0.0, 1e5, false, 100.0, 20.0, 3000.0),
+      Param("f_c_N", 40.0, 0.0, 1e4, false, 10.0, 2.0, 200.0),
+      Param("v_eps_m_per_s", 0.005, 1e-5, 0.1, true, 0.005, 1e-3, 0.02),
+      Param("alpha_N_per_m", 4000.0, 0.0, 1e6, false, 1000.0, 200.0, 2e4),
+      Param("A", 1.0, 1e-3, 1e3, true, 1.0, 0.5, 2.0),
+      Param("beta_per_m", 150.0, -1e4, 1e4, false, 100.0, 0.0, 1000.0),
+      Param("gamma_per_m", 50.0, -1e4, 1e4, false, 100.0, -500.0, 500.0),
+      Param("n", 1.0, 1.0, 4.0, true, 1.0, 1.0, 2.0),
+      Param("k_u_N_per_V", ku, 0.0, 1e5, false, 10.0, 5.0, 200.0),
+  };
+}
+
+FitResult FitPlant2Dof(const std::vector<PlantRecord>& fit,
+                       const std::vector<PlantRecord>& validation, const Plant2DofConfig& config,
+                       const FitOptions& options) {
+  ValidateConfig(config);
+  Validate(options);
+  if (fit.empty()) throw ConfigError("fit", "no record given");
+  auto eff = EffectiveParameters(config, AnyCommand(fit));
+  const Plant2DofModel model = Make2DofModel(fit, "fit", config, eff, true);
+  AppendInitialDeformations(fit, config.estimate_initial_deformation, &eff);
+  if (validation.empty())
+    return ident_detail::RunFit<Plant2DofModel>(model, nullptr, eff, options, "plant_2dof");
+  const Plant2DofModel val = Make2DofModel(validation, "validation", config, eff);
+  return ident_detail::RunFit(model, &val, eff, options, "plant_2dof");
+}
+
+Plant1DofPrediction SimulatePlant2Dof(const PlantRecord& record, const Plant2DofConfig& config,
+                                      const std::vector<double>& values) {
+  ValidateConfig(config);
+  if (values.size() != config.parameters.size())
+    throw ConfigError("values", "has " + std::to_string(values.size()) + " entries, expected " +
+                                    std::to_string(config.parameters.size()));
+  for (std::size_t i = 0; i < values.size(); ++i)
+    RequireFinite("values[" + std::to_string(i) + "] (" + config.parameters[i].name + ")",
+                  values[i]);
+  const auto eff = EffectiveParameters(config, !record.command_V.empty());
+  const Plant2DofModel model = Make2DofModel({record}, "record", config, eff);
+  std::vector<double> p = values;
+  if (!config.terms.friction) p[k2Fc] = 0.0;
+  if (!config.terms.bouc_wen) p[k2Alpha] = 0.0;
+  const int n = model.BlockSize(0);
+  Plant1DofPrediction out;
+  out.deformation_m.assign(n, NAN);
+  out.deformation_rate_m_per_s.assign(n, NAN);
+  out.hysteresis_state.assign(n, NAN);
+  model.Predict<double>(0, p.data(), out.deformation_m.data(), out.deformation_rate_m_per_s.data(),
+                        out.hysteresis_state.data());
+  return out;
+}
+
+void Plant2DofResiduals(const std::vector<PlantRecord>& records, const Plant2DofConfig& config,
+                        std::vector<double>* residuals, Eigen::MatrixXd* jacobian) {
+  ValidateConfig(config);
+  if (records.empty()) throw ConfigError("records", "no record given");
+  const auto eff = EffectiveParameters(config, AnyCommand(records));
+  const Plant2DofModel model = Make2DofModel(records, "records", config, eff);
   std::vector<double> r;
   Eigen::MatrixXd j;
   if (!ident_detail::EvaluateModel(model, eff, &r, nullptr, &j))

@@ -98,4 +98,46 @@ Plant1DofPrediction SimulatePlant1Dof(const PlantRecord& record, const Plant1Dof
 void Plant1DofResiduals(const std::vector<PlantRecord>& records, const Plant1DofConfig& config,
                         std::vector<double>* residuals, Eigen::MatrixXd* jacobian);
 
+// ---- 2-DOF plant ---------------------------------------------------------------------------
+
+/// Parameters of the 2-DOF driver–seat model in order (defaults from
+/// data/params/paper_nominal.toml; f_c … k_u as in DefaultPlant1DofParameters):
+///
+/// | name          | value | bounds     | fixed | scale | start range |
+/// |---------------|-------|------------|-------|-------|-------------|
+/// | m_s_kg        | 15    | [0.1, 500] | no    | 10    | [3, 60]     |
+/// | m_d_kg        | 65    | [1, 500]   | yes   | 50    | [20, 200]   |
+/// | k_d_N_per_m   | 5e4   | [0, 1e7]   | no    | 1e4   | [5e3, 5e5]  |
+/// | c_d_N_s_per_m | 800   | [0, 1e5]   | no    | 100   | [50, 5000]  |
+/// | k_N_per_m … k_u_N_per_V: the rows of the 1-DOF table after m_kg                       |
+///
+/// As for the 1-DOF model the response depends on the forces only through their ratios to the
+/// masses: one mass (by default m_d, the weighed driver or sandbag) or k_u must be known.
+std::vector<FitParameter> DefaultPlant2DofParameters();
+
+/// The 2-DOF model (math.md eq. 1 with the §4 elements), relative coordinates x = x_s − x_b,
+/// y = x_d − x_s:
+///   m_s·(ẍ + ẍ_b) = k_d·y + c_d·ẏ + k_u·u − k·x − c·ẋ − f_c·tanh(ẋ/v_ε) − α·z,
+///   m_d·ẍ_d = −(k_d·y + c_d·ẏ),  ÿ = ẍ_d − (ẍ + ẍ_b),  ż as eq. (43),
+/// from rest (ẋ = y = ẏ = z = 0, x = x0), integrated as Plant1DofConfig; output x̂_k.
+struct Plant2DofConfig {
+  std::vector<FitParameter> parameters = DefaultPlant2DofParameters();
+  Plant1DofTerms terms;  ///< friction and Bouc–Wen switches, as for the 1-DOF model
+  int substeps = 2;      ///< RK4 steps per sample interval, 1..100
+  bool estimate_initial_deformation = true;  ///< as Plant1DofConfig
+};
+
+/// Fits the 2-DOF plant by output error on the deformation, as FitPlant1Dof (same record checks).
+FitResult FitPlant2Dof(const std::vector<PlantRecord>& fit,
+                       const std::vector<PlantRecord>& validation, const Plant2DofConfig& config,
+                       const FitOptions& options);
+
+/// Simulates the 2-DOF model along `record`'s inputs at `values` (one per config.parameters).
+Plant1DofPrediction SimulatePlant2Dof(const PlantRecord& record, const Plant2DofConfig& config,
+                                      const std::vector<double>& values);
+
+/// Residuals and autodiff Jacobian of the 2-DOF model, as Plant1DofResiduals.
+void Plant2DofResiduals(const std::vector<PlantRecord>& records, const Plant2DofConfig& config,
+                        std::vector<double>* residuals, Eigen::MatrixXd* jacobian);
+
 }  // namespace activeseat

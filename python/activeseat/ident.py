@@ -36,8 +36,10 @@ FitParameter = _core.FitParameter
 ComponentFitConfig = _core.ComponentFitConfig
 Plant1DofConfig = _core.Plant1DofConfig
 Plant1DofTerms = _core.Plant1DofTerms
+Plant2DofConfig = _core.Plant2DofConfig
 default_component_parameters = _core.default_component_parameters
 default_plant_1dof_parameters = _core.default_plant_1dof_parameters
+default_plant_2dof_parameters = _core.default_plant_2dof_parameters
 smoothed_derivative = _core.smoothed_derivative
 
 LogLike = RigLog | str | Path
@@ -359,20 +361,28 @@ def fit_plant(
     the deformation.
 
     ``model`` is "1dof" (mass, spring, viscous damping, Coulomb friction and Bouc–Wen, driven by
-    platform acceleration and/or the actuator command; see cpp/ident/plant_fit.hpp for the
-    parameters). ``friction``/``bouc_wen`` switch those terms off (their parameters fixed at 0).
-    Other keywords as :func:`fit_component` (``loss_scale`` in m). With command-only logs fix
-    one of m, k, c, k_u (the model is invariant to scaling them together).
+    platform acceleration and/or the actuator command) or "2dof" (seat frame and driver on the
+    cushion k_d, c_d; m_d fixed by default); see cpp/ident/plant_fit.hpp for the parameters.
+    ``friction``/``bouc_wen`` switch those terms off (their parameters fixed at 0). Other
+    keywords as :func:`fit_component` (``loss_scale`` in m). The response depends on the forces
+    only through their ratios to the mass, so one mass (fixed by default: set it to the weighed
+    value with ``initial``) or k_u must be known. Each fit record gets a fitted initial
+    deformation ``x0_m[i]``.
     """
-    if model != "1dof":
-        raise ValueError(f"model = '{model}' (implemented: '1dof')")
+    structures = {
+        "1dof": (Plant1DofConfig, _core.fit_plant_1dof),
+        "2dof": (Plant2DofConfig, _core.fit_plant_2dof),
+    }
+    if model not in structures:
+        raise ValueError(f"model = '{model}' (allowed: {', '.join(structures)})")
+    config_type, fit_fn = structures[model]
     records = [plant_record(log) for log in _as_logs(logs)]
     val = [plant_record(log) for log in _as_logs(validation)]
-    config = Plant1DofConfig(substeps=int(substeps))
+    config = config_type(substeps=int(substeps))
     config.terms = Plant1DofTerms(friction=bool(friction), bouc_wen=bool(bouc_wen))
     config.parameters = _configure(config.parameters, initial, fixed, free, bounds, start_ranges)
     options = _options(loss, loss_scale, num_starts, seed, max_iterations, identifiability_rcond)
-    result = _run(_core.fit_plant_1dof, records, val, config, options, progress)
+    result = _run(fit_fn, records, val, config, options, progress)
     result.stats["substeps"] = substeps
     result.stats["friction"] = friction
     result.stats["bouc_wen"] = bouc_wen
@@ -409,16 +419,21 @@ def predict_component(log: LogLike, result: FitResult) -> dict[str, np.ndarray]:
 
 
 def simulate_plant(log: LogLike, result: FitResult) -> dict[str, np.ndarray]:
-    """The fitted 1-DOF plant driven by ``log``'s inputs: ``deformation`` [m],
+    """The fitted plant (1-DOF or 2-DOF) driven by ``log``'s inputs: ``deformation`` [m],
     ``deformation_rate`` [m/s] and ``hysteresis_state``."""
-    if result.model != "plant_1dof":
-        raise ValueError(f"result is a '{result.model}' fit, not 'plant_1dof'")
-    config = Plant1DofConfig(substeps=int(result.stats.get("substeps", 2)))
+    structures = {
+        "plant_1dof": (Plant1DofConfig, _core.simulate_plant_1dof),
+        "plant_2dof": (Plant2DofConfig, _core.simulate_plant_2dof),
+    }
+    if result.model not in structures:
+        raise ValueError(f"result is a '{result.model}' fit, not a plant fit")
+    config_type, simulate_fn = structures[result.model]
+    config = config_type(substeps=int(result.stats.get("substeps", 2)))
     config.terms = Plant1DofTerms(
         friction=bool(result.stats.get("friction", True)),
         bouc_wen=bool(result.stats.get("bouc_wen", True)),
     )
-    pred = _core.simulate_plant_1dof(plant_record(log), config, _values(result, config.parameters))
+    pred = simulate_fn(plant_record(log), config, _values(result, config.parameters))
     return {
         "deformation": np.asarray(pred.deformation_m),
         "deformation_rate": np.asarray(pred.deformation_rate_m_per_s),

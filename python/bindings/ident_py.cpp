@@ -160,6 +160,28 @@ void DefineIdent(py::module_& m) {
       },
       py::arg("records"), py::arg("config"));
 
+  py::class_<Plant2DofConfig> p2(m, "Plant2DofConfig", "The 2-DOF plant model's setup.");
+  DefKeywordInit(p2);
+  p2.def_readwrite("parameters", &Plant2DofConfig::parameters)
+      .def_readwrite("terms", &Plant2DofConfig::terms)
+      .def_readwrite("substeps", &Plant2DofConfig::substeps)
+      .def_readwrite("estimate_initial_deformation",
+                     &Plant2DofConfig::estimate_initial_deformation);
+  m.def("default_plant_2dof_parameters", &DefaultPlant2DofParameters);
+  m.def("fit_plant_2dof", &FitPlant2Dof, py::arg("fit"), py::arg("validation"), py::arg("config"),
+        py::arg("options"), py::call_guard<py::gil_scoped_release>());
+  m.def("simulate_plant_2dof", &SimulatePlant2Dof, py::arg("record"), py::arg("config"),
+        py::arg("values"));
+  m.def(
+      "plant_2dof_residuals",
+      [](const std::vector<PlantRecord>& recs, const Plant2DofConfig& config) {
+        std::vector<double> r;
+        Eigen::MatrixXd j;
+        Plant2DofResiduals(recs, config, &r, &j);
+        return py::make_tuple(r, j);
+      },
+      py::arg("records"), py::arg("config"));
+
   m.def("smoothed_derivative", &SmoothedDerivative, py::arg("time_s"), py::arg("x"),
         py::arg("half_window"));
   m.def("apply_fit_to_plant_params", &ApplyFitToPlantParams, py::arg("result"), py::arg("base"),

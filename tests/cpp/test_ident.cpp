@@ -644,6 +644,140 @@ TEST(Plant1DofFit, BadInputRaisesConfigErrorNamingTheProblem) {
   EXPECT_NE(ErrorOf(fit(r)).find("fit[0].deformation_m: constant input"), std::string::npos);
 }
 
+// ---- 2-DOF plant fit
+// ------------------------------------------------------------------------------
+
+struct TruePlant2 {
+  double m_s = 14.0, m_d = 66.0, k_d = 42000.0, c_d = 700.0, k = 5200.0, c = 380.0, f_c = 30.0,
+         v_eps = 0.005, alpha = 3000.0, beta = 180.0, gamma = -60.0, k_u = 41.0;
+};
+
+std::vector<double> TrueValues(const TruePlant2& p) {
+  return {p.m_s,   p.m_d,   p.k_d, p.c_d,  p.k,     p.c, p.f_c,
+          p.v_eps, p.alpha, 1.0,   p.beta, p.gamma, 1.0, p.k_u};
+}
+
+PlantRecord MakePlant2(const TruePlant2& p, const PlantInput& in, double rate_hz, double duration_s,
+                       double noise_m = 0.0, unsigned seed = 1) {
+  PlantRecord r;
+  const int n = static_cast<int>(duration_s * rate_hz) + 1;
+  const double ts = 1.0 / rate_hz;
+  const int sub = 40;
+  const double h = ts / sub;
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  double s[5] = {0.0, 0.0, 0.0, 0.0, 0.0};  // x, ẋ, y, ẏ, z
+  auto rhs = [&](const double* y, double u, double a, double* d) {
+    const double cushion = p.k_d * y[2] + p.c_d * y[3];
+    const double f = cushion + p.k_u * u - p.k * y[0] - p.c * y[1] -
+                     p.f_c * std::tanh(y[1] / p.v_eps) - p.alpha * y[4];
+    const double seat_abs = f / p.m_s;  // ẍ_s
+    d[0] = y[1];
+    d[1] = seat_abs - a;
+    d[2] = y[3];
+    d[3] = -cushion / p.m_d - seat_abs;
+    d[4] = BwRate(y[1], y[4], p.beta, p.gamma);
+  };
+  for (int k = 0; k < n; ++k) {
+    const double t = k * ts;
+    r.time_s.push_back(t);
+    r.platform_acceleration_m_per_s2.push_back(in.a(t));
+    const double u = in.u(t);
+    r.command_V.push_back(u);
+    r.deformation_m.push_back(s[0] + noise_m * noise(rng));
+    for (int j = 0; j < sub; ++j) {
+      const double t0 = t + j * h;
+      double k1[5], k2[5], k3[5], k4[5], y[5];
+      rhs(s, u, in.a(t0), k1);
+      for (int i = 0; i < 5; ++i) y[i] = s[i] + h / 2 * k1[i];
+      rhs(y, u, in.a(t0 + h / 2), k2);
+      for (int i = 0; i < 5; ++i) y[i] = s[i] + h / 2 * k2[i];
+      rhs(y, u, in.a(t0 + h / 2), k3);
+      for (int i = 0; i < 5; ++i) y[i] = s[i] + h * k3[i];
+      rhs(y, u, in.a(t0 + h), k4);
+      for (int i = 0; i < 5; ++i) s[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    }
+  }
+  return r;
+}
+
+Plant2DofConfig Plant2StartAt(const std::vector<double>& start) {
+  Plant2DofConfig c;
+  for (std::size_t i = 0; i < start.size(); ++i)
+    if (!c.parameters[i].fixed) c.parameters[i].value = start[i];
+  c.parameters[1].value = TruePlant2{}.m_d;  // the weighed driver mass
+  return c;
+}
+
+TEST(Plant2DofFit, NoiseFreeFourDigitsAndNoisyWithinThreeStandardErrors) {
+  const TruePlant2 truth;
+  PlantInput small;
+  small.scale = 0.5;
+  const auto tv = TrueValues(truth);
+  const std::vector<PlantRecord> clean = {MakePlant2(truth, small, 500.0, 4.0),
+                                          MakePlant2(truth, PlantInput{}, 500.0, 4.0)};
+  ExpectSignificantDigits(FitPlant2Dof(clean, {}, Plant2StartAt(Near(tv)), FitOptions{}), tv, 1e-4);
+  const std::vector<PlantRecord> noisy = {MakePlant2(truth, small, 500.0, 4.0, 20e-6, 8),
+                                          MakePlant2(truth, PlantInput{}, 500.0, 4.0, 20e-6, 9)};
+  Plant2DofConfig defaults;
+  defaults.parameters[1].value = truth.m_d;
+  for (const Plant2DofConfig& config : {Plant2StartAt(Near(tv)), defaults}) {
+    const FitResult r = FitPlant2Dof(noisy, {}, config, FitOptions{});
+    ExpectWithinStdErrors(r, tv, 3.0);
+    EXPECT_EQ(r.model, "plant_2dof");
+  }
+}
+
+TEST(Plant2DofFit, JacobianMatchesCentralDifferences) {
+  const TruePlant2 truth;
+  const auto rec = MakePlant2(truth, PlantInput{}, 500.0, 2.0);
+  Plant2DofConfig c = Plant2StartAt(Near(TrueValues(truth)));
+  std::vector<double> r0;
+  Eigen::MatrixXd jac;
+  Plant2DofResiduals({rec}, c, &r0, &jac);
+  int col = 0;
+  for (std::size_t i = 0; i < c.parameters.size(); ++i) {
+    if (c.parameters[i].fixed) continue;
+    const double h = 1e-6 * c.parameters[i].scale;
+    Plant2DofConfig cp = c, cm = c;
+    cp.parameters[i].value += h;
+    cm.parameters[i].value -= h;
+    std::vector<double> rp, rm;
+    Plant2DofResiduals({rec}, cp, &rp, nullptr);
+    Plant2DofResiduals({rec}, cm, &rm, nullptr);
+    double scale = 0.0, err = 0.0;
+    for (std::size_t k = 0; k < r0.size(); ++k) {
+      const double fd = (rp[k] - rm[k]) / (2 * h);
+      scale = std::max(scale, std::abs(jac(k, col)));
+      err = std::max(err, std::abs(fd - jac(k, col)));
+    }
+    EXPECT_LE(err, 1e-6 * scale) << c.parameters[i].name;
+    ++col;
+  }
+  EXPECT_EQ(col, jac.cols());
+}
+
+TEST(Plant2DofFit, StiffDriverApproachesTheOneDofModel) {
+  // With a very stiff, damped cushion the 2-DOF response tends to the 1-DOF one with
+  // m = m_s + m_d (an independent structural check of the second model).
+  TruePlant2 p2;
+  p2.k_d = 2e6;  // cushion mode ≈ 66 Hz, y ≈ m_d·ẍ/k_d ≈ 1 % of x
+  p2.c_d = 8000.0;
+  TruePlant p1;
+  p1.m = p2.m_s + p2.m_d;
+  const auto rec = MakePlant(p1, PlantInput{}, 500.0, 3.0);
+  const auto pred2 = SimulatePlant2Dof(rec, Plant2DofConfig{}, TrueValues(p2));
+  const auto pred1 = SimulatePlant1Dof(rec, Plant1DofConfig{}, TrueValues(p1));
+  double err = 0.0, mag = 0.0;
+  for (std::size_t k = 0; k < rec.time_s.size(); ++k) {
+    err = std::max(err, std::abs(pred2.deformation_m[k] - pred1.deformation_m[k]));
+    mag = std::max(mag, std::abs(pred1.deformation_m[k]));
+  }
+  EXPECT_LT(err, 0.02 * mag);
+  EXPECT_GT(err, 1e-5 * mag);  // but not identical: the cushion still moves
+  EXPECT_GT(mag, 1e-3);
+}
+
 // ---- write-back
 // ----------------------------------------------------------------------------------
 

@@ -219,3 +219,57 @@ def test_component_fit_with_the_rate_derived_by_the_smoothing_differentiator(com
     used = ident.predict_component(no_rate, result)["deformation_rate"]
     direct = ident.smoothed_derivative(fit.column("time"), fit.column("deformation"), 5)
     np.testing.assert_array_equal(used, direct)
+
+
+def test_two_dof_fit_of_a_simulated_driver_on_a_cushion(tmp_path):
+    """activeseat.simulate() with a compliant driver (the 2-DOF plant), logged with laser noise:
+    the 2-DOF fit (m_d weighed, so fixed) recovers m_s, k_d, c_d and the rest within 3 standard
+    errors, and writes back a non-rigid parameter set."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "make_rig_logs", LOGS.parents[1] / "tools" / "make_rig_logs.py"
+    )
+    gen = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(gen)
+    plant = gen.true_plant()
+    plant.driver_seat.rigid_driver = False
+    plant.driver_seat.k_d_N_per_m = 40000.0
+    plant.driver_seat.c_d_N_s_per_m = 700.0
+    truth = dict(gen.true_values(plant)["plant"])
+    truth.update(
+        m_s_kg=plant.driver_seat.m_s_kg,
+        m_d_kg=plant.driver_seat.m_d_kg,
+        k_d_N_per_m=40000.0,
+        c_d_N_s_per_m=700.0,
+    )
+    command = gen.MultisineCommand([1.5, 1.0, 0.8], [1.1, 3.1, 5.9], [0.0, 1.0, 2.0])
+    logs = [
+        gen.plant_log(
+            plant,
+            {"plant": truth},
+            f"two_dof_{amp}",
+            ex.log_sweep(
+                1.0,
+                9.0,
+                acceleration_amplitude_m_per_s2=amp,
+                duration_s=4.0,
+                fade_in_s=0.5,
+                fade_out_s=0.5,
+            ),
+            "log sweep",
+            500.0,
+            4.0,
+            seed,
+            command,
+        )
+        for amp, seed in ((0.6, 31), (1.2, 32))
+    ]
+    result = ident.fit_plant(logs, model="2dof", initial={"m_d_kg": truth["m_d_kg"]})
+    _within_std_errors(result, truth)
+    assert result.model == "plant_2dof"
+    params = ident.to_plant_params(result)
+    assert not params.driver_seat.rigid_driver
+    assert params.driver_seat.k_d_N_per_m == pytest.approx(result.params["k_d_N_per_m"])
+    sim = ident.simulate_plant(logs[0], result)
+    assert np.sqrt(np.mean((sim["deformation"] - logs[0].column("deformation")) ** 2)) < 7e-6
