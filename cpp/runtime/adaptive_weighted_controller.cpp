@@ -61,6 +61,10 @@ void Validate(const AdaptiveWeightedConfig& c) {
                       "= " + std::to_string(static_cast<int>(c.acceleration_source)) +
                           " (not an AccelerationSource)");
   RequirePositive("u_max_V", c.u_max_V);
+  RequireNonNegative("friction_compensation_V", c.friction_compensation_V);
+  RequireFinite("friction_compensation_V", c.friction_compensation_V);
+  RequirePositive("friction_compensation_velocity_m_per_s",
+                  c.friction_compensation_velocity_m_per_s);
   if (!(c.slew_rate_V_per_s > 0.0))  // +inf (off) allowed; NaN, 0 and negative are not
     throw ConfigError("slew_rate_V_per_s",
                       "= " + FormatValue(c.slew_rate_V_per_s) + " (must be > 0, inf for off)");
@@ -145,7 +149,9 @@ ControlOutput AdaptiveWeightedController::Step(const SensorSignals& s) noexcept 
     x4 = x4_ + g4_ * (x4_target - x4_);
   }
 
-  const double u_law = cfg_.K[0] * x + cfg_.K[1] * xdot + cfg_.K[2] * x3 + cfg_.K[3] * x4;
+  const double u_law =
+      cfg_.K[0] * x + cfg_.K[1] * xdot + cfg_.K[2] * x3 + cfg_.K[3] * x4 +
+      cfg_.friction_compensation_V * std::tanh(xdot / cfg_.friction_compensation_velocity_m_per_s);
   if (!std::isfinite(u_law)) return Invalid(s, x, a);
   primed_ = true;
   x3_ = x3;

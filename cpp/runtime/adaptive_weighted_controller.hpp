@@ -64,6 +64,17 @@ struct AdaptiveWeightedConfig {
   /// The accelerometer that feeds x3. [R] driver (math.md §6 item 5).
   AccelerationSource acceleration_source = AccelerationSource::kDriver;
 
+  // ---- Friction compensation (outside the certificate) ---------------------------------------
+  /// f̂_c/k_u, amplitude of the Coulomb-friction feed-forward u_f = f̂_c/k_u·tanh(ẋ̂/v_f) added to
+  /// the law before saturation [V], finite and >= 0; 0 (default) disables it. It is *not* part of
+  /// the LMI design or its certificate: a bounded (|u_f| ≤ f̂_c/k_u) nonlinear term that cancels
+  /// the scissor's Coulomb friction, which otherwise locks the seat at small relative velocity
+  /// and transmits the platform motion (an isolation study found R over 2.5–3 Hz of 0.54–0.58
+  /// without it and 0.80–0.82 with f̂_c = 40 N on the nominal plant). Set it from identified f_c.
+  double friction_compensation_V = 0.0;
+  /// v_f, velocity scale of the tanh in the friction feed-forward [m/s], > 0. [A] 0.01 m/s.
+  double friction_compensation_velocity_m_per_s = 0.01;
+
   // ---- Output -----------------------------------------------------------------------------------
   /// u_max, command saturation |u| ≤ u_max [V], finite and > 0. Default F_max/k̄_u = 400 N /
   /// k_u(h0 + x_max) = 9.26 V (math.md §1.4, §5), which enforces |F_a| ≤ F_max.

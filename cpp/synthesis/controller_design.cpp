@@ -83,13 +83,13 @@ ControllerDesign DesignController(const PlantParams& plant, const DesignSpec& sp
                         ? IsolationTargetGain(spec, plant, options)
                         : Eigen::RowVector4d::Zero();
     const double gamma = (1.0 + options.delta) * d.gamma_min.gamma;
-    d.second_pass = SolveTheorem2TargetGain(plant, spec, gamma, options.second_pass_epsilon,
-                                            d.target_gain);
+    d.second_pass =
+        SolveTheorem2TargetGain(plant, spec, gamma, options.second_pass_epsilon, d.target_gain);
     step("second_pass");
     if (!d.second_pass.feasible()) {
       d.status = d.second_pass.status;
-      d.message = "pass 2 (" + std::string(DesignModeName(options.mode)) + " at gamma = " +
-                  FormatG(gamma) + ") failed: " + d.second_pass.message;
+      d.message = "pass 2 (" + std::string(DesignModeName(options.mode)) +
+                  " at gamma = " + FormatG(gamma) + ") failed: " + d.second_pass.message;
       return finish();
     }
     d.K = d.second_pass.K;
@@ -107,8 +107,9 @@ ControllerDesign DesignController(const PlantParams& plant, const DesignSpec& sp
     return finish();
   }
   d.status = SynthesisStatus::kFeasible;
-  d.message = std::string(DesignModeName(options.mode)) + " design: gamma_min = " +
-              FormatG(d.gamma_min.gamma) + " (epsilon = " + FormatG(d.gamma_min.epsilon) +
+  d.message = std::string(DesignModeName(options.mode)) +
+              " design: gamma_min = " + FormatG(d.gamma_min.gamma) +
+              " (epsilon = " + FormatG(d.gamma_min.epsilon) +
               "); level 1 certified gamma = " + FormatG(c.level1.gamma) + "; level 2 " +
               (!options.certify_full_box ? std::string("not attempted")
                : c.level2.certified()    ? "certified gamma = " + FormatG(c.level2.gamma)

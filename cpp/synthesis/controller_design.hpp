@@ -66,19 +66,17 @@ struct CertificationLevels {
   CertificationResult level2;  ///< Theorem 1 over FullBox (kNotRun if not attempted)
   /// The highest of 1 and 2 reached in sequence (0 if level 1 fails). Level 3 (frozen-vertex a
   /// posteriori checks) is reported separately.
-  int highest() const {
-    return level1.certified() ? (level2.certified() ? 2 : 1) : 0;
-  }
+  int highest() const { return level1.certified() ? (level2.certified() ? 2 : 1) : 0; }
 };
 
 /// Result of DesignController. Starts at kNotRun.
 struct ControllerDesign {
   SynthesisStatus status = SynthesisStatus::kNotRun;
   std::string message = "design not run";
-  DesignSpec spec;             ///< the spec the gain was synthesised on
-  DesignOptions options;       ///< the options used
-  SynthesisResult gamma_min;   ///< pass 1: γ_min over spec.epsilon_grid
-  SynthesisResult second_pass; ///< pass 2 (kNotRun for kGammaOptimal)
+  DesignSpec spec;              ///< the spec the gain was synthesised on
+  DesignOptions options;        ///< the options used
+  SynthesisResult gamma_min;    ///< pass 1: γ_min over spec.epsilon_grid
+  SynthesisResult second_pass;  ///< pass 2 (kNotRun for kGammaOptimal)
   Eigen::RowVector4d K = Eigen::RowVector4d::Constant(std::nan(""));  ///< the designed gain
   Eigen::RowVector4d target_gain = Eigen::RowVector4d::Zero();        ///< K_t of pass 2
   CertificationLevels certification;

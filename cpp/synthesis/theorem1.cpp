@@ -108,8 +108,11 @@ std::string UnstableDelayFreeVertex(const std::vector<Vertex>& vertices,
 
 }  // namespace
 
-CertificationResult CheckTheorem1(const DesignSpec& spec, const Eigen::RowVector4d& K, double gamma,
-                                  bool with_constraints, const SdpOptions& options) {
+namespace {
+
+CertificationResult CheckTheorem1Once(const DesignSpec& spec, const Eigen::RowVector4d& K,
+                                      double gamma, bool with_constraints,
+                                      const SdpOptions& options) {
   Validate(spec);
   Validate(options);
   RequirePositive("gamma", gamma);
@@ -208,6 +211,32 @@ CertificationResult CheckTheorem1(const DesignSpec& spec, const Eigen::RowVector
   return result;
 }
 
+}  // namespace
+
+CertificationResult CheckTheorem1(const DesignSpec& spec, const Eigen::RowVector4d& K, double gamma,
+                                  bool with_constraints, const SdpOptions& options) {
+  // DSDP's conditioning degrades with the safeguard box |y| ≤ y_bound (it stops early with an
+  // indefinite Schur matrix), while a certificate usually has modest entries: try the box
+  // 1e3, then 1e5, then options.y_bound, and keep the first certified answer (else the last).
+  CertificationResult r;
+  int iterations = 0, solves = 0;
+  double time_s = 0.0;
+  for (double y_bound : {1e3, 1e5, options.y_bound}) {
+    if (y_bound > options.y_bound) continue;
+    SdpOptions o = options;
+    o.y_bound = y_bound;
+    r = CheckTheorem1Once(spec, K, gamma, with_constraints, o);
+    iterations += r.iterations;
+    time_s += r.solve_time_s;
+    ++solves;
+    if (r.certified()) break;
+  }
+  r.iterations = iterations;
+  r.solve_time_s = time_s;
+  r.solve_count = solves;
+  return r;
+}
+
 CertificationResult CertifyGain(const DesignSpec& spec, const Eigen::RowVector4d& K,
                                 bool with_constraints, double rel_tol) {
   Validate(spec);
@@ -234,9 +263,17 @@ CertificationResult CertifyGain(const DesignSpec& spec, const Eigen::RowVector4d
   const Theorem1Lmis v =
       AddTheorem1(lmi, spec, vertices, Ks, -(g2e * Eye(kDisturbanceDim)), nullptr);
   lmi.Minimize(g2e);
-  const LmiSolution sol = lmi.Solve(DsdpSolver());
+  SdpOptions lb_options;
+  lb_options.y_bound = 1e3;  // see CheckTheorem1; γ ≤ 31 fits, larger γ falls back below
+  LmiSolution sol = lmi.Solve(DsdpSolver(), lb_options);
   int iterations = sol.sdp.iterations, solves = 1;
   double time_s = sol.sdp.solve_time_s;
+  if (sol.sdp.status != SdpStatus::kSolved) {
+    sol = lmi.Solve(DsdpSolver());
+    iterations += sol.sdp.iterations;
+    time_s += sol.sdp.solve_time_s;
+    ++solves;
+  }
   double gamma_lb = std::nan("");
   bool lb_ok = sol.sdp.y.size() > 0;
   if (lb_ok) {
@@ -255,7 +292,7 @@ CertificationResult CertifyGain(const DesignSpec& spec, const Eigen::RowVector4d
   };
   if (!lb_ok) {
     // No γ at all: confirm with the margin problem at a huge γ (its message says why).
-    CertificationResult r = CheckTheorem1(spec, K, 1e6, false);
+    CertificationResult r = CheckTheorem1Once(spec, K, 1e6, false, SdpOptions{});
     iterations += r.iterations;
     time_s += r.solve_time_s;
     ++solves;
@@ -270,7 +307,12 @@ CertificationResult CertifyGain(const DesignSpec& spec, const Eigen::RowVector4d
   }
 
   // From the lower bound upwards, with the constraints (or just (15) to confirm γ_lb).
+  // γ_lb is a true lower bound only at a verified optimum; DSDP often stops early (indefinite
+  // Schur matrix) at a feasible point, whose γ is then above the optimum: scan from below it.
+  const bool lb_exact = sol.sdp.status == SdpStatus::kSolved && sol.sdp.relative_gap <= 1e-6;
   std::vector<double> grid;
+  if (!lb_exact)
+    for (double f : {0.5, 0.7, 0.8, 0.9, 0.95}) grid.push_back(gamma_lb * f);
   for (double f : {1.0 + rel_tol, 1.01, 1.03, 1.1, 1.3, 1.6, 2.0, 3.0, 5.0, 10.0, 30.0, 100.0})
     grid.push_back(gamma_lb * f);
   CertificationResult best;
@@ -284,7 +326,7 @@ CertificationResult CertifyGain(const DesignSpec& spec, const Eigen::RowVector4d
         if (ok && (!best.certified() || g < best.gamma)) best = std::move(r);
         return ok;
       },
-      grid, rel_tol, gamma_lb);
+      grid, rel_tol, lb_exact ? gamma_lb : 0.25 * gamma_lb);
   if (!s.found) {
     CertificationResult r = CheckTheorem1(spec, K, grid.back(), with_constraints);
     ++solves;
@@ -294,8 +336,9 @@ CertificationResult CertifyGain(const DesignSpec& spec, const Eigen::RowVector4d
                 "]; " + r.message;
     return finish(r);
   }
-  best.message = "smallest certified gamma = " + FormatG(best.gamma) + " (lower bound from (15) " +
-                 FormatG(gamma_lb) + "); " + best.message;
+  best.message = "smallest certified gamma = " + FormatG(best.gamma) +
+                 " (from (15) alone: " + FormatG(gamma_lb) +
+                 (lb_exact ? ", verified optimum" : ", early stop") + "); " + best.message;
   return finish(best);
 }
 

@@ -54,8 +54,9 @@ CertificationResult CheckTheorem1(const DesignSpec& spec, const Eigen::RowVector
                                   bool with_constraints = true, const SdpOptions& options = {});
 
 /// The smallest γ that Theorem 1 certifies for K (within rel_tol): one SDP minimising γ² subject
-/// to (15) alone gives the lower bound γ_lb; with constraints, a scan from γ_lb·(1 + rel_tol)
-/// upwards to 100·γ_lb to the first certified γ is followed by bisection (SmallestFeasibleGamma).
+/// to (15) alone gives γ_lb (a lower bound when DSDP verifies its optimum; otherwise the scan
+/// starts at γ_lb/2); with constraints, a scan upwards to 100·γ_lb to the first certified γ is
+/// followed by bisection (SmallestFeasibleGamma).
 /// Returns the certified result (kFeasible, smallest γ), or kInfeasible with a message saying
 /// whether (15) itself or the constraints (16) fail. Timings and counts are summed.
 CertificationResult CertifyGain(const DesignSpec& spec, const Eigen::RowVector4d& K,

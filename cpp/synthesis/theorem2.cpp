@@ -143,7 +143,8 @@ SynthesisResult SolveTheorem2Impl(const PlantParams& plant, const DesignSpec& sp
     lmi.Minimize(te);
   } else {
     // (K̃ − K̃_t) X (K̃ − K̃_t)ᵀ ≤ μ as [[μ, Ỹ − K̃_t X], [*, X]] ⪰ 0; t is unused (fixed by t = 0).
-    for (int i = 0; i < 4; ++i) RequireFinite("target_gain[" + std::to_string(i) + "]", (*target)(i));
+    for (int i = 0; i < 4; ++i)
+      RequireFinite("target_gain[" + std::to_string(i) + "]", (*target)(i));
     const MatrixXd Kt = ScaleGain(*target, spec);
     con_target = SymmetricBlockMatrix({{te}, {(Ye - Kt * Xe).Transpose(), Xe}});
     lmi.AddLmi(con_target, LmiRelation::kPositiveSemidefinite, "target");
@@ -204,21 +205,20 @@ SynthesisResult SolveTheorem2Impl(const PlantParams& plant, const DesignSpec& sp
                             std::to_string(vertices.size()) + " vertices";
   if (ok) {
     result.status = SynthesisStatus::kFeasible;
-    result.message =
-        "feasible (" + where + "): max eig of phi = " + FormatG(worst_phi) +
-        (target != nullptr ? ", X-weighted distance to the target gain mu = " +
-                                 FormatG(sol.Value(te)(0, 0))
-                           : std::string()) +
-        "; " + sdp_info;
+    result.message = "feasible (" + where + "): max eig of phi = " + FormatG(worst_phi) +
+                     (target != nullptr ? ", X-weighted distance to the target gain mu = " +
+                                              FormatG(sol.Value(te)(0, 0))
+                                        : std::string()) +
+                     "; " + sdp_info;
   } else if (target != nullptr) {
     // Strict LMIs without a margin variable: DSDP's verified infeasibility is the evidence.
     result.status = sol.status() == SdpStatus::kInfeasible ? SynthesisStatus::kInfeasible
                                                            : SynthesisStatus::kNumericalTrouble;
-    result.message = std::string(result.status == SynthesisStatus::kInfeasible
-                                     ? "infeasible"
-                                     : "no verified point") +
-                     " (" + where + ", target-gain pass): min margin " +
-                     FormatG(result.MinMargin()) + "; " + sdp_info;
+    result.message =
+        std::string(result.status == SynthesisStatus::kInfeasible ? "infeasible"
+                                                                  : "no verified point") +
+        " (" + where + ", target-gain pass): min margin " + FormatG(result.MinMargin()) + "; " +
+        sdp_info;
   } else if (sol.status() == SdpStatus::kSolved || sol.status() == SdpStatus::kIterationLimit ||
              sol.status() == SdpStatus::kInfeasible) {
     // The margin problem is always feasible; at its (verified) optimum some Φ̄_i is not

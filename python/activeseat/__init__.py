@@ -7,11 +7,19 @@ The C++ core (``activeseat._core``) holds the models and algorithms; the modules
 (friction, hysteresis and plant identification from rig logs).
 """
 
-from activeseat import _core, ident, io
+from activeseat import _core, ident, io, synthesis
 from activeseat.ident import fit_component, fit_plant
 from activeseat.io import load_log, save_log
 from activeseat.params import PlantParams, load_params, save_params
 from activeseat.plant import SeatPlant, linear_design_model, to_statespace
+from activeseat.synthesis import (
+    Certification,
+    Design,
+    DesignOptions,
+    DesignSpec,
+    certify,
+    synthesize,
+)
 from activeseat.sim import (
     Controller,
     ControlOutput,
@@ -63,5 +71,12 @@ __all__ = [
     "save_log",
     "save_params",
     "simulate",
+    "synthesis",
+    "synthesize",
+    "certify",
+    "Certification",
+    "Design",
+    "DesignOptions",
+    "DesignSpec",
     "to_statespace",
 ]

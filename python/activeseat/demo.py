@@ -48,6 +48,7 @@ def _plots(out: Path, curves, analytic, runs, h1, em_class: str) -> list[str]:
         fig.savefig(out / name, dpi=120)
         plt.close(fig)
         files.append(name)
+
     fig, ax = plt.subplots(figsize=(7, 4.2))
     for c in curves:
         ax.semilogx(c.frequency, c.magnitude, "o-", ms=3, label=c.label)

@@ -11,6 +11,7 @@ void DefineMetrics(py::module_& m);
 void DefineSynthesis(py::module_& m);
 void DefineRuntime(py::module_& m);
 void DefinePosterior(py::module_& m);
+void DefineDesign(py::module_& m);
 void DefineIdent(py::module_& m);
 }  // namespace activeseat::bindings
 
@@ -24,5 +25,6 @@ PYBIND11_MODULE(_core, m) {
   activeseat::bindings::DefineSynthesis(m);
   activeseat::bindings::DefineRuntime(m);  // after Sim (Controller) and Synthesis (enums)
   activeseat::bindings::DefinePosterior(m);
+  activeseat::bindings::DefineDesign(m);  // after Posterior (DesignSpec)
   activeseat::bindings::DefineIdent(m);
 }

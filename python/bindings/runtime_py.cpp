@@ -79,6 +79,9 @@ void DefineRuntime(py::module_& m) {
       .def_readwrite("fixed_rho", &Cfg::fixed_rho)
       .def_readwrite("rate_filter_hz", &Cfg::rate_filter_hz)
       .def_readwrite("acceleration_source", &Cfg::acceleration_source)
+      .def_readwrite("friction_compensation_V", &Cfg::friction_compensation_V)
+      .def_readwrite("friction_compensation_velocity_m_per_s",
+                     &Cfg::friction_compensation_velocity_m_per_s)
       .def_readwrite("u_max_V", &Cfg::u_max_V)
       .def_readwrite("slew_rate_V_per_s", &Cfg::slew_rate_V_per_s)
       .def_readwrite("enable_ramp_s", &Cfg::enable_ramp_s)

@@ -465,5 +465,25 @@ TEST(AdaptiveWeighted, ConfigFromSpecTakesTheDesignFields) {
   EXPECT_NEAR(AdaptiveWeightedConfig{}.u_max_V, 9.26, 0.005);
 }
 
+TEST(AdaptiveWeighted, FrictionCompensationIsTanhOfTheEstimatedRate) {
+  // A deformation ramp x = v·t: the band-limited derivative settles to v exactly (a ramp's
+  // Tustin derivative is exact after the transient), so u = f/k_u·tanh(v/v_f) with K = 0.
+  AdaptiveWeightedConfig c = Probe({0.0, 0.0, 0.0, 0.0});
+  c.friction_compensation_V = 0.9;
+  c.friction_compensation_velocity_m_per_s = 0.01;
+  c.enable_ramp_s = 0.0;
+  for (double v : {-0.02, 0.004, 0.05}) {
+    AdaptiveWeightedController ctrl(c);
+    double u = 0.0;
+    for (int k = 0; k < 500; ++k) u = ctrl.Step(Sensors(k * kTs, v * k * kTs)).command_V;
+    EXPECT_NEAR(u, 0.9 * std::tanh(v / 0.01), 1e-9) << "v = " << v;
+  }
+  c.friction_compensation_V = -1.0;
+  EXPECT_THROW(Validate(c), ConfigError);
+  c.friction_compensation_V = 1.0;
+  c.friction_compensation_velocity_m_per_s = 0.0;
+  EXPECT_THROW(Validate(c), ConfigError);
+}
+
 }  // namespace
 }  // namespace activeseat

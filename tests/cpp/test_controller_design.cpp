@@ -52,9 +52,9 @@ double Transmissibility(const DesignSpec& spec, const Eigen::RowVector4d& K, dou
   const Eigen::Matrix4d Acl = s.A + s.B * K;
   const Eigen::Vector4cd x = (cd(0.0, w) * Eigen::Matrix4cd::Identity() - Acl.cast<cd>())
                                  .partialPivLu()
-                                 .solve(s.E.col(0).cast<cd>());  // per unit ẍ_b
+                                 .solve(s.E.col(0).cast<cd>());         // per unit ẍ_b
   const cd xddot_rel = (Acl.row(1).cast<cd>() * x)(0) + cd(s.E(1, 0));  // ẍ, row 2 of the loop
-  return std::abs(xddot_rel + 1.0);                                // absolute = ẍ + ẍ_b
+  return std::abs(xddot_rel + 1.0);                                     // absolute = ẍ + ẍ_b
 }
 
 TEST(ControllerDesign, IsolationDesignMatchesTheCvxpyReference) {

@@ -1,0 +1,200 @@
+"""Delay-robust H∞ synthesis and certification (math.md §2–3), on top of ``cpp/synthesis``.
+
+``synthesize(params, spec)`` runs the two-pass design of the C++ ``DesignController`` (γ_min over
+the ε grid, then the isolation-oriented second pass), certifies the gain at levels 1 and 2
+(Theorem 1) and runs the level-3 a posteriori checks (``check_posterior``) at every vertex of
+the full box. ``certify(K, params, spec)`` does the certification part for any gain. The C++ doc
+comments (``controller_design.hpp``, ``theorem1.hpp``, ``posterior_check.hpp``) are the reference;
+this module only chooses defaults, shows a progress bar and bundles the results.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from activeseat import _core
+from activeseat.params import PlantParams, load_params
+
+DesignSpec = _core.DesignSpec
+DesignOptions = _core.DesignOptions
+DesignMode = _core.DesignMode
+SynthesisStatus = _core.SynthesisStatus
+
+
+def _plant(params) -> PlantParams:
+    return params if isinstance(params, PlantParams) else load_params(params)
+
+
+def default_spec(params="paper_nominal") -> DesignSpec:
+    """The shipped default design spec for ``params``: ``isolation_design_spec`` (variant-B
+    acceleration filter with its pole at 0.16 Hz, w_max = 0.01, the level-1 box)."""
+    return _core.isolation_design_spec(_plant(params))
+
+
+@dataclass
+class Certification:
+    """Certification of one gain, never more than was proven.
+
+    ``level1`` and ``level2`` are Theorem 1 results (``CertificationResult``) over the ρ-robust
+    box and the full box; ``posterior`` is the level-3 ``PosteriorCheckResult`` over every vertex
+    of the full box (exact-delay stability on a τ grid, exact-delay H∞ against the certified γ at
+    the covered vertices, worst-case |u| and |x|). ``levels`` lists the levels reached.
+    """
+
+    K: np.ndarray
+    level1: object
+    level2: object | None
+    posterior: object | None
+
+    @property
+    def levels(self) -> list[int]:
+        out = []
+        if self.level1.certified:
+            out.append(1)
+            if self.level2 is not None and self.level2.certified:
+                out.append(2)
+        if self.posterior is not None and self.posterior.passed():
+            out.append(3)
+        return out
+
+    @property
+    def gamma(self) -> float:
+        """The certified γ of the highest Theorem-1 level reached (NaN if none)."""
+        if self.level2 is not None and self.level2.certified and self.level1.certified:
+            return self.level2.gamma
+        return self.level1.gamma if self.level1.certified else float("nan")
+
+    def summary(self) -> str:
+        lines = [f"K = {np.array2string(np.asarray(self.K), precision=5)}"]
+        lines.append(
+            "level 1 (rho-robust box): "
+            + (f"certified, gamma = {self.level1.gamma:.4g}" if self.level1.certified else "no")
+        )
+        if self.level2 is not None:
+            lines.append(
+                "level 2 (full box): "
+                + (
+                    f"certified, gamma = {self.level2.gamma:.4g}"
+                    if self.level2.certified
+                    else "not reached"
+                )
+            )
+        if self.posterior is not None:
+            lines.append(
+                "level 3 (frozen vertices): "
+                + ("passed" if self.posterior.passed() else "FAILED")
+                + f" — {self.posterior.message}"
+            )
+        return "\n".join(lines)
+
+
+@dataclass
+class Design:
+    """Result of ``synthesize``: the C++ ``ControllerDesign`` and the full certification."""
+
+    design: object
+    certification: Certification
+
+    @property
+    def ok(self) -> bool:
+        return bool(self.design.ok)
+
+    @property
+    def K(self) -> np.ndarray:
+        return np.asarray(self.design.K).ravel()
+
+    @property
+    def spec(self) -> DesignSpec:
+        return self.design.spec
+
+    def summary(self) -> str:
+        d = self.design
+        return f"{d.message}\n{self.certification.summary()}\ndesign time {d.total_time_s:.2f} s"
+
+
+def _posterior(K, plant: PlantParams, spec: DesignSpec, level1, level2):
+    opts = _core.PosteriorCheckOptions()
+    if level2 is not None and level2.certified:
+        opts.gamma = level2.gamma  # every vertex of the full box is covered
+    elif level1.certified:
+        opts.gamma = level1.gamma
+        opts.certified_spec = _core.rho_robust_box(spec, plant)
+    return _core.check_posterior(np.asarray(K, dtype=float), _core.full_box(spec, plant), opts)
+
+
+def certify(
+    K, params="paper_nominal", spec: DesignSpec | None = None, *, full_box=True, posterior=True
+) -> Certification:
+    """Certify the gain ``K`` (physical units [V/m, V·s/m, V·s²/m, V/m]) for the weights of
+    ``spec`` (default ``default_spec(params)``): level 1, level 2 (if ``full_box``) and the level-3
+    a posteriori checks (if ``posterior``)."""
+    plant = _plant(params)
+    spec = spec if spec is not None else default_spec(plant)
+    K = np.asarray(K, dtype=float).ravel()
+    if K.shape != (4,):
+        raise ValueError(f"K has shape {K.shape} (must be 4 gains)")
+    levels = _core.certify_levels(plant, spec, K, full_box)
+    level2 = levels.level2 if full_box else None
+    post = _posterior(K, plant, spec, levels.level1, level2) if posterior else None
+    return Certification(K, levels.level1, level2, post)
+
+
+def synthesize(
+    params="paper_nominal",
+    spec: DesignSpec | None = None,
+    options: DesignOptions | None = None,
+    *,
+    posterior: bool = True,
+    progress: bool = True,
+) -> Design:
+    """Design the controller for ``params`` (a PlantParams or a shipped name / TOML path):
+    the C++ ``design_controller`` (γ_min, second pass, levels 1–2) and the level-3 checks.
+
+    ``spec`` defaults to ``default_spec(params)`` and ``options`` to ``DesignOptions()`` (isolation
+    mode, δ = 1, second-pass ε = 1). An infeasible design is a status (``Design.ok`` is False),
+    never an exception; invalid input raises ``ValueError`` naming the field."""
+    plant = _plant(params)
+    spec = spec if spec is not None else default_spec(plant)
+    options = options if options is not None else DesignOptions()
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+
+        total = 2 + (options.mode != DesignMode.gamma_optimal) + options.certify_full_box
+        bar = tqdm(total=total + int(posterior), desc="synthesis", unit="stage", leave=False)
+
+    def tick(stage: str, done: int, total: int) -> None:
+        if bar is not None:
+            bar.set_postfix_str(stage)
+            bar.update(1)
+
+    try:
+        d = _core.design_controller(plant, spec, options, tick if bar is not None else None)
+        level2 = d.certification.level2 if options.certify_full_box else None
+        post = None
+        if posterior and d.ok:
+            post = _posterior(d.K, plant, spec, d.certification.level1, level2)
+            tick("posterior", 0, 0)
+    finally:
+        if bar is not None:
+            bar.close()
+    return Design(d, Certification(np.asarray(d.K).ravel(), d.certification.level1, level2, post))
+
+
+def closed_loop_transmissibility(K, system, f_hz, tau_s: float = 0.0) -> np.ndarray:
+    """|T(f)| = |absolute acceleration / base acceleration| of the linear closed loop
+    ẋ = A x + B K x(t − τ) + E w of one ``AugmentedSystem`` (e.g. a ``Vertex.system``), with the
+    exact constant delay e^{−jωτ} and no actuator lag: the design model's view of isolation."""
+    A, B, E = np.asarray(system.A), np.asarray(system.B).reshape(4, 1), np.asarray(system.E)
+    K = np.asarray(K, dtype=float).reshape(1, 4)
+    out = []
+    for f in np.atleast_1d(np.asarray(f_hz, dtype=float)):
+        w = 2 * np.pi * f
+        d = np.exp(-1j * w * tau_s)
+        Acl = A + d * (B @ K)
+        x = np.linalg.solve(1j * w * np.eye(4) - Acl, E[:, 0])
+        xddot_rel = Acl[1] @ x + E[1, 0]
+        out.append(abs(xddot_rel + 1.0))
+    return np.asarray(out)

@@ -1,0 +1,114 @@
+"""activeseat.synthesize / certify and the C++ Theorem 1–2 bindings, cross-checked against the
+independent cvxpy/CLARABEL formulation in lmi_reference.py (a second solver and a second
+implementation of the same LMIs), as issue 3 asks: γ_min within 1 %, and each side's gain passes
+the other side's Theorem 1."""
+
+from __future__ import annotations
+
+import math
+
+import lmi_reference as ref
+import numpy as np
+import pytest
+
+import activeseat as asx
+from activeseat import _core
+
+
+@pytest.fixture(scope="module")
+def plant():
+    return asx.load_params("paper_nominal")
+
+
+@pytest.fixture(scope="module")
+def nominal(plant):
+    spec = _core.nominal_design_spec(plant)
+    spec.epsilon_grid = [1.0]
+    return spec
+
+
+@pytest.fixture(scope="module")
+def cxx_gamma_min(plant, nominal):
+    return _core.minimize_gamma(plant, nominal, 1e-3)
+
+
+@pytest.fixture(scope="module")
+def ref_gamma_min():
+    return ref.gamma_min(ref.nominal_spec(), eps_grid=[1.0])
+
+
+def test_gamma_min_agrees_with_cvxpy_within_one_percent(cxx_gamma_min, ref_gamma_min):
+    assert cxx_gamma_min.feasible, cxx_gamma_min.message
+    assert cxx_gamma_min.status == asx.synthesis.SynthesisStatus.feasible
+    assert cxx_gamma_min.gamma == pytest.approx(ref_gamma_min.gamma_min, rel=0.01)
+
+
+def test_each_sides_gain_passes_the_other_sides_theorem1(plant, nominal, cxx_gamma_min):
+    gamma = 1.2 * cxx_gamma_min.gamma
+    cxx = _core.solve_theorem2(plant, nominal, gamma, 1.0)
+    assert cxx.feasible, cxx.message
+    cvx = ref.theorem2_feasible(gamma, eps=1.0, spec=ref.nominal_spec())
+    assert cvx.feasible, cvx.status
+    # C++ gain through the cvxpy Theorem 1, cvxpy gain through the C++ Theorem 1.
+    assert ref.theorem1_check(np.asarray(cxx.K).ravel(), gamma, spec=ref.nominal_spec()).feasible
+    c1 = _core.check_theorem1(nominal, np.asarray(cvx.K).ravel(), gamma)
+    assert c1.certified, c1.message
+
+
+def test_certify_rejects_a_destabilising_gain(plant):
+    cert = asx.certify([0.0, 60.0, 0.0, 0.0], plant, full_box=False)
+    assert not cert.level1.certified
+    assert cert.level1.status == asx.synthesis.SynthesisStatus.infeasible
+    assert cert.posterior is not None and not cert.posterior.passed()
+    assert cert.levels == []
+    assert math.isnan(cert.gamma)
+
+
+@pytest.fixture(scope="module")
+def default_design(plant):
+    return asx.synthesize(plant, progress=False)
+
+
+def test_default_design_is_certified_at_levels_1_and_3(default_design):
+    d = default_design
+    assert d.ok, d.design.message
+    levels = d.certification.levels
+    assert 1 in levels and 3 in levels, d.summary()
+    # The independent cvxpy study found no common-Lyapunov certificate over the full box with
+    # rho in [0.1, 1] at any gamma, even without the constraints: level 2 must not be claimed.
+    assert 2 not in levels, d.summary()
+    post = d.certification.posterior
+    assert post.all_stable and post.hinf_within_gamma and post.within_limits
+    assert d.certification.gamma == pytest.approx(d.certification.level1.gamma)
+
+
+def test_cvxpy_certifies_the_default_gain_on_the_level1_box(default_design):
+    d = default_design
+    s = d.spec
+    rspec = ref.nominal_spec(
+        variant="B",
+        k1=s.k1,
+        k2=s.k2,
+        w_max=s.w_max,
+        k_u=(s.k_u_N_per_V.min, s.k_u_N_per_V.max),
+    )
+    gamma = d.certification.level1.gamma * 1.01
+    assert ref.theorem1_check(d.K, gamma, spec=rspec).feasible
+
+
+@pytest.mark.parametrize(
+    ("field", "value"),
+    [("a_rho", 0.0), ("tau_bar_s", -0.01), ("w_max", math.nan), ("omega_c_rad_per_s", -1.0)],
+)
+def test_malformed_spec_raises_value_error_naming_the_field(plant, field, value):
+    spec = asx.synthesis.default_spec(plant)
+    setattr(spec, field, value)
+    with pytest.raises(ValueError, match=field):
+        asx.synthesize(plant, spec, progress=False)
+
+
+def test_empty_box_raises_value_error_naming_the_interval(plant):
+    spec = asx.synthesis.default_spec(plant)
+    spec.m_d_kg = _core.Interval(min=70.0, max=60.0)
+    with pytest.raises(ValueError, match="m_d_kg"):
+        asx.certify([0.0, 0.0, 0.0, 0.0], plant, spec)
