@@ -94,7 +94,9 @@ if(ACTIVESEAT_BUILD_PYTHON)
   install(TARGETS _core LIBRARY DESTINATION activeseat COMPONENT python)
 endif()
 
-# Shipped parameter sets travel inside the wheel (activeseat.params.data_dir finds them there).
+# Shipped parameter sets travel inside the wheel (activeseat.params.data_dir finds them there),
+# and so do the synthetic rig logs (activeseat.io.rig_logs_dir; notebook 04, `activeseat fit`).
 if(ACTIVESEAT_BUILD_PYTHON)
   install(DIRECTORY data/params DESTINATION activeseat/data COMPONENT python)
+  install(DIRECTORY data/rig_logs DESTINATION activeseat/data COMPONENT python)
 endif()

@@ -43,6 +43,7 @@ demo: build
 bench: build
 	$(BUILD_DIR)/activeseat_bench --benchmark_min_time=0.5
 	$(PY) bench/bench_sim_vs_scipy.py
+	$(PY) bench/bench_ident_vs_scipy.py
 
 format:
 	clang-format -i $$(git ls-files 'cpp/*.hpp' 'cpp/*.cpp' 'python/bindings/*.cpp' 'tests/cpp/*.cpp' 'bench/*.cpp')

@@ -5,7 +5,7 @@ identification-friendly structure — rigid driver, linear spring, constant forc
 actuator low-pass, zero delay, smooth friction — and perturbed values), sampled at 500 Hz or
 1 kHz, with Gaussian sensor noise and quantisation added to the logged signals. The metadata of
 every file records its provenance (this script, the excitation, the sensors) and the true values
-in the names of the fits (activeseat.ident).
+in the names of the fits (activeseat.identify).
 
     .venv/bin/python tools/make_rig_logs.py [--out data/rig_logs]
 

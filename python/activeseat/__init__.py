@@ -3,12 +3,12 @@
 The C++ core (``activeseat._core``) holds the models and algorithms; the modules here are thin:
 ``params`` (TOML parameter sets), ``plant`` (models), ``excitation`` (platform motions),
 ``sim`` (the sampled-data simulator; the runtime controllers are exported here), ``metrics``
-(ISO 2631 weighting, VDV, SEAT, transmissibility), ``io`` (rig logs, CSV/HDF5) and ``ident``
+(ISO 2631 weighting, VDV, SEAT, transmissibility), ``io`` (rig logs, CSV/HDF5) and ``identify``
 (friction, hysteresis and plant identification from rig logs).
 """
 
-from activeseat import _core, ident, io
-from activeseat.ident import fit_component, fit_plant
+from activeseat import _core, identify, io
+from activeseat.identify import fit_component, fit_plant
 from activeseat.io import load_log, save_log
 from activeseat.params import PlantParams, load_params, save_params
 from activeseat.plant import SeatPlant, linear_design_model, to_statespace
@@ -55,7 +55,7 @@ __all__ = [
     "SimulationResult",
     "fit_component",
     "fit_plant",
-    "ident",
+    "identify",
     "io",
     "linear_design_model",
     "load_log",

@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import argparse
+import json
 import sys
+from pathlib import Path
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
@@ -22,6 +24,80 @@ def _cmd_params(args: argparse.Namespace) -> int:
     return 0
 
 
+def _name_values(items: list[str], option: str, need_value: bool) -> dict[str, float | None]:
+    out: dict[str, float | None] = {}
+    for item in items or ():
+        name, sep, value = item.partition("=")
+        name = name.strip()
+        if not name or (need_value and not sep):
+            raise ValueError(f"{option} {item!r}: expected NAME=VALUE")
+        try:
+            out[name] = float(value) if sep else None
+        except ValueError:
+            raise ValueError(f"{option} {item!r}: '{value}' is not a number") from None
+    return out
+
+
+def _fit_outputs(out: str, stem: str) -> tuple[Path, Path, Path]:
+    """(params TOML, overlay PNG, JSON report): ``out`` is a folder, or a ``.toml`` path (the
+    plot and the report beside it)."""
+    path = Path(out)
+    if path.suffix.lower() == ".toml":
+        path.parent.mkdir(parents=True, exist_ok=True)
+        base = path.with_suffix("")
+    else:
+        path.mkdir(parents=True, exist_ok=True)
+        base = path / stem
+        path = base.with_suffix(".toml")
+    return path, base.with_name(base.name + "_overlay.png"), base.with_suffix(".json")
+
+
+def _cmd_fit(args: argparse.Namespace) -> int:
+    from activeseat import identify, io
+
+    logs = [io.load_log(p) for p in args.logs]
+    validation = [io.load_log(p) for p in args.validation or ()]
+    schemas = {log.schema for log in logs}
+    if len(schemas) != 1:
+        raise ValueError(f"fit: the logs mix schemas {sorted(schemas)}")
+    model = args.model or ("component" if schemas == {"component"} else "1dof")
+    initial = _name_values(args.set, "--set", need_value=True)
+    fix = _name_values(args.fix, "--fix", need_value=False)
+    initial.update({k: v for k, v in fix.items() if v is not None})
+    common = dict(
+        validation=validation or None,
+        initial=initial,
+        fixed=list(fix),
+        free=args.free or None,
+        loss=args.loss,
+        num_starts=args.starts,
+        seed=args.seed,
+        progress=False if args.no_progress else None,
+    )
+    if args.loss_scale is not None:
+        common["loss_scale"] = args.loss_scale
+    if model == "component":
+        result = identify.fit_component(logs, h0_m=args.h0, **common)
+    else:
+        if args.h0 is not None:
+            raise ValueError("fit: --h0 applies to component logs only")
+        result = identify.fit_plant(logs, model=model, **common)
+    print(result.report())
+    stem = f"identified_{result.model}"
+    toml_path, png_path, json_path = _fit_outputs(args.out, stem)
+    json_path.write_text(json.dumps(result.to_dict(), indent=2, ensure_ascii=False) + "\n")
+    identify.plot_fit(result, logs, png_path, validation=validation)
+    print(f"\nfit report: {json_path}\noverlay plot: {png_path}")
+    if not result.ok:
+        print(
+            f"activeseat: fit not usable ({result.status.name}); no params written", file=sys.stderr
+        )
+        return 1
+    identify.save_fit_params(result, toml_path, base=args.base)
+    print(f"identified params: {toml_path}  (base: {args.base})")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     from activeseat import __version__
 
@@ -36,6 +112,43 @@ def main(argv: list[str] | None = None) -> int:
     params = sub.add_parser("params", help="print a parameter set as TOML")
     params.add_argument("name", help="shipped set (paper_nominal, ...) or a TOML path")
     params.set_defaults(func=_cmd_params)
+    fit = sub.add_parser(
+        "fit",
+        help="identify friction/hysteresis or the plant from rig logs; write params and plots",
+        description="Fits the component model (component logs) or the 1-DOF/2-DOF plant (plant "
+        "logs, output error) with Ceres, prints the report table, saves an overlay plot of "
+        "measured and fitted data and writes the identified values into a params TOML.",
+    )
+    fit.add_argument("logs", nargs="+", metavar="LOG", help="rig log(s) (.csv/.h5), fitted jointly")
+    fit.add_argument(
+        "--model",
+        choices=("component", "1dof", "2dof"),
+        help="model structure (default: component for component logs, 1dof for plant logs)",
+    )
+    fit.add_argument(
+        "--out",
+        default="out/fit",
+        help="output folder, or a .toml path for the params (plot beside it; default: out/fit)",
+    )
+    fit.add_argument("--validation", action="append", metavar="LOG", help="held-out log")
+    fit.add_argument("--base", default="paper_nominal", help="params the fit is written into")
+    fit.add_argument("--starts", type=int, default=4, help="multi-start count (default: 4)")
+    fit.add_argument("--seed", type=int, default=1, help="seed of the random starts")
+    fit.add_argument("--loss", default="trivial", choices=("trivial", "huber", "cauchy"))
+    fit.add_argument("--loss-scale", type=float, help="robust loss scale [N or m]")
+    fit.add_argument(
+        "--set", action="append", metavar="NAME=VALUE", help="start value of a parameter"
+    )
+    fit.add_argument(
+        "--fix",
+        action="append",
+        metavar="NAME[=VALUE]",
+        help="hold a parameter fixed (e.g. the weighed mass: --fix m_kg=83)",
+    )
+    fit.add_argument("--free", action="append", metavar="NAME", help="free a parameter (e.g. n)")
+    fit.add_argument("--h0", type=float, help="equilibrium height h0 [m] for height logs")
+    fit.add_argument("--no-progress", action="store_true", help="no progress bar")
+    fit.set_defaults(func=_cmd_fit)
     args = parser.parse_args(argv)
     try:
         return args.func(args)

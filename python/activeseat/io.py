@@ -4,8 +4,10 @@ This is the format the rig daemon writes. A log is one record (one experiment) w
 ``schema``:
 
 ``component`` (force–motion test of the friction/hysteresis element, math.md §4, eqs. 42–43)
-    ``time`` [s], ``deformation`` [m], ``force`` [N] (positive opposing extension), and optionally
-    ``deformation_rate`` [m/s] (otherwise derived by the smoothing differentiator).
+    ``time`` [s], ``force`` [N] (positive opposing extension), the motion as ``deformation`` [m]
+    or as the suspension ``height`` [m] (h = h0 + x, math.md §1; the fits need h0, from the
+    metadata key ``h0_m`` [m] or given to them), and optionally ``deformation_rate`` [m/s]
+    (otherwise derived by the smoothing differentiator).
 ``plant`` (the seat driven by the platform and/or the actuator)
     ``time`` [s], ``deformation`` [m] (x = x_s − x_b), and at least one input:
     ``platform_acceleration`` [m/s²] and/or ``command`` [V]. Optional extra columns use the
@@ -47,6 +49,7 @@ FORMAT_VERSION = 1
 COLUMN_UNITS: dict[str, str] = {
     "time": "s",
     "deformation": "m",
+    "height": "m",
     "deformation_rate": "m/s",
     "force": "N",
     "platform_acceleration": "m/s²",
@@ -61,7 +64,7 @@ COLUMN_UNITS: dict[str, str] = {
 
 #: Required columns per schema, and the groups of which at least one column is required.
 SCHEMAS: dict[str, dict[str, tuple[str, ...]]] = {
-    "component": {"required": ("time", "deformation", "force"), "any_of": ()},
+    "component": {"required": ("time", "force"), "any_of": ("deformation", "height")},
     "plant": {
         "required": ("time", "deformation"),
         "any_of": ("platform_acceleration", "command"),
@@ -205,12 +208,31 @@ def _read_hdf5(path: Path) -> RigLog:
     return _finish(pd.DataFrame(columns), metadata, path)
 
 
+def rig_logs_dir() -> Path:
+    """The folder of the shipped synthetic rig logs (``data/rig_logs``: installed copy inside
+    the package first, then the repository's)."""
+    from activeseat.params import data_dir
+
+    return data_dir() / "rig_logs"
+
+
+def shipped_logs() -> list[str]:
+    """File names of the shipped synthetic rig logs (see tools/make_rig_logs.py)."""
+    folder = rig_logs_dir()
+    if not folder.is_dir():
+        return []
+    return sorted(p.name for p in folder.iterdir() if p.suffix.lower() in (".csv", ".h5", ".hdf5"))
+
+
 def load_log(path: str | Path) -> RigLog:
     """Loads a rig log (``.csv``, ``.h5`` or ``.hdf5``) into a :class:`RigLog` — a DataFrame of
-    the columns plus the metadata; ``data, meta = load_log(path)`` also works. Raises
+    the columns plus the metadata; ``data, meta = load_log(path)`` also works. A bare file name
+    that is not an existing file but one of :func:`shipped_logs` loads the shipped log. Raises
     ValueError for an unknown format or schema, missing or unknown columns, wrong units or
     non-numeric data. NaN values and bad time bases are left for the fits to report."""
     path = Path(path)
+    if not path.is_file() and path.parent == Path(".") and path.name in shipped_logs():
+        path = rig_logs_dir() / path.name
     if not path.is_file():
         raise ValueError(f"log file not found: {path}")
     suffix = path.suffix.lower()

@@ -1,4 +1,4 @@
-"""Identification from the shipped synthetic rig logs (activeseat.ident), by the Ceres NIST rule
+"""Identification from the shipped synthetic rig logs (activeseat.identify), by the Ceres NIST rule
 on noisy data: every fitted parameter within 3 standard errors of the true value recorded in the
 log (made by activeseat.simulate, an independent model implementation), from the default start
 and from a far one. The noise-free 4-digit checks and the Jacobian checks are in
@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import activeseat
-from activeseat import _core, ident, io
+from activeseat import _core, identify, io
 from activeseat import excitation as ex
 from activeseat.params import load_params
 
@@ -37,7 +37,7 @@ def plant_logs():
 def plant_fit(plant_logs):
     fit, val = plant_logs
     truth = fit[0].metadata["true_values"]
-    return ident.fit_plant(fit, validation=val, initial={"m_kg": truth["m_kg"]})
+    return identify.fit_plant(fit, validation=val, initial={"m_kg": truth["m_kg"]})
 
 
 def _within_std_errors(result, truth, k=3.0):
@@ -68,7 +68,7 @@ def test_component_fit_matches_truth_within_three_std_errors(component_logs, sta
     kwargs = (
         {"initial": FAR_COMPONENT, "num_starts": 8, "progress": False} if start == "far" else {}
     )
-    result = ident.fit_component(fit, validation=val, **kwargs)
+    result = identify.fit_component(fit, validation=val, **kwargs)
     _within_std_errors(result, fit.metadata["true_values"])
     # σ̂ recovers the load cell's noise (1 N, plus 0.05 N quantisation).
     assert result.residual_std == pytest.approx(1.0, rel=0.1)
@@ -88,7 +88,7 @@ def test_plant_fit_over_two_experiments_matches_truth_and_validates(plant_fit, p
     assert np.isfinite(plant_fit.validation_nrmse) and plant_fit.validation_nrmse < 1e-3
     assert set(plant_fit.params) >= {"x0_m[0]", "x0_m[1]"}
     # The fitted model reproduces the held-out (platform-only, 500 Hz) record.
-    sim = ident.simulate_plant(val, plant_fit)
+    sim = identify.simulate_plant(val, plant_fit)
     resid = sim["deformation"] - val.column("deformation")
     assert np.sqrt(np.mean(resid**2)) < 2 * 5e-6 + 1e-6
 
@@ -107,7 +107,7 @@ def test_plant_fit_from_a_far_start_with_multistart(plant_logs):
         "k_u_N_per_V": 100.0,
     }
     short = [io.make_log(log.data.iloc[:3001], log.metadata) for log in fit]
-    result = ident.fit_plant(short, initial=far, num_starts=10, substeps=1, progress=False)
+    result = identify.fit_plant(short, initial=far, num_starts=10, substeps=1, progress=False)
     _within_std_errors(result, truth)
 
 
@@ -116,7 +116,7 @@ def test_written_back_params_simulate_like_the_rig(plant_fit, plant_logs, tmp_pa
     _, val = plant_logs
     base = load_params("paper_nominal")
     base.actuator.lowpass_hz = 0.0  # the identified structure: no actuator low-pass
-    path = ident.save_fit_params(plant_fit, tmp_path / "identified.toml", base=base)
+    path = identify.save_fit_params(plant_fit, tmp_path / "identified.toml", base=base)
     params = load_params(path)
     assert params.name == "identified"
     assert params.suspension.k_s_N_per_m == pytest.approx(plant_fit.params["k_N_per_m"])
@@ -135,11 +135,11 @@ def test_written_back_params_simulate_like_the_rig(plant_fit, plant_logs, tmp_pa
 
 def test_component_write_back_and_prediction(component_logs):
     fit, val = component_logs
-    result = ident.fit_component(fit)
-    params = ident.to_plant_params(result, name="gear")
+    result = identify.fit_component(fit)
+    params = identify.to_plant_params(result, name="gear")
     assert params.bouc_wen.alpha_N_per_m == result.params["alpha_N_per_m"]
     assert params.friction.f_c_N == result.params["f_c_N"]
-    pred = ident.predict_component(val, result)
+    pred = identify.predict_component(val, result)
     resid = pred["force"] - val.column("force")
     assert np.std(resid) == pytest.approx(1.0, rel=0.15)
     assert np.max(np.abs(pred["hysteresis_state"])) > 0.0
@@ -155,12 +155,12 @@ def test_monotone_motion_reports_not_identifiable():
         {"time": t, "deformation": x, "deformation_rate": v, "force": force},
         {"schema": "component"},
     )
-    result = ident.fit_component(log)
-    assert result.status == ident.FitStatus.not_identifiable
+    result = identify.fit_component(log)
+    assert result.status == identify.FitStatus.not_identifiable
     assert {"beta_per_m", "gamma_per_m"} <= set(result.unidentifiable)
     assert np.isnan(result.params["beta_per_m"])
     with pytest.raises(ValueError, match="result.status"):
-        ident.to_plant_params(result)
+        identify.to_plant_params(result)
 
 
 def test_bad_input_raises_value_error_naming_the_field(component_logs):
@@ -168,25 +168,25 @@ def test_bad_input_raises_value_error_naming_the_field(component_logs):
     data = fit.data.copy()
     data.loc[17, "force"] = np.nan
     with pytest.raises(ValueError, match=r"fit\[0\].force_N\[17\]"):
-        ident.fit_component(io.make_log(data, fit.metadata))
+        identify.fit_component(io.make_log(data, fit.metadata))
     data = fit.data.copy()
     data.loc[5, "time"] = data.loc[4, "time"]
     with pytest.raises(ValueError, match="repeated time"):
-        ident.fit_component(io.make_log(data, fit.metadata))
+        identify.fit_component(io.make_log(data, fit.metadata))
     data = fit.data.copy()
     data["force"] = 2.0
     with pytest.raises(ValueError, match="constant input"):
-        ident.fit_component(io.make_log(data, fit.metadata))
+        identify.fit_component(io.make_log(data, fit.metadata))
     with pytest.raises(ValueError, match="too short"):
-        ident.fit_component(io.make_log(fit.data.iloc[:5], fit.metadata))
+        identify.fit_component(io.make_log(fit.data.iloc[:5], fit.metadata))
     with pytest.raises(ValueError, match="no parameter named 'bogus'"):
-        ident.fit_component(fit, fixed={"bogus": 1.0})
+        identify.fit_component(fit, fixed={"bogus": 1.0})
     with pytest.raises(ValueError, match="loss = 'l1'"):
-        ident.fit_component(fit, loss="l1")
+        identify.fit_component(fit, loss="l1")
     with pytest.raises(ValueError, match="options.num_starts"):
-        ident.fit_component(fit, num_starts=0)
+        identify.fit_component(fit, num_starts=0)
     with pytest.raises(ValueError, match="schema 'component'"):
-        ident.fit_plant(fit)
+        identify.fit_plant(fit)
 
 
 def test_progress_callback_runs_with_the_gil_released(component_logs):
@@ -195,11 +195,11 @@ def test_progress_callback_runs_with_the_gil_released(component_logs):
     options = _core.FitOptions(num_starts=3, seed=5)
     options.progress = lambda done, total, best: calls.append((done, total))
     config = _core.ComponentFitConfig()
-    raw = _core.fit_component([ident.component_record(fit)], [], config, options)
+    raw = _core.fit_component([identify.component_record(fit)], [], config, options)
     assert calls == [(1, 3), (2, 3), (3, 3)]
     assert raw.num_starts == 3
     # The Python wrapper shows a tqdm bar over the starts.
-    result = ident.fit_component(fit, num_starts=2, progress=True)
+    result = identify.fit_component(fit, num_starts=2, progress=True)
     assert result.stats["num_starts"] == 2
 
 
@@ -209,15 +209,15 @@ def test_component_fit_with_the_rate_derived_by_the_smoothing_differentiator(com
     rule does not apply; the well-determined parameters still land within 1 %, β within 3 %."""
     fit, _ = component_logs
     no_rate = io.make_log(fit.data.drop(columns=["deformation_rate"]), fit.metadata)
-    result = ident.fit_component(no_rate, rate_half_window=5)
+    result = identify.fit_component(no_rate, rate_half_window=5)
     assert result.ok, result.message
     truth = fit.metadata["true_values"]
     for name, tol in {"f_c_N": 0.01, "c_h_N_s_per_m": 0.01, "alpha_N_per_m": 0.01}.items():
         assert result.params[name] == pytest.approx(truth[name], rel=tol), name
     assert result.params["beta_per_m"] == pytest.approx(truth["beta_per_m"], rel=0.03)
     # The rate the model used is the differentiator's output.
-    used = ident.predict_component(no_rate, result)["deformation_rate"]
-    direct = ident.smoothed_derivative(fit.column("time"), fit.column("deformation"), 5)
+    used = identify.predict_component(no_rate, result)["deformation_rate"]
+    direct = identify.smoothed_derivative(fit.column("time"), fit.column("deformation"), 5)
     np.testing.assert_array_equal(used, direct)
 
 
@@ -265,11 +265,11 @@ def test_two_dof_fit_of_a_simulated_driver_on_a_cushion(tmp_path):
         )
         for amp, seed in ((0.6, 31), (1.2, 32))
     ]
-    result = ident.fit_plant(logs, model="2dof", initial={"m_d_kg": truth["m_d_kg"]})
+    result = identify.fit_plant(logs, model="2dof", initial={"m_d_kg": truth["m_d_kg"]})
     _within_std_errors(result, truth)
     assert result.model == "plant_2dof"
-    params = ident.to_plant_params(result)
+    params = identify.to_plant_params(result)
     assert not params.driver_seat.rigid_driver
     assert params.driver_seat.k_d_N_per_m == pytest.approx(result.params["k_d_N_per_m"])
-    sim = ident.simulate_plant(logs[0], result)
+    sim = identify.simulate_plant(logs[0], result)
     assert np.sqrt(np.mean((sim["deformation"] - logs[0].column("deformation")) ** 2)) < 7e-6

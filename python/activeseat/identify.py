@@ -7,12 +7,12 @@ with the GIL released) and wraps the result.
 
 Example::
 
-    from activeseat import ident, io
+    from activeseat import identify, io
 
     log = io.load_log("data/rig_logs/component_sine_1khz.h5")
-    result = ident.fit_component(log, num_starts=8)
+    result = identify.fit_component(log, num_starts=8)
     print(result.report())
-    ident.save_fit_params(result, "identified.toml", base="paper_nominal")
+    identify.save_fit_params(result, "identified.toml", base="paper_nominal")
 """
 
 from __future__ import annotations
@@ -124,6 +124,39 @@ class FitResult:
             rows, columns=["parameter", "value", "std_error", "rel_std_error_pct", "fixed"]
         ).set_index("parameter")
 
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-serialisable summary: status, message, model, per-parameter value, standard
+        error and fixed flag, the free names with their correlation matrix, and the statistics
+        (NaN written as None)."""
+
+        def num(v):
+            v = float(v)
+            return v if math.isfinite(v) else None
+
+        return {
+            "status": self.status.name,
+            "message": self.message,
+            "model": self.model,
+            "parameters": {
+                n: {
+                    "value": num(v),
+                    "std_error": num(self.std_errors[n]),
+                    "fixed": bool(self.fixed[n]),
+                }
+                for n, v in self.params.items()
+            },
+            "free_names": list(self.free_names),
+            "correlation": [[num(c) for c in row] for row in np.atleast_2d(self.correlation)]
+            if self.correlation.size
+            else [],
+            "unidentifiable": list(self.unidentifiable),
+            "stats": {
+                k: (num(v) if isinstance(v, float) else v)
+                for k, v in self.stats.items()
+                if isinstance(v, int | float | bool)
+            },
+        }
+
     def report(self) -> str:
         """A plain-text report table (status, parameters with standard errors, fit quality)."""
         lines = [
@@ -177,15 +210,41 @@ def _require_schema(log: RigLog, schema: str) -> None:
         raise ValueError(f"{log.name}: schema '{log.schema}' (this fit needs '{schema}' logs)")
 
 
-def component_record(log: LogLike):
-    """The C++ ComponentRecord of a ``component`` log."""
+def component_deformation(log: LogLike, h0_m: float | None = None) -> np.ndarray:
+    """The deformation x [m] of a ``component`` log: its ``deformation`` column, or, for a log
+    that records the suspension ``height`` h instead, x = h − h0 (math.md §1, h = h0 + x) with
+    h0 = ``h0_m`` if given, else the metadata key ``h0_m`` [m]. ValueError if h0 is unknown or
+    not finite. (Only the stiffness term k0·x sees the offset; the rate is the same.)"""
+    log = _as_log(log)
+    x = log.column("deformation")
+    if x is not None:
+        return x
+    h = log.column("height")
+    if h is None:
+        raise ValueError(f"{log.name}: neither 'deformation' nor 'height' column")
+    if h0_m is None:
+        h0_m = log.metadata.get("h0_m")
+    if h0_m is None:
+        raise ValueError(
+            f"{log.name}: the log records 'height' but no h0_m (equilibrium height [m]) is given "
+            "(metadata key 'h0_m' or the h0_m argument)"
+        )
+    h0 = float(h0_m)
+    if not math.isfinite(h0):
+        raise ValueError(f"{log.name}: h0_m = {h0_m!r} (must be finite)")
+    return h - h0
+
+
+def component_record(log: LogLike, h0_m: float | None = None):
+    """The C++ ComponentRecord of a ``component`` log (deformation from
+    :func:`component_deformation`)."""
     log = _as_log(log)
     _require_schema(log, "component")
     rate = log.column("deformation_rate")
     return _core.ComponentRecord(
         name=log.name,
         time_s=log.column("time"),
-        deformation_m=log.column("deformation"),
+        deformation_m=component_deformation(log, h0_m),
         deformation_rate_m_per_s=[] if rate is None else rate,
         force_N=log.column("force"),
     )
@@ -313,6 +372,7 @@ def fit_component(
     identifiability_rcond: float = 1e-6,
     substeps: int = 1,
     rate_half_window: int = 5,
+    h0_m: float | None = None,
     progress: bool | None = None,
 ) -> FitResult:
     """Fits friction and Bouc–Wen hysteresis to ``component`` logs (jointly).
@@ -323,16 +383,20 @@ def fit_component(
     parameters fixed by default (``"n"``, ``"k0_N_per_m"``, ``"f0_N"``), ``bounds`` and
     ``start_ranges`` override (lower, upper) pairs. ``loss`` is "trivial", "huber" or "cauchy"
     with ``loss_scale`` [N]. ``num_starts`` > 1 adds seeded random starts (progress bar).
+    Logs that record the suspension height instead of the deformation use ``h0_m`` (or their
+    metadata's ``h0_m``), see :func:`component_deformation`.
     Bad input raises ValueError naming the log field.
     """
-    records = [component_record(log) for log in _as_logs(logs)]
-    val = [component_record(log) for log in _as_logs(validation)]
+    records = [component_record(log, h0_m) for log in _as_logs(logs)]
+    val = [component_record(log, h0_m) for log in _as_logs(validation)]
     config = ComponentFitConfig(substeps=int(substeps), rate_half_window=int(rate_half_window))
     config.parameters = _configure(config.parameters, initial, fixed, free, bounds, start_ranges)
     options = _options(loss, loss_scale, num_starts, seed, max_iterations, identifiability_rcond)
     result = _run(_core.fit_component, records, val, config, options, progress)
     result.stats["substeps"] = substeps
     result.stats["rate_half_window"] = rate_half_window
+    if h0_m is not None:
+        result.stats["h0_m"] = float(h0_m)
     return result
 
 
@@ -408,9 +472,8 @@ def predict_component(log: LogLike, result: FitResult) -> dict[str, np.ndarray]:
         substeps=int(result.stats.get("substeps", 1)),
         rate_half_window=int(result.stats.get("rate_half_window", 5)),
     )
-    pred = _core.predict_component(
-        component_record(log), config, _values(result, config.parameters)
-    )
+    record = component_record(log, result.stats.get("h0_m"))
+    pred = _core.predict_component(record, config, _values(result, config.parameters))
     return {
         "force": np.asarray(pred.force_N),
         "hysteresis_state": np.asarray(pred.hysteresis_state),
@@ -463,3 +526,81 @@ def save_fit_params(
     """Writes :func:`to_plant_params` as a params TOML that synthesis and simulation load."""
     params = to_plant_params(result, base, name or Path(path).stem)
     return save_params(params, path)
+
+
+# ---- overlay plots -------------------------------------------------------------------------------
+
+
+def plot_fit(
+    result: FitResult,
+    logs: LogLike | Iterable[LogLike],
+    path: str | Path,
+    *,
+    validation: LogLike | Iterable[LogLike] | None = None,
+    max_logs: int = 4,
+    dpi: int = 120,
+) -> Path:
+    """Saves overlay plots of measured and fitted data for up to ``max_logs`` of ``logs`` and
+    then ``validation`` logs (one row each, titled "fit" or "validation") as an image (format by
+    the suffix, e.g. PNG).
+
+    Component fits: force against time, and the force–deformation and force–rate hysteresis
+    loops, measured and fitted. Plant fits: deformation against time, measured and simulated by
+    the fitted model, and the fitted model's hysteresis loop (friction plus Bouc–Wen force
+    against deformation) along the record."""
+    from matplotlib.figure import Figure
+
+    rows = [(log, "fit") for log in _as_logs(logs)]
+    rows += [(log, "validation") for log in _as_logs(validation)]
+    rows = rows[: max(1, int(max_logs))]
+    if not rows:
+        raise ValueError("plot_fit: no log given")
+    fig = Figure(figsize=(13.0, 3.6 * len(rows)), layout="constrained")
+    axes = fig.subplots(len(rows), 3 if result.model == "component" else 2, squeeze=False)
+    for row, (log, role) in zip(axes, rows, strict=True):
+        t = log.column("time")
+        if result.model == "component":
+            pred = predict_component(log, result)
+            x = 1e3 * component_deformation(log, result.stats.get("h0_m"))
+            v = pred["deformation_rate"]
+            f = log.column("force")
+            row[0].plot(t, f, ".", ms=1.5, color="0.55", label="measured")
+            row[0].plot(t, pred["force"], lw=0.9, color="C1", label="fitted")
+            row[0].set(
+                xlabel="time t [s]", ylabel="force F [N]", title=f"{log.name} ({role}): force"
+            )
+            row[1].plot(x, f, ".", ms=1.5, color="0.55", label="measured")
+            row[1].plot(x, pred["force"], lw=0.9, color="C1", label="fitted")
+            row[1].set(xlabel="deformation x [mm]", ylabel="force F [N]", title="force–deformation")
+            row[2].plot(v, f, ".", ms=1.5, color="0.55", label="measured")
+            row[2].plot(v, pred["force"], lw=0.9, color="C1", label="fitted")
+            row[2].set(xlabel="deformation rate ẋ [m/s]", ylabel="force F [N]", title="force–rate")
+        else:
+            sim = simulate_plant(log, result)
+            p = result.params
+            xs = sim["deformation"]
+            row[0].plot(t, 1e3 * log.column("deformation"), lw=0.8, color="0.45", label="measured")
+            row[0].plot(t, 1e3 * xs, "--", lw=0.9, color="C1", label="fitted model (simulated)")
+            row[0].set(
+                xlabel="time t [s]",
+                ylabel="deformation x [mm]",
+                title=f"{log.name} ({role}): response",
+            )
+            friction = p["f_c_N"] * np.tanh(sim["deformation_rate"] / p["v_eps_m_per_s"])
+            hyst = friction + p["alpha_N_per_m"] * sim["hysteresis_state"]
+            row[1].plot(1e3 * xs, hyst, lw=0.8, color="C1", label="fitted: f_c·tanh(ẋ/v_ε) + α·z")
+            row[1].set(
+                xlabel="deformation x [mm]",
+                ylabel="force [N]",
+                title="hysteresis loop (fitted model)",
+            )
+        for ax in row:
+            ax.grid(True, alpha=0.3)
+            ax.legend(loc="best", fontsize=8)
+    fig.suptitle(
+        f"{result.model} fit: {result.status.name}, NRMSE {result.stats['fit_nrmse']:.3g}, "
+        f"R² {result.stats['fit_r2']:.5f}"
+    )
+    path = Path(path)
+    fig.savefig(path, dpi=dpi)
+    return path
