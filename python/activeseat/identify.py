@@ -547,7 +547,8 @@ def plot_fit(
     Component fits: force against time, and the force–deformation and force–rate hysteresis
     loops, measured and fitted. Plant fits: deformation against time, measured and simulated by
     the fitted model, and the fitted model's hysteresis loop (friction plus Bouc–Wen force
-    against deformation) along the record."""
+    against deformation) along the record. A result with non-finite values (not identifiable,
+    failed) plots the measured data only."""
     from matplotlib.figure import Figure
 
     rows = [(log, "fit") for log in _as_logs(logs)]
@@ -557,43 +558,56 @@ def plot_fit(
         raise ValueError("plot_fit: no log given")
     fig = Figure(figsize=(13.0, 3.6 * len(rows)), layout="constrained")
     axes = fig.subplots(len(rows), 3 if result.model == "component" else 2, squeeze=False)
+    usable = all(math.isfinite(v) for v in result.params.values())
+    fitted = "fitted" if usable else f"no fitted model ({result.status.name})"
     for row, (log, role) in zip(axes, rows, strict=True):
         t = log.column("time")
         if result.model == "component":
-            pred = predict_component(log, result)
-            x = 1e3 * component_deformation(log, result.stats.get("h0_m"))
-            v = pred["deformation_rate"]
+            x_m = component_deformation(log, result.stats.get("h0_m"))
             f = log.column("force")
-            row[0].plot(t, f, ".", ms=1.5, color="0.55", label="measured")
-            row[0].plot(t, pred["force"], lw=0.9, color="C1", label="fitted")
-            row[0].set(
-                xlabel="time t [s]", ylabel="force F [N]", title=f"{log.name} ({role}): force"
+            if usable:
+                pred = predict_component(log, result)
+                v, f_hat = pred["deformation_rate"], pred["force"]
+            else:
+                v = log.column("deformation_rate")
+                if v is None:
+                    window = int(result.stats.get("rate_half_window", 5))
+                    v = np.asarray(smoothed_derivative(t, x_m, window))
+                f_hat = None
+            panels = (
+                (t, "time t [s]", f"{log.name} ({role}): force"),
+                (1e3 * x_m, "deformation x [mm]", "force–deformation"),
+                (v, "deformation rate ẋ [m/s]", "force–rate"),
             )
-            row[1].plot(x, f, ".", ms=1.5, color="0.55", label="measured")
-            row[1].plot(x, pred["force"], lw=0.9, color="C1", label="fitted")
-            row[1].set(xlabel="deformation x [mm]", ylabel="force F [N]", title="force–deformation")
-            row[2].plot(v, f, ".", ms=1.5, color="0.55", label="measured")
-            row[2].plot(v, pred["force"], lw=0.9, color="C1", label="fitted")
-            row[2].set(xlabel="deformation rate ẋ [m/s]", ylabel="force F [N]", title="force–rate")
+            for ax, (xs, xlabel, title) in zip(row, panels, strict=True):
+                ax.plot(xs, f, ".", ms=1.5, color="0.55", label="measured")
+                if f_hat is not None:
+                    ax.plot(xs, f_hat, lw=0.9, color="C1", label="fitted")
+                ax.set(xlabel=xlabel, ylabel="force F [N]", title=title)
         else:
-            sim = simulate_plant(log, result)
-            p = result.params
-            xs = sim["deformation"]
             row[0].plot(t, 1e3 * log.column("deformation"), lw=0.8, color="0.45", label="measured")
-            row[0].plot(t, 1e3 * xs, "--", lw=0.9, color="C1", label="fitted model (simulated)")
             row[0].set(
                 xlabel="time t [s]",
                 ylabel="deformation x [mm]",
                 title=f"{log.name} ({role}): response",
             )
-            friction = p["f_c_N"] * np.tanh(sim["deformation_rate"] / p["v_eps_m_per_s"])
-            hyst = friction + p["alpha_N_per_m"] * sim["hysteresis_state"]
-            row[1].plot(1e3 * xs, hyst, lw=0.8, color="C1", label="fitted: f_c·tanh(ẋ/v_ε) + α·z")
             row[1].set(
                 xlabel="deformation x [mm]",
                 ylabel="force [N]",
                 title="hysteresis loop (fitted model)",
             )
+            if usable:
+                sim = simulate_plant(log, result)
+                p = result.params
+                xs = sim["deformation"]
+                row[0].plot(t, 1e3 * xs, "--", lw=0.9, color="C1", label="fitted model (simulated)")
+                friction = p["f_c_N"] * np.tanh(sim["deformation_rate"] / p["v_eps_m_per_s"])
+                hyst = friction + p["alpha_N_per_m"] * sim["hysteresis_state"]
+                row[1].plot(
+                    1e3 * xs, hyst, lw=0.8, color="C1", label="fitted: f_c·tanh(ẋ/v_ε) + α·z"
+                )
+            else:
+                row[1].plot([], [], " ", label=fitted)
         for ax in row:
             ax.grid(True, alpha=0.3)
             ax.legend(loc="best", fontsize=8)

@@ -120,6 +120,30 @@ def test_fit_cli_bad_arguments(tmp_path: Path, capsys, argv, message):
     assert message in capsys.readouterr().err
 
 
+def test_fit_cli_not_identifiable_writes_no_params(tmp_path: Path, capsys):
+    # Monotone motion: z follows x on one branch, so β and γ enter only as β + γ.
+    t = np.arange(0, 1.0, 1e-3)
+    x = 0.01 * t + 0.01 * t**2
+    v = 0.01 + 0.02 * t
+    z = (1 - np.exp(-150.0 * x)) / 150.0  # ż = ẋ(1 − (β+γ) z), β + γ = 150
+    force = 30 * np.tanh(v / 0.005) + 400 * v + 4000 * z
+    log = io.save_log(
+        tmp_path / "monotone.csv",
+        {"time": t, "deformation": x, "deformation_rate": v, "force": force},
+        {"schema": "component"},
+    )
+    out = tmp_path / "out"
+    assert cli.main(["fit", str(log), "--starts", "1", "--out", str(out)]) == 1
+    captured = capsys.readouterr()
+    assert "not_identifiable" in captured.out and "no params written" in captured.err
+    report = json.loads((out / "identified_component.json").read_text())
+    assert report["status"] == "not_identifiable"
+    assert {"beta_per_m", "gamma_per_m"} <= set(report["unidentifiable"])
+    assert report["parameters"]["beta_per_m"]["value"] is None  # NaN written as null
+    assert not (out / "identified_component.toml").exists()
+    assert (out / "identified_component_overlay.png").read_bytes()[:8] == PNG_MAGIC
+
+
 def test_fit_cli_missing_log(tmp_path: Path, capsys):
     assert cli.main(["fit", str(tmp_path / "none.csv"), "--out", str(tmp_path)]) == 2
     assert "log file not found" in capsys.readouterr().err
