@@ -250,12 +250,26 @@ def component_record(log: LogLike, h0_m: float | None = None):
     )
 
 
+def plant_drive(log: LogLike) -> str:
+    """How a ``plant`` log drives the actuator: "command" [V], "actuator_force" [N] (a measured
+    force k_u·u, used only when there is no command column) or "none" (platform only)."""
+    log = _as_log(log)
+    if log.column("command") is not None:
+        return "command"
+    if log.column("actuator_force") is not None:
+        return "actuator_force"
+    return "none"
+
+
 def plant_record(log: LogLike):
-    """The C++ PlantRecord of a ``plant`` log."""
+    """The C++ PlantRecord of a ``plant`` log. A log driven by ``actuator_force`` passes the
+    force [N] as the record's command: fit it with k_u_N_per_V fixed at 1 N/V (as
+    :func:`fit_plant` does)."""
     log = _as_log(log)
     _require_schema(log, "plant")
     acc = log.column("platform_acceleration")
-    cmd = log.column("command")
+    drive = plant_drive(log)
+    cmd = log.column(drive) if drive != "none" else None
     return _core.PlantRecord(
         name=log.name,
         time_s=log.column("time"),
@@ -432,6 +446,11 @@ def fit_plant(
     only through their ratios to the mass, so one mass (fixed by default: set it to the weighed
     value with ``initial``) or k_u must be known. Each fit record gets a fitted initial
     deformation ``x0_m[i]``.
+
+    The actuator is driven by the logs' ``command`` [V] or, for logs that record the measured
+    ``actuator_force`` [N] instead, by that force: k_u_N_per_V is then fixed at 1 (the force
+    enters as k_u·u with u in N) and :func:`to_plant_params` keeps the base's force gain. All
+    driven logs of one fit (fit and validation) must use the same drive.
     """
     structures = {
         "1dof": (Plant1DofConfig, _core.fit_plant_1dof),
@@ -440,14 +459,27 @@ def fit_plant(
     if model not in structures:
         raise ValueError(f"model = '{model}' (allowed: {', '.join(structures)})")
     config_type, fit_fn = structures[model]
-    records = [plant_record(log) for log in _as_logs(logs)]
-    val = [plant_record(log) for log in _as_logs(validation)]
+    fit_logs, val_logs = _as_logs(logs), _as_logs(validation)
+    drives = {plant_drive(log) for log in fit_logs + val_logs if log.schema == "plant"} - {"none"}
+    if len(drives) > 1:
+        raise ValueError(
+            "fit_plant: some logs are driven by 'command' [V], others by 'actuator_force' [N]; "
+            "fit them separately"
+        )
+    drive = drives.pop() if drives else "none"
+    records = [plant_record(log) for log in fit_logs]
+    val = [plant_record(log) for log in val_logs]
     config = config_type(substeps=int(substeps))
     config.terms = Plant1DofTerms(friction=bool(friction), bouc_wen=bool(bouc_wen))
-    config.parameters = _configure(config.parameters, initial, fixed, free, bounds, start_ranges)
+    params = _configure(config.parameters, initial, fixed, free, bounds, start_ranges)
+    if drive == "actuator_force":
+        k_u = next(p for p in params if p.name == "k_u_N_per_V")
+        k_u.value, k_u.fixed = 1.0, True
+    config.parameters = params
     options = _options(loss, loss_scale, num_starts, seed, max_iterations, identifiability_rcond)
     result = _run(fit_fn, records, val, config, options, progress)
     result.stats["substeps"] = substeps
+    result.stats["drive"] = drive
     result.stats["friction"] = friction
     result.stats["bouc_wen"] = bouc_wen
     return result
@@ -514,7 +546,12 @@ def to_plant_params(
     written in (see cpp/ident/fit_to_params.hpp for the mapping). Needs a converged fit."""
     if not isinstance(base, PlantParams):
         base = load_params(base)
-    return _core.apply_fit_to_plant_params(result.raw, base, name)
+    params = _core.apply_fit_to_plant_params(result.raw, base, name)
+    if result.stats.get("drive") == "actuator_force":
+        # Fitted against a measured force: k_u = 1 N/V carries no gain information.
+        params.scissor.k_T_N_m_per_V = base.scissor.k_T_N_m_per_V
+        params.actuator.gain_model = base.actuator.gain_model
+    return params
 
 
 def save_fit_params(

@@ -10,7 +10,8 @@ This is the format the rig daemon writes. A log is one record (one experiment) w
     (otherwise derived by the smoothing differentiator).
 ``plant`` (the seat driven by the platform and/or the actuator)
     ``time`` [s], ``deformation`` [m] (x = x_s − x_b), and at least one input:
-    ``platform_acceleration`` [m/s²] and/or ``command`` [V]. Optional extra columns use the
+    ``platform_acceleration`` [m/s²] and/or the drive, as ``command`` [V] or as the measured
+    ``actuator_force`` [N] (k_u·u; used when there is no command). Optional extra columns use the
     simulator's signal names and units (:data:`activeseat.sim.SIGNAL_UNITS`), e.g.
     ``platform_displacement``, ``seat_acceleration``.
 
@@ -67,7 +68,7 @@ SCHEMAS: dict[str, dict[str, tuple[str, ...]]] = {
     "component": {"required": ("time", "force"), "any_of": ("deformation", "height")},
     "plant": {
         "required": ("time", "deformation"),
-        "any_of": ("platform_acceleration", "command"),
+        "any_of": ("platform_acceleration", "command", "actuator_force"),
     },
 }
 

@@ -1,8 +1,9 @@
 """`activeseat fit` end to end on the shipped synthetic rig logs: the params TOML it writes loads
 and carries values within 3 standard errors of the true values recorded in the logs (made by
 activeseat.simulate, an independent implementation of the model), the report table and the
-overlay plot are produced, and bad arguments fail with a message. Also: component logs that record
-the suspension height instead of the deformation."""
+overlay plot are produced, and bad arguments fail with a message. Also the alternative inputs:
+component logs that record the suspension height instead of the deformation, and plant logs driven
+by a measured actuator force instead of the command."""
 
 from __future__ import annotations
 
@@ -206,3 +207,32 @@ def test_height_log_without_h0_is_rejected():
         identify.fit_component(_height_log(log, False, with_rate=True), h0_m=float("nan"))
     with pytest.raises(ValueError, match="at least one of deformation, height"):
         io.make_log({"time": [0.0, 1.0], "force": [0.0, 1.0]}, {"schema": "component"})
+
+
+# ---- actuator force as the plant drive -------------------------------------------------------
+
+
+def test_plant_fit_driven_by_measured_actuator_force(tmp_path: Path):
+    # The shipped sweeps were simulated with a constant force gain and no actuator dynamics, so
+    # the actuator force is k_u·u exactly; logged as a force, the fit needs no k_u.
+    logs = []
+    for a in ("small", "large"):
+        log = io.load_log(LOGS / f"plant_sweep_{a}_1khz.h5")
+        truth = log.metadata["true_values"]
+        data = log.data.drop(columns="command")
+        data["actuator_force"] = truth["k_u_N_per_V"] * log.column("command")
+        logs.append(io.make_log(data, log.metadata))
+    assert identify.plant_drive(logs[0]) == "actuator_force"
+    result = identify.fit_plant(logs, initial={"m_kg": truth["m_kg"]}, progress=False)
+    assert result.ok, result.message
+    assert result.fixed["k_u_N_per_V"] and result.params["k_u_N_per_V"] == 1.0
+    for name in ("k_N_per_m", "c_N_s_per_m", "f_c_N", "alpha_N_per_m", "beta_per_m"):
+        se = result.std_errors[name]
+        assert abs(result.params[name] - truth[name]) <= 3.0 * se, name
+    base = load_params("paper_nominal")
+    params = identify.to_plant_params(result, base)
+    assert params.scissor.k_T_N_m_per_V == base.scissor.k_T_N_m_per_V  # gain not identified
+    assert params.suspension.k_s_N_per_m == result.params["k_N_per_m"]
+    mixed = [logs[0], io.load_log(LOGS / "plant_sweep_large_1khz.h5")]
+    with pytest.raises(ValueError, match="fit them separately"):
+        identify.fit_plant(mixed, initial={"m_kg": truth["m_kg"]})
