@@ -153,7 +153,7 @@ class FitResult:
             "stats": {
                 k: (num(v) if isinstance(v, float) else v)
                 for k, v in self.stats.items()
-                if isinstance(v, int | float | bool)
+                if isinstance(v, int | float | bool | str)
             },
         }
 
