@@ -7,12 +7,12 @@ with the GIL released) and wraps the result.
 
 Example::
 
-    from activeseat import ident, io
+    from activeseat import identify, io
 
     log = io.load_log("data/rig_logs/component_sine_1khz.h5")
-    result = ident.fit_component(log, num_starts=8)
+    result = identify.fit_component(log, num_starts=8)
     print(result.report())
-    ident.save_fit_params(result, "identified.toml", base="paper_nominal")
+    identify.save_fit_params(result, "identified.toml", base="paper_nominal")
 """
 
 from __future__ import annotations
@@ -124,6 +124,39 @@ class FitResult:
             rows, columns=["parameter", "value", "std_error", "rel_std_error_pct", "fixed"]
         ).set_index("parameter")
 
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-serialisable summary: status, message, model, per-parameter value, standard
+        error and fixed flag, the free names with their correlation matrix, and the statistics
+        (NaN written as None)."""
+
+        def num(v):
+            v = float(v)
+            return v if math.isfinite(v) else None
+
+        return {
+            "status": self.status.name,
+            "message": self.message,
+            "model": self.model,
+            "parameters": {
+                n: {
+                    "value": num(v),
+                    "std_error": num(self.std_errors[n]),
+                    "fixed": bool(self.fixed[n]),
+                }
+                for n, v in self.params.items()
+            },
+            "free_names": list(self.free_names),
+            "correlation": [[num(c) for c in row] for row in np.atleast_2d(self.correlation)]
+            if self.correlation.size
+            else [],
+            "unidentifiable": list(self.unidentifiable),
+            "stats": {
+                k: (num(v) if isinstance(v, float) else v)
+                for k, v in self.stats.items()
+                if isinstance(v, int | float | bool | str)
+            },
+        }
+
     def report(self) -> str:
         """A plain-text report table (status, parameters with standard errors, fit quality)."""
         lines = [
@@ -177,26 +210,66 @@ def _require_schema(log: RigLog, schema: str) -> None:
         raise ValueError(f"{log.name}: schema '{log.schema}' (this fit needs '{schema}' logs)")
 
 
-def component_record(log: LogLike):
-    """The C++ ComponentRecord of a ``component`` log."""
+def component_deformation(log: LogLike, h0_m: float | None = None) -> np.ndarray:
+    """The deformation x [m] of a ``component`` log: its ``deformation`` column, or, for a log
+    that records the suspension ``height`` h instead, x = h − h0 (math.md §1, h = h0 + x) with
+    h0 = ``h0_m`` if given, else the metadata key ``h0_m`` [m]. ValueError if h0 is unknown or
+    not finite. (Only the stiffness term k0·x sees the offset; the rate is the same.)"""
+    log = _as_log(log)
+    x = log.column("deformation")
+    if x is not None:
+        return x
+    h = log.column("height")
+    if h is None:
+        raise ValueError(f"{log.name}: neither 'deformation' nor 'height' column")
+    if h0_m is None:
+        h0_m = log.metadata.get("h0_m")
+    if h0_m is None:
+        raise ValueError(
+            f"{log.name}: the log records 'height' but no h0_m (equilibrium height [m]) is given "
+            "(metadata key 'h0_m' or the h0_m argument)"
+        )
+    h0 = float(h0_m)
+    if not math.isfinite(h0):
+        raise ValueError(f"{log.name}: h0_m = {h0_m!r} (must be finite)")
+    return h - h0
+
+
+def component_record(log: LogLike, h0_m: float | None = None):
+    """The C++ ComponentRecord of a ``component`` log (deformation from
+    :func:`component_deformation`)."""
     log = _as_log(log)
     _require_schema(log, "component")
     rate = log.column("deformation_rate")
     return _core.ComponentRecord(
         name=log.name,
         time_s=log.column("time"),
-        deformation_m=log.column("deformation"),
+        deformation_m=component_deformation(log, h0_m),
         deformation_rate_m_per_s=[] if rate is None else rate,
         force_N=log.column("force"),
     )
 
 
+def plant_drive(log: LogLike) -> str:
+    """How a ``plant`` log drives the actuator: "command" [V], "actuator_force" [N] (a measured
+    force k_u·u, used only when there is no command column) or "none" (platform only)."""
+    log = _as_log(log)
+    if log.column("command") is not None:
+        return "command"
+    if log.column("actuator_force") is not None:
+        return "actuator_force"
+    return "none"
+
+
 def plant_record(log: LogLike):
-    """The C++ PlantRecord of a ``plant`` log."""
+    """The C++ PlantRecord of a ``plant`` log. A log driven by ``actuator_force`` passes the
+    force [N] as the record's command: fit it with k_u_N_per_V fixed at 1 N/V (as
+    :func:`fit_plant` does)."""
     log = _as_log(log)
     _require_schema(log, "plant")
     acc = log.column("platform_acceleration")
-    cmd = log.column("command")
+    drive = plant_drive(log)
+    cmd = log.column(drive) if drive != "none" else None
     return _core.PlantRecord(
         name=log.name,
         time_s=log.column("time"),
@@ -313,6 +386,7 @@ def fit_component(
     identifiability_rcond: float = 1e-6,
     substeps: int = 1,
     rate_half_window: int = 5,
+    h0_m: float | None = None,
     progress: bool | None = None,
 ) -> FitResult:
     """Fits friction and Bouc–Wen hysteresis to ``component`` logs (jointly).
@@ -323,16 +397,20 @@ def fit_component(
     parameters fixed by default (``"n"``, ``"k0_N_per_m"``, ``"f0_N"``), ``bounds`` and
     ``start_ranges`` override (lower, upper) pairs. ``loss`` is "trivial", "huber" or "cauchy"
     with ``loss_scale`` [N]. ``num_starts`` > 1 adds seeded random starts (progress bar).
+    Logs that record the suspension height instead of the deformation use ``h0_m`` (or their
+    metadata's ``h0_m``), see :func:`component_deformation`.
     Bad input raises ValueError naming the log field.
     """
-    records = [component_record(log) for log in _as_logs(logs)]
-    val = [component_record(log) for log in _as_logs(validation)]
+    records = [component_record(log, h0_m) for log in _as_logs(logs)]
+    val = [component_record(log, h0_m) for log in _as_logs(validation)]
     config = ComponentFitConfig(substeps=int(substeps), rate_half_window=int(rate_half_window))
     config.parameters = _configure(config.parameters, initial, fixed, free, bounds, start_ranges)
     options = _options(loss, loss_scale, num_starts, seed, max_iterations, identifiability_rcond)
     result = _run(_core.fit_component, records, val, config, options, progress)
     result.stats["substeps"] = substeps
     result.stats["rate_half_window"] = rate_half_window
+    if h0_m is not None:
+        result.stats["h0_m"] = float(h0_m)
     return result
 
 
@@ -368,6 +446,11 @@ def fit_plant(
     only through their ratios to the mass, so one mass (fixed by default: set it to the weighed
     value with ``initial``) or k_u must be known. Each fit record gets a fitted initial
     deformation ``x0_m[i]``.
+
+    The actuator is driven by the logs' ``command`` [V] or, for logs that record the measured
+    ``actuator_force`` [N] instead, by that force: k_u_N_per_V is then fixed at 1 (the force
+    enters as k_u·u with u in N) and :func:`to_plant_params` keeps the base's force gain. All
+    driven logs of one fit (fit and validation) must use the same drive.
     """
     structures = {
         "1dof": (Plant1DofConfig, _core.fit_plant_1dof),
@@ -376,14 +459,27 @@ def fit_plant(
     if model not in structures:
         raise ValueError(f"model = '{model}' (allowed: {', '.join(structures)})")
     config_type, fit_fn = structures[model]
-    records = [plant_record(log) for log in _as_logs(logs)]
-    val = [plant_record(log) for log in _as_logs(validation)]
+    fit_logs, val_logs = _as_logs(logs), _as_logs(validation)
+    drives = {plant_drive(log) for log in fit_logs + val_logs if log.schema == "plant"} - {"none"}
+    if len(drives) > 1:
+        raise ValueError(
+            "fit_plant: some logs are driven by 'command' [V], others by 'actuator_force' [N]; "
+            "fit them separately"
+        )
+    drive = drives.pop() if drives else "none"
+    records = [plant_record(log) for log in fit_logs]
+    val = [plant_record(log) for log in val_logs]
     config = config_type(substeps=int(substeps))
     config.terms = Plant1DofTerms(friction=bool(friction), bouc_wen=bool(bouc_wen))
-    config.parameters = _configure(config.parameters, initial, fixed, free, bounds, start_ranges)
+    params = _configure(config.parameters, initial, fixed, free, bounds, start_ranges)
+    if drive == "actuator_force":
+        k_u = next(p for p in params if p.name == "k_u_N_per_V")
+        k_u.value, k_u.fixed = 1.0, True
+    config.parameters = params
     options = _options(loss, loss_scale, num_starts, seed, max_iterations, identifiability_rcond)
     result = _run(fit_fn, records, val, config, options, progress)
     result.stats["substeps"] = substeps
+    result.stats["drive"] = drive
     result.stats["friction"] = friction
     result.stats["bouc_wen"] = bouc_wen
     return result
@@ -408,9 +504,8 @@ def predict_component(log: LogLike, result: FitResult) -> dict[str, np.ndarray]:
         substeps=int(result.stats.get("substeps", 1)),
         rate_half_window=int(result.stats.get("rate_half_window", 5)),
     )
-    pred = _core.predict_component(
-        component_record(log), config, _values(result, config.parameters)
-    )
+    record = component_record(log, result.stats.get("h0_m"))
+    pred = _core.predict_component(record, config, _values(result, config.parameters))
     return {
         "force": np.asarray(pred.force_N),
         "hysteresis_state": np.asarray(pred.hysteresis_state),
@@ -451,7 +546,12 @@ def to_plant_params(
     written in (see cpp/ident/fit_to_params.hpp for the mapping). Needs a converged fit."""
     if not isinstance(base, PlantParams):
         base = load_params(base)
-    return _core.apply_fit_to_plant_params(result.raw, base, name)
+    params = _core.apply_fit_to_plant_params(result.raw, base, name)
+    if result.stats.get("drive") == "actuator_force":
+        # Fitted against a measured force: k_u = 1 N/V carries no gain information.
+        params.scissor.k_T_N_m_per_V = base.scissor.k_T_N_m_per_V
+        params.actuator.gain_model = base.actuator.gain_model
+    return params
 
 
 def save_fit_params(
@@ -463,3 +563,95 @@ def save_fit_params(
     """Writes :func:`to_plant_params` as a params TOML that synthesis and simulation load."""
     params = to_plant_params(result, base, name or Path(path).stem)
     return save_params(params, path)
+
+
+# ---- overlay plots -------------------------------------------------------------------------------
+
+
+def plot_fit(
+    result: FitResult,
+    logs: LogLike | Iterable[LogLike],
+    path: str | Path,
+    *,
+    validation: LogLike | Iterable[LogLike] | None = None,
+    max_logs: int = 4,
+    dpi: int = 120,
+) -> Path:
+    """Saves overlay plots of measured and fitted data for up to ``max_logs`` of ``logs`` and
+    then ``validation`` logs (one row each, titled "fit" or "validation") as an image (format by
+    the suffix, e.g. PNG).
+
+    Component fits: force against time, and the force–deformation and force–rate hysteresis
+    loops, measured and fitted. Plant fits: deformation against time, measured and simulated by
+    the fitted model, and the fitted model's hysteresis loop (friction plus Bouc–Wen force
+    against deformation) along the record. A result with non-finite values (not identifiable,
+    failed) plots the measured data only."""
+    from matplotlib.figure import Figure
+
+    rows = [(log, "fit") for log in _as_logs(logs)]
+    rows += [(log, "validation") for log in _as_logs(validation)]
+    rows = rows[: max(1, int(max_logs))]
+    if not rows:
+        raise ValueError("plot_fit: no log given")
+    fig = Figure(figsize=(13.0, 3.6 * len(rows)), layout="constrained")
+    axes = fig.subplots(len(rows), 3 if result.model == "component" else 2, squeeze=False)
+    usable = all(math.isfinite(v) for v in result.params.values())
+    fitted = "fitted" if usable else f"no fitted model ({result.status.name})"
+    for row, (log, role) in zip(axes, rows, strict=True):
+        t = log.column("time")
+        if result.model == "component":
+            x_m = component_deformation(log, result.stats.get("h0_m"))
+            f = log.column("force")
+            if usable:
+                pred = predict_component(log, result)
+                v, f_hat = pred["deformation_rate"], pred["force"]
+            else:
+                v = log.column("deformation_rate")
+                if v is None:
+                    window = int(result.stats.get("rate_half_window", 5))
+                    v = np.asarray(smoothed_derivative(t, x_m, window))
+                f_hat = None
+            panels = (
+                (t, "time t [s]", f"{log.name} ({role}): force"),
+                (1e3 * x_m, "deformation x [mm]", "force–deformation"),
+                (v, "deformation rate ẋ [m/s]", "force–rate"),
+            )
+            for ax, (xs, xlabel, title) in zip(row, panels, strict=True):
+                ax.plot(xs, f, ".", ms=1.5, color="0.55", label="measured")
+                if f_hat is not None:
+                    ax.plot(xs, f_hat, lw=0.9, color="C1", label="fitted")
+                ax.set(xlabel=xlabel, ylabel="force F [N]", title=title)
+        else:
+            row[0].plot(t, 1e3 * log.column("deformation"), lw=0.8, color="0.45", label="measured")
+            row[0].set(
+                xlabel="time t [s]",
+                ylabel="deformation x [mm]",
+                title=f"{log.name} ({role}): response",
+            )
+            row[1].set(
+                xlabel="deformation x [mm]",
+                ylabel="force [N]",
+                title="hysteresis loop (fitted model)",
+            )
+            if usable:
+                sim = simulate_plant(log, result)
+                p = result.params
+                xs = sim["deformation"]
+                row[0].plot(t, 1e3 * xs, "--", lw=0.9, color="C1", label="fitted model (simulated)")
+                friction = p["f_c_N"] * np.tanh(sim["deformation_rate"] / p["v_eps_m_per_s"])
+                hyst = friction + p["alpha_N_per_m"] * sim["hysteresis_state"]
+                row[1].plot(
+                    1e3 * xs, hyst, lw=0.8, color="C1", label="fitted: f_c·tanh(ẋ/v_ε) + α·z"
+                )
+            else:
+                row[1].plot([], [], " ", label=fitted)
+        for ax in row:
+            ax.grid(True, alpha=0.3)
+            ax.legend(loc="best", fontsize=8)
+    fig.suptitle(
+        f"{result.model} fit: {result.status.name}, NRMSE {result.stats['fit_nrmse']:.3g}, "
+        f"R² {result.stats['fit_r2']:.5f}"
+    )
+    path = Path(path)
+    fig.savefig(path, dpi=dpi)
+    return path
