@@ -12,6 +12,7 @@ void DefineSynthesis(py::module_& m);
 void DefineRuntime(py::module_& m);
 void DefinePosterior(py::module_& m);
 void DefineIdent(py::module_& m);
+void DefineControllerFile(py::module_& m);
 }  // namespace activeseat::bindings
 
 PYBIND11_MODULE(_core, m) {
@@ -25,4 +26,5 @@ PYBIND11_MODULE(_core, m) {
   activeseat::bindings::DefineRuntime(m);  // after Sim (Controller) and Synthesis (enums)
   activeseat::bindings::DefinePosterior(m);
   activeseat::bindings::DefineIdent(m);
+  activeseat::bindings::DefineControllerFile(m);  // last: binds design types not bound before
 }
