@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -406,9 +407,11 @@ std::string TomlString(const std::string& s) {
 std::string TomlDouble(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  // Shortest text that reads back to the same double (exact round trip, e.g. 0.1, not
+  // 0.10000000000000001).
   char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.17g", v);
-  std::string text(buf);
+  const auto res = std::to_chars(buf, buf + sizeof(buf), v);
+  std::string text(buf, res.ptr);
   if (text.find_first_of(".eE") == std::string::npos) text += ".0";
   return text;
 }

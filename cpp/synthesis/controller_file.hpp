@@ -7,11 +7,12 @@
 // ## Schema, format_version = 1
 //
 // Every key listed is required unless marked (optional). Numbers are TOML floats (integers are
-// accepted where a float is expected; `inf`, `nan` as in TOML 1.0); doubles are written with 17
-// significant digits, so a write/read round trip is exact. Any scalar may also be given as a
-// table `{ value = ..., unit = "...", source = "...", note = "..." }` (as in the plant parameter
-// files). Unknown keys or sections, missing required keys, wrong types and invalid values are
-// errors (ConfigError naming the dotted key path, e.g. `controller.K[2]`, and the value).
+// accepted where a float is expected; `inf`, `nan` as in TOML 1.0); doubles are written in the
+// shortest form that reads back to the same value, so a write/read round trip is exact. Any scalar
+// may also be given as a table `{ value = ..., unit = "...", source = "...", note = "..." }` (as in
+// the plant parameter files). Unknown keys or sections, missing required keys, wrong types and
+// invalid values are errors (ConfigError naming the dotted key path, e.g. `controller.K[2]`, and
+// the value).
 //
 //   format_version = 1                      integer, the only supported version
 //

@@ -197,7 +197,7 @@ void DefineControllerFile(py::module_& m) {
   py::class_<CertificateSummary> cs(
       m, "CertificateSummary",
       "What was proven about the gain. level3 is None unless the a posteriori checks were run "
-      "(it is returned as a copy: assign a whole PosteriorSummary to change it).");
+      "(assign a PosteriorSummary or None to set or clear it).");
   DefKeywordInit(cs);
   cs.def(py::init<>());
   AS_FIELD(cs, CertificateSummary, highest_level);

@@ -93,7 +93,7 @@ def test_file_values_come_from_the_design(design, posterior, made):
 def test_tomllib_agrees_on_K_and_the_spec(design, text):
     data = tomllib.loads(text)
     assert data["format_version"] == _core.CONTROLLER_FILE_FORMAT_VERSION
-    assert data["controller"]["K"] == list(design.K)  # exact: 17 significant digits
+    assert data["controller"]["K"] == list(design.K)  # exact: shortest round-trip text
     spec = design.spec
     ds = data["design_spec"]
     for name in SPEC_SCALARS:
