@@ -13,6 +13,7 @@ void DefineRuntime(py::module_& m);
 void DefinePosterior(py::module_& m);
 void DefineDesign(py::module_& m);
 void DefineIdent(py::module_& m);
+void DefineControllerFile(py::module_& m);
 }  // namespace activeseat::bindings
 
 PYBIND11_MODULE(_core, m) {
@@ -27,4 +28,5 @@ PYBIND11_MODULE(_core, m) {
   activeseat::bindings::DefinePosterior(m);
   activeseat::bindings::DefineDesign(m);  // after Posterior (DesignSpec)
   activeseat::bindings::DefineIdent(m);
+  activeseat::bindings::DefineControllerFile(m);  // last: binds design types not bound before
 }
