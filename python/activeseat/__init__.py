@@ -12,14 +12,6 @@ from activeseat.identify import fit_component, fit_plant
 from activeseat.io import load_log, save_log
 from activeseat.params import PlantParams, load_params, save_params
 from activeseat.plant import SeatPlant, linear_design_model, to_statespace
-from activeseat.synthesis import (
-    Certification,
-    Design,
-    DesignOptions,
-    DesignSpec,
-    certify,
-    synthesize,
-)
 from activeseat.sim import (
     Controller,
     ControlOutput,
@@ -30,6 +22,14 @@ from activeseat.sim import (
     SimulationOptions,
     SimulationResult,
     simulate,
+)
+from activeseat.synthesis import (
+    Certification,
+    Design,
+    DesignOptions,
+    DesignSpec,
+    certify,
+    synthesize,
 )
 
 # Runtime controllers of cpp/runtime (the same classes the rig daemon runs).

@@ -1,15 +1,9 @@
 // Bindings for cpp/synthesis/controller_file: the controller file (TOML) struct and its
 // make/write/parse/load/save functions. Bad files raise ValueError naming the key.
-//
-// The design types it consumes (DesignMode, DesignOptions, CertificationResult,
-// CertificationLevels, ControllerDesign, design_controller and the spec helpers) belong to the
-// synthesis bindings; they are registered here only if no binding file registered them before
-// (DefineControllerFile runs last in module.cpp), so this file works with and without them.
+// The design types it consumes are bound in design_py.cpp (registered before this file).
 #include <pybind11/eigen.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
-
-#include <typeinfo>
 
 #include "binding_util.hpp"
 #include "synthesis/controller_design.hpp"
@@ -24,118 +18,9 @@ namespace {
 #define AS_FIELD(cls, T, f) cls.def_readwrite(#f, &T::f)
 #define AS_RO(cls, T, f) cls.def_readonly(#f, &T::f)
 
-template <class T>
-bool Registered() {
-  return py::detail::get_type_info(typeid(T)) != nullptr;
-}
-
-// Fallback bindings of the design types (skipped type by type when already bound).
-void DefineDesignTypes(py::module_& m) {
-  if (!Registered<SynthesisStatus>())
-    py::enum_<SynthesisStatus>(m, "SynthesisStatus", "Outcome of a synthesis.")
-        .value("not_run", SynthesisStatus::kNotRun)
-        .value("feasible", SynthesisStatus::kFeasible)
-        .value("infeasible", SynthesisStatus::kInfeasible)
-        .value("numerical_trouble", SynthesisStatus::kNumericalTrouble);
-  if (!Registered<DesignMode>())
-    py::enum_<DesignMode>(m, "DesignMode", "What the second pass optimises.")
-        .value("gamma_optimal", DesignMode::kGammaOptimal)
-        .value("isolation", DesignMode::kIsolation)
-        .value("minimum_gain", DesignMode::kMinimumGain);
-  if (!Registered<DesignOptions>()) {
-    py::class_<DesignOptions> o(m, "DesignOptions", "Options of design_controller.");
-    DefKeywordInit(o);
-    o.def(py::init<>());
-    AS_FIELD(o, DesignOptions, mode);
-    AS_FIELD(o, DesignOptions, gamma_rel_tol);
-    AS_FIELD(o, DesignOptions, delta);
-    AS_FIELD(o, DesignOptions, second_pass_epsilon);
-    AS_FIELD(o, DesignOptions, skyhook_N_s_per_m);
-    AS_FIELD(o, DesignOptions, damping_cancellation_N_s_per_m);
-    AS_FIELD(o, DesignOptions, certify_full_box);
-  }
-  if (!Registered<SynthesisMargin>()) {
-    py::class_<SynthesisMargin> sm(m, "SynthesisMargin", "Recomputed margin of one LMI.");
-    AS_RO(sm, SynthesisMargin, name);
-    AS_RO(sm, SynthesisMargin, margin);
-  }
-  if (!Registered<SynthesisResult>()) {
-    py::class_<SynthesisResult> r(m, "SynthesisResult", "Result of a Theorem 2 synthesis.");
-    AS_RO(r, SynthesisResult, status);
-    AS_RO(r, SynthesisResult, message);
-    AS_RO(r, SynthesisResult, gamma);
-    AS_RO(r, SynthesisResult, epsilon);
-    AS_RO(r, SynthesisResult, tau_bar);
-    AS_RO(r, SynthesisResult, K);
-    AS_RO(r, SynthesisResult, margins);
-    AS_RO(r, SynthesisResult, iterations);
-    AS_RO(r, SynthesisResult, solve_time_s);
-    AS_RO(r, SynthesisResult, vertex_count);
-    AS_RO(r, SynthesisResult, solve_count);
-    r.def("feasible", &SynthesisResult::feasible);
-  }
-  if (!Registered<CertificationResult>()) {
-    py::class_<CertificationResult> c(m, "CertificationResult", "Result of a Theorem 1 check.");
-    AS_RO(c, CertificationResult, status);
-    AS_RO(c, CertificationResult, message);
-    AS_RO(c, CertificationResult, gamma);
-    AS_RO(c, CertificationResult, tau_bar);
-    AS_RO(c, CertificationResult, with_constraints);
-    AS_RO(c, CertificationResult, K);
-    AS_RO(c, CertificationResult, margins);
-    AS_RO(c, CertificationResult, vertex_count);
-    AS_RO(c, CertificationResult, solve_time_s);
-    c.def("certified", &CertificationResult::certified);
-  }
-  if (!Registered<CertificationLevels>()) {
-    py::class_<CertificationLevels> l(m, "CertificationLevels", "Certification levels 1 and 2.");
-    AS_RO(l, CertificationLevels, level1);
-    AS_RO(l, CertificationLevels, level2);
-    l.def("highest", &CertificationLevels::highest);
-  }
-  if (!Registered<ControllerDesign>()) {
-    py::class_<ControllerDesign> d(m, "ControllerDesign", "Result of design_controller.");
-    AS_RO(d, ControllerDesign, status);
-    AS_RO(d, ControllerDesign, message);
-    AS_RO(d, ControllerDesign, spec);
-    AS_RO(d, ControllerDesign, options);
-    AS_RO(d, ControllerDesign, gamma_min);
-    AS_RO(d, ControllerDesign, second_pass);
-    AS_RO(d, ControllerDesign, K);
-    AS_RO(d, ControllerDesign, target_gain);
-    AS_RO(d, ControllerDesign, certification);
-    AS_RO(d, ControllerDesign, total_time_s);
-    d.def("ok", &ControllerDesign::ok);
-  }
-  if (!py::hasattr(m, "design_controller"))
-    m.def(
-        "design_controller",
-        [](const PlantParams& plant, const DesignSpec& spec, const DesignOptions& options) {
-          py::gil_scoped_release release;
-          return DesignController(plant, spec, options);
-        },
-        py::arg("plant"), py::arg("spec"), py::arg("options") = DesignOptions{},
-        "The whole offline design (gamma_min, second pass, certification levels 1-2).");
-  if (!py::hasattr(m, "isolation_design_spec"))
-    m.def("isolation_design_spec", &IsolationDesignSpec, py::arg("plant"),
-          "The weights of the isolation design mode (level-1 box).");
-  if (!py::hasattr(m, "rho_robust_box"))
-    m.def("rho_robust_box", &RhoRobustBox, py::arg("spec"), py::arg("plant"),
-          "Level-1 box: rho interval and k_u range on the nominal plant.");
-  if (!py::hasattr(m, "full_box"))
-    m.def("full_box", &FullBox, py::arg("spec"), py::arg("plant"), "Level-2 box (32 vertices).");
-}
-
-// str or os.PathLike -> std::string.
-std::string FsPath(const py::object& path) {
-  return py::str(py::module_::import("os").attr("fspath")(path)).cast<std::string>();
-}
-
 }  // namespace
 
 void DefineControllerFile(py::module_& m) {
-  DefineDesignTypes(m);
-
   m.attr("CONTROLLER_FILE_FORMAT_VERSION") = kControllerFileFormatVersion;
 
   py::class_<ControllerProvenance> pv(m, "ControllerProvenance",

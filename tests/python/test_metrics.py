@@ -5,8 +5,9 @@ Reference values typed in here cite their source; nothing is compared with the c
 
 import numpy as np
 import pytest
-from activeseat import metrics
 from scipy import signal
+
+from activeseat import metrics
 
 # ---- independent re-statement of the ISO 8041-1 cascade (standards.md §1.1/§1.2) ---------------
 
