@@ -58,6 +58,13 @@ def _parser() -> argparse.ArgumentParser:
         default=defaults.certify_full_box,
         help="attempt certification level 2 (slow)",
     )
+    p.add_argument(
+        "--friction-compensation",
+        type=float,
+        default=None,
+        help="Coulomb friction feed-forward f_c [N] (outside the certificate; default: the "
+        "params' friction.f_c_N; 0 disables it)",
+    )
     p.add_argument("--sample-time", type=float, default=0.002, help="controller sample time [s]")
     p.add_argument("--no-posterior", action="store_true", help="skip the level-3 checks")
     p.add_argument("--tau-grid-points", type=int, default=11, help="level-3 delay grid points")
@@ -104,6 +111,11 @@ def main(argv: list[str] | None = None) -> int:
         print(f"level 3: {posterior.status.name}: {posterior.message}", file=sys.stderr)
 
     f = _core.make_controller_file(design, args.sample_time, posterior)
+    f_c = plant.friction.f_c_N if args.friction_compensation is None else args.friction_compensation
+    if f_c < 0:
+        raise SystemExit(f"--friction-compensation = {f_c} (must be >= 0)")
+    k_u0 = _core.Scissor(plant.scissor).force_gain(plant.scissor.h0_m)
+    f.controller.friction_compensation_V = f_c / k_u0
     f.provenance.params_file = str(args.params)
     command = "tools/make_default_controller.py " + shlex.join(argv)
     f.provenance.note = (args.note + "; " if args.note else "") + "made by: " + command

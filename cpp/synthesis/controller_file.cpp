@@ -111,6 +111,8 @@ void VisitConfig(C& c, V&& v) {
   v(s, "fixed_rho", c.fixed_rho, false);
   v(s, "rate_filter_hz", c.rate_filter_hz, false);
   v(s, "acceleration_source", c.acceleration_source, false);
+  v(s, "friction_compensation_V", c.friction_compensation_V, true);
+  v(s, "friction_compensation_velocity_m_per_s", c.friction_compensation_velocity_m_per_s, true);
   v(s, "u_max_V", c.u_max_V, false);
   v(s, "slew_rate_V_per_s", c.slew_rate_V_per_s, false);
   v(s, "enable_ramp_s", c.enable_ramp_s, false);

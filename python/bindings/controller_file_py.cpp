@@ -18,6 +18,11 @@ namespace {
 #define AS_FIELD(cls, T, f) cls.def_readwrite(#f, &T::f)
 #define AS_RO(cls, T, f) cls.def_readonly(#f, &T::f)
 
+// A str or os.PathLike as a path string.
+std::string FsPath(const py::object& path) {
+  return py::str(py::module_::import("os").attr("fspath")(path)).cast<std::string>();
+}
+
 }  // namespace
 
 void DefineControllerFile(py::module_& m) {

@@ -129,7 +129,7 @@ void DefineDesign(py::module_& m) {
                                      "Theorem 1 over the rho-robust box (1) and the full box (2).");
   AS_RO(cl, CertificationLevels, level1);
   AS_RO(cl, CertificationLevels, level2);
-  cl.def_property_readonly("highest", &CertificationLevels::highest);
+  cl.def("highest", &CertificationLevels::highest);
 
   py::class_<ControllerDesign> cd(m, "ControllerDesign", "Result of design_controller().");
   AS_RO(cd, ControllerDesign, status);

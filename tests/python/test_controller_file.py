@@ -36,7 +36,7 @@ def design():
     spec.epsilon_grid = [1.0]
     options = _core.DesignOptions(mode=_core.DesignMode.gamma_optimal, certify_full_box=False)
     d = _core.design_controller(plant, spec, options)
-    assert d.ok(), d.message
+    assert d.ok, d.message
     return d
 
 

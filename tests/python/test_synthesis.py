@@ -111,4 +111,6 @@ def test_empty_box_raises_value_error_naming_the_interval(plant):
     spec = asx.synthesis.default_spec(plant)
     spec.m_d_kg = _core.Interval(min=70.0, max=60.0)
     with pytest.raises(ValueError, match="m_d_kg"):
-        asx.certify([0.0, 0.0, 0.0, 0.0], plant, spec)
+        asx.synthesize(plant, spec, progress=False)
+    with pytest.raises(ValueError, match="m_d_kg"):
+        _core.certify_gain(spec, [0.0, 0.0, 0.0, 0.0])
