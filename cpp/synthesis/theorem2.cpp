@@ -296,4 +296,82 @@ SynthesisResult MinimizeGamma(const PlantParams& plant, const DesignSpec& spec, 
   return best;
 }
 
+SynthesisResult MaximizeTauBar(const PlantParams& plant, const DesignSpec& spec, double gamma,
+                               double rel_tol, double tau_limit_s) {
+  Validate(plant);
+  Validate(spec);
+  RequirePositive("gamma", gamma);
+  RequirePositive("rel_tol", rel_tol);
+  RequirePositive("tau_limit_s", tau_limit_s);
+  constexpr double kTauFloor = 1e-5;
+  int iterations = 0, solves = 0;
+  double time_s = 0.0;
+  SynthesisResult best;
+  auto feasible = [&](double tau) {
+    DesignSpec s = spec;
+    s.tau_bar_s = tau;
+    for (double eps : spec.epsilon_grid) {
+      SynthesisResult r = SolveTheorem2(plant, s, gamma, eps);
+      iterations += r.iterations;
+      time_s += r.solve_time_s;
+      ++solves;
+      if (r.feasible()) {
+        if (!best.feasible() || tau > best.tau_bar) best = std::move(r);
+        return true;
+      }
+    }
+    return false;
+  };
+  double lo = 0.0, hi = 0.0;  // feasible lo, infeasible hi
+  double tau = std::max(spec.tau_bar_s, kTauFloor);
+  if (feasible(tau)) {
+    lo = tau;
+    while (true) {
+      tau = std::min(2.0 * tau, tau_limit_s);
+      if (!feasible(tau)) {
+        hi = tau;
+        break;
+      }
+      lo = tau;
+      if (tau >= tau_limit_s) break;
+    }
+  } else {
+    hi = tau;
+    while (tau > kTauFloor) {
+      tau = std::max(0.5 * tau, kTauFloor);
+      if (feasible(tau)) {
+        lo = tau;
+        break;
+      }
+      hi = tau;
+    }
+  }
+  if (lo > 0.0 && hi > 0.0) {
+    while (hi - lo > rel_tol * lo) {
+      const double mid = 0.5 * (lo + hi);
+      if (feasible(mid)) {
+        lo = mid;
+      } else {
+        hi = mid;
+      }
+    }
+  }
+  if (!best.feasible()) {
+    best = SynthesisResult{};
+    best.status = SynthesisStatus::kInfeasible;
+    best.gamma = gamma;
+    best.vertex_count = static_cast<int>(EnumerateVertices(spec).size());
+    best.message = "no tau_bar >= 1e-05 s is feasible at gamma = " + FormatG(gamma);
+  } else {
+    best.message = "tau_bar_max = " + FormatG(best.tau_bar) + " s at gamma = " + FormatG(gamma) +
+                   (hi > 0.0 ? " (infeasible at " + FormatG(hi) + " s)"
+                             : " (feasible up to the limit " + FormatG(tau_limit_s) + " s)") +
+                   "; " + best.message;
+  }
+  best.iterations = iterations;
+  best.solve_time_s = time_s;
+  best.solve_count = solves;
+  return best;
+}
+
 }  // namespace activeseat

@@ -49,4 +49,15 @@ SynthesisResult SolveTheorem2TargetGain(const PlantParams& plant, const DesignSp
 SynthesisResult MinimizeGamma(const PlantParams& plant, const DesignSpec& spec,
                               double rel_tol = 1e-3);
 
+/// τ̄_max of Theorem 2 at a fixed γ (math.md §3.5, "τ̄_max for a given γ can also be found by
+/// bisection"): a τ̄ counts as feasible if SolveTheorem2 is feasible for some ε of
+/// spec.epsilon_grid (tried in order, first success wins). Starting from spec.tau_bar_s the
+/// bracket is found by doubling (up to `tau_limit_s`) or halving (down to 1e-5 s), then bisected
+/// to relative width `rel_tol`. Returns the feasible result at the largest τ̄ found (its tau_bar
+/// field is τ̄_max), kInfeasible if no τ̄ ≥ 1e-5 s is feasible, with solve counts and times
+/// summed. Feasibility in τ̄ is assumed monotone (a certificate for τ̄ holds for any smaller
+/// bound), which the bisection needs.
+SynthesisResult MaximizeTauBar(const PlantParams& plant, const DesignSpec& spec, double gamma,
+                               double rel_tol = 1e-2, double tau_limit_s = 1.0);
+
 }  // namespace activeseat

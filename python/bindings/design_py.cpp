@@ -155,6 +155,9 @@ void DefineDesign(py::module_& m) {
         "Second pass: the point of (32)-(33) with gain closest to target_gain (X-weighted).");
   m.def("minimize_gamma", &MinimizeGamma, py::arg("plant"), py::arg("spec"),
         py::arg("rel_tol") = 1e-3, release, "gamma_min of Theorem 2 over spec.epsilon_grid.");
+  m.def("maximize_tau_bar", &MaximizeTauBar, py::arg("plant"), py::arg("spec"), py::arg("gamma"),
+        py::arg("rel_tol") = 1e-2, py::arg("tau_limit_s") = 1.0, release,
+        "tau_bar_max of Theorem 2 at a fixed gamma (bisection; feasible for some epsilon).");
   m.def("check_theorem1", &CheckTheorem1, py::arg("spec"), py::arg("K"), py::arg("gamma"),
         py::arg("with_constraints") = true, py::arg("options") = SdpOptions{}, release,
         "Theorem 1 (math.md §3.3) for the fixed gain K at the given gamma.");

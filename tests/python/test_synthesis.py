@@ -114,3 +114,15 @@ def test_empty_box_raises_value_error_naming_the_interval(plant):
         asx.synthesize(plant, spec, progress=False)
     with pytest.raises(ValueError, match="m_d_kg"):
         _core.certify_gain(spec, [0.0, 0.0, 0.0, 0.0])
+
+
+def test_tau_bar_max_brackets_the_cvxpy_feasibility_boundary(plant, nominal):
+    r = _core.maximize_tau_bar(plant, nominal, 2.0, 1e-2)
+    assert r.feasible, r.message
+    tau = r.tau_bar
+    assert 1e-3 < tau < 1.0
+    # The independent formulation: feasible just below tau_max, infeasible clearly above it.
+    assert ref.theorem2_feasible(2.0, tau_bar=0.98 * tau, eps=1.0, spec=ref.nominal_spec()).feasible
+    assert not ref.theorem2_feasible(
+        2.0, tau_bar=1.05 * tau, eps=1.0, spec=ref.nominal_spec()
+    ).feasible
