@@ -95,8 +95,10 @@ if(ACTIVESEAT_BUILD_PYTHON)
 endif()
 
 # Shipped parameter sets travel inside the wheel (activeseat.params.data_dir finds them there),
-# and so do the synthetic rig logs (activeseat.io.rig_logs_dir; notebook 04, `activeseat fit`).
+# and so do the synthetic rig logs (activeseat.io.rig_logs_dir; notebook 04, `activeseat fit`) and
+# the shipped controller files (data/controllers/default.toml, made by tools/make_default_controller.py).
 if(ACTIVESEAT_BUILD_PYTHON)
   install(DIRECTORY data/params DESTINATION activeseat/data COMPONENT python)
   install(DIRECTORY data/rig_logs DESTINATION activeseat/data COMPONENT python)
+  install(DIRECTORY data/controllers DESTINATION activeseat/data COMPONENT python)
 endif()

@@ -38,7 +38,7 @@ test-py: build
 test: test-cpp test-py
 
 demo: build
-	$(VENV)/bin/activeseat demo --out out
+	$(VENV)/bin/activeseat reproduce --out out
 
 bench: build
 	$(BUILD_DIR)/activeseat_bench --benchmark_min_time=0.5

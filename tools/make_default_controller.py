@@ -20,7 +20,7 @@ import shlex
 import sys
 from pathlib import Path
 
-from activeseat import _core, load_params
+from activeseat import _core, load_params, synthesis
 
 SPECS = {
     "isolation": lambda plant: _core.isolation_design_spec(plant),
@@ -98,27 +98,29 @@ def main(argv: list[str] | None = None) -> int:
 
     posterior = None
     if not args.no_posterior:
-        levels = design.certification
-        highest = levels.highest()
-        certified = {1: levels.level1, 2: levels.level2}.get(highest)
-        check = _core.PosteriorCheckOptions(tau_grid_points=args.tau_grid_points)
-        if certified is not None:
-            check.gamma = certified.gamma
-            box = _core.full_box if highest == 2 else _core.rho_robust_box
-            check.certified_spec = box(spec, plant)
         print("a posteriori checks over the full box ...", file=sys.stderr)
-        posterior = _core.check_posterior(design.K, _core.full_box(spec, plant), check)
+        levels = design.certification
+        posterior = synthesis.level3_check(
+            design.K, plant, spec, levels.level1, levels.level2, args.tau_grid_points
+        )
         print(f"level 3: {posterior.status.name}: {posterior.message}", file=sys.stderr)
-
-    f = _core.make_controller_file(design, args.sample_time, posterior)
-    f_c = plant.friction.f_c_N if args.friction_compensation is None else args.friction_compensation
-    if f_c < 0:
-        raise SystemExit(f"--friction-compensation = {f_c} (must be >= 0)")
-    k_u0 = _core.Scissor(plant.scissor).force_gain(plant.scissor.h0_m)
-    f.controller.friction_compensation_V = f_c / k_u0
-    f.provenance.params_file = str(args.params)
+    if args.friction_compensation is not None and args.friction_compensation < 0:
+        raise SystemExit(f"--friction-compensation = {args.friction_compensation} (must be >= 0)")
     command = "tools/make_default_controller.py " + shlex.join(argv)
-    f.provenance.note = (args.note + "; " if args.note else "") + "made by: " + command
+    result = synthesis.Design(
+        design,
+        synthesis.Certification(
+            design.K, design.certification.level1, design.certification.level2, posterior
+        ),
+    )
+    f = synthesis.controller_file(
+        result,
+        plant,
+        sample_time_s=args.sample_time,
+        friction_compensation_N=args.friction_compensation,
+        note=(args.note + "; " if args.note else "") + "made by: " + command,
+    )
+    f.provenance.params_file = str(args.params)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     _core.save_controller_file(f, args.out)
     print(

@@ -17,6 +17,22 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_reproduce(args: argparse.Namespace) -> int:
+    from activeseat.reproduce import run_reproduce
+    from activeseat.reproduce_report import summary
+
+    results = run_reproduce(
+        args.out,
+        controller=args.controller,
+        params=args.params,
+        quick=args.quick,
+        progress=not args.no_progress,
+    )
+    print(summary(results))
+    print(f"\nreport: {args.out}/report.md, results: {args.out}/results.json")
+    return 0
+
+
 def _cmd_params(args: argparse.Namespace) -> int:
     from activeseat.params import load_params
 
@@ -109,6 +125,20 @@ def main(argv: list[str] | None = None) -> int:
     demo.add_argument("--quick", action="store_true", help="short run (for tests)")
     demo.add_argument("--no-progress", action="store_true", help="no progress bar")
     demo.set_defaults(func=_cmd_demo)
+    rep = sub.add_parser(
+        "reproduce",
+        help="reproduce the paper's evaluation of a controller; write figures and a report",
+        description="Synthesises the default design for --params (or loads --controller), then "
+        "runs the stepped-sine and random scenarios, the perturbed plant, an input-level sweep, "
+        "ISO 7096 EM classes, a shock and a delay sweep in the nonlinear simulator. Writes PNG "
+        "figures, report.md, results.json and the controller file used to --out.",
+    )
+    rep.add_argument("--controller", help="controller file (TOML) to evaluate instead")
+    rep.add_argument("--params", default="paper_nominal", help="plant the design is made for")
+    rep.add_argument("--out", default="out", help="output folder (default: out)")
+    rep.add_argument("--quick", action="store_true", help="short run (for tests)")
+    rep.add_argument("--no-progress", action="store_true", help="no progress bar")
+    rep.set_defaults(func=_cmd_reproduce)
     params = sub.add_parser("params", help="print a parameter set as TOML")
     params.add_argument("name", help="shipped set (paper_nominal, ...) or a TOML path")
     params.set_defaults(func=_cmd_params)

@@ -10,6 +10,7 @@ this module only chooses defaults, shows a progress bar and bundles the results.
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 
 import numpy as np
@@ -114,8 +115,11 @@ class Design:
         return f"{d.message}\n{self.certification.summary()}\ndesign time {d.total_time_s:.2f} s"
 
 
-def _posterior(K, plant: PlantParams, spec: DesignSpec, level1, level2):
-    opts = _core.PosteriorCheckOptions()
+def level3_check(K, plant: PlantParams, spec: DesignSpec, level1, level2, tau_grid_points=11):
+    """The level-3 a posteriori checks (``check_posterior``) of gain ``K`` at every vertex of the
+    full box of ``spec``, against the γ of the highest Theorem-1 level reached (``level1``,
+    ``level2``: CertificationResult or None) at the vertices that level covers."""
+    opts = _core.PosteriorCheckOptions(tau_grid_points=tau_grid_points)
     if level2 is not None and level2.certified:
         opts.gamma = level2.gamma  # every vertex of the full box is covered
     elif level1.certified:
@@ -137,7 +141,7 @@ def certify(
         raise ValueError(f"K has shape {K.shape} (must be 4 gains)")
     levels = _core.certify_levels(plant, spec, K, full_box)
     level2 = levels.level2 if full_box else None
-    post = _posterior(K, plant, spec, levels.level1, level2) if posterior else None
+    post = level3_check(K, plant, spec, levels.level1, level2) if posterior else None
     return Certification(K, levels.level1, level2, post)
 
 
@@ -175,7 +179,7 @@ def synthesize(
         level2 = d.certification.level2 if options.certify_full_box else None
         post = None
         if posterior and d.ok:
-            post = _posterior(d.K, plant, spec, d.certification.level1, level2)
+            post = level3_check(d.K, plant, spec, d.certification.level1, level2)
             tick("posterior", 0, 0)
     finally:
         if bar is not None:
@@ -198,3 +202,42 @@ def closed_loop_transmissibility(K, system, f_hz, tau_s: float = 0.0) -> np.ndar
         xddot_rel = Acl[1] @ x + E[1, 0]
         out.append(abs(xddot_rel + 1.0))
     return np.asarray(out)
+
+
+def friction_compensation_V(params, f_c_N: float | None = None) -> float:
+    """Amplitude f̂_c/k_u(h0) [V] of the runtime's Coulomb-friction feed-forward for ``params``
+    (``f_c_N`` defaults to the plant's ``friction.f_c_N``; 0 disables it). The feed-forward is
+    outside the LMI certificate (see ``AdaptiveWeightedConfig.friction_compensation_V``)."""
+    plant = _plant(params)
+    f_c = plant.friction.f_c_N if f_c_N is None else float(f_c_N)
+    if not np.isfinite(f_c) or f_c < 0:
+        raise ValueError(f"f_c_N = {f_c} (must be finite and >= 0)")
+    return f_c / _core.Scissor(plant.scissor).force_gain(plant.scissor.h0_m)
+
+
+def controller_file(
+    design: Design,
+    params="paper_nominal",
+    *,
+    sample_time_s: float = 0.002,
+    friction_compensation_N: float | None = None,
+    note: str = "",
+):
+    """The ``ControllerFile`` of a ``synthesize`` result: gain, weights, limits, design spec and
+    certificate (level 3 from the design's posterior check), with the friction feed-forward set
+    from ``friction_compensation_N`` (default: the plant's f_c) and ``params`` recorded as the
+    plant. Raises ValueError if no gain was synthesised."""
+    post = design.certification.posterior
+    f = _core.make_controller_file(design.design, sample_time_s, post)
+    f.controller.friction_compensation_V = friction_compensation_V(params, friction_compensation_N)
+    f.provenance.params_file = params if isinstance(params, str) else getattr(params, "name", "")
+    f.provenance.note = note
+    return f
+
+
+def fixed_weight_spec(spec: DesignSpec) -> DesignSpec:
+    """``spec`` with ρ ≡ 1 (a_ρ = 1): the fixed-weight design of the same synthesis, the baseline
+    that shows what the deformation-dependent weight buys."""
+    fixed = copy.deepcopy(spec)
+    fixed.a_rho = 1.0
+    return fixed

@@ -71,6 +71,9 @@ void DefineDesignSpec(py::module_& m) {
     py::class_<DesignSpec> ds(m, "DesignSpec",
                               "Design data of Theorems 1–2 (math.md §2–3; defaults §5, full box).");
     DefKeywordInit(ds);
+    ds.def("__copy__", [](const DesignSpec& s) { return s; });
+    ds.def(
+        "__deepcopy__", [](const DesignSpec& s, py::dict) { return s; }, py::arg("memo"));
     AS_FIELD(ds, DesignSpec, omega_c_rad_per_s);
     AS_FIELD(ds, DesignSpec, k1);
     AS_FIELD(ds, DesignSpec, k2);

@@ -126,3 +126,34 @@ def test_tau_bar_max_brackets_the_cvxpy_feasibility_boundary(plant, nominal):
     assert not ref.theorem2_feasible(
         2.0, tau_bar=1.05 * tau, eps=1.0, spec=ref.nominal_spec()
     ).feasible
+
+
+def test_shipped_default_controller_matches_a_fresh_synthesis(plant, default_design):
+    """data/controllers/default.toml is what synthesis gives today (same gain, spec, limits and
+    friction feed-forward), and the independent cvxpy Theorem 1 confirms its level-1 γ on the
+    file's own spec and gain."""
+    from activeseat.params import data_dir
+
+    shipped = _core.load_controller_file(str(data_dir() / "controllers" / "default.toml"))
+    fresh = asx.synthesis.controller_file(default_design, plant)
+    np.testing.assert_allclose(list(shipped.controller.K), list(fresh.controller.K), rtol=1e-6)
+    for name in ("u_max_V", "friction_compensation_V", "a_rho", "b_rho_m", "k1", "k2"):
+        assert getattr(shipped.controller, name) == pytest.approx(
+            getattr(fresh.controller, name), rel=1e-12
+        ), name
+
+    def spec_text(f):
+        return _core.controller_file_to_toml(f).split("[design_spec]")[1].split("[design]")[0]
+
+    assert spec_text(shipped) == spec_text(fresh)
+    assert shipped.certificate.highest_level == 1
+    assert shipped.certificate.level3.status == "passed"
+    lv1 = shipped.certificate.level1
+    assert fresh.certificate.level1.gamma == pytest.approx(lv1.gamma, rel=1e-2)
+    s = shipped.design_spec
+    rspec = ref.nominal_spec(
+        variant="B", k1=s.k1, k2=s.k2, w_max=s.w_max, k_u=(s.k_u_N_per_V.min, s.k_u_N_per_V.max)
+    )
+    assert ref.theorem1_check(
+        np.asarray(shipped.controller.K), lv1.gamma * 1.01, spec=rspec
+    ).feasible
