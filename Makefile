@@ -45,6 +45,7 @@ bench: build
 	$(PY) bench/bench_sim_vs_scipy.py
 	$(PY) bench/bench_synthesis_vs_cvxpy.py
 	$(PY) bench/bench_ident_vs_scipy.py
+	$(PY) bench/bench_campaign.py
 
 format:
 	clang-format -i $$(git ls-files 'cpp/*.hpp' 'cpp/*.cpp' 'python/bindings/*.cpp' 'tests/cpp/*.cpp' 'bench/*.cpp')

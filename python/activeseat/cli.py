@@ -33,6 +33,24 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_campaign(args: argparse.Namespace) -> int:
+    from activeseat import campaign
+
+    study = campaign.load_study(args.study)
+    out = args.out or f"out/campaign/{study.name}"
+    result = campaign.run_study(
+        study,
+        out,
+        executor=args.executor,
+        address=args.address,
+        workers=args.workers,
+        progress=not args.no_progress,
+    )
+    print(campaign.summarize(result))
+    print(f"\nresults: {out}/part-*.parquet (activeseat.campaign.load_results)")
+    return 0
+
+
 def _cmd_params(args: argparse.Namespace) -> int:
     from activeseat.params import load_params
 
@@ -139,6 +157,21 @@ def main(argv: list[str] | None = None) -> int:
     rep.add_argument("--quick", action="store_true", help="short run (for tests)")
     rep.add_argument("--no-progress", action="store_true", help="no progress bar")
     rep.set_defaults(func=_cmd_reproduce)
+    camp = sub.add_parser(
+        "campaign",
+        help="run (or resume) a robustness study over plant, delay, excitation and controllers",
+        description="Runs the study file's runs (batched) on the chosen executor and writes "
+        "Parquet parts to --out; running again on the same folder resumes.",
+    )
+    camp.add_argument("study", help="study TOML file ([study], [axes], [targets])")
+    camp.add_argument(
+        "--executor", default="local", choices=("serial", "local", "threads", "dask", "ray")
+    )
+    camp.add_argument("--address", help="Dask scheduler or Ray cluster address")
+    camp.add_argument("--workers", type=int, help="local workers (default: all cores)")
+    camp.add_argument("--out", help="results folder (default: out/campaign/<study name>)")
+    camp.add_argument("--no-progress", action="store_true", help="no progress bar")
+    camp.set_defaults(func=_cmd_campaign)
     params = sub.add_parser("params", help="print a parameter set as TOML")
     params.add_argument("name", help="shipped set (paper_nominal, ...) or a TOML path")
     params.set_defaults(func=_cmd_params)

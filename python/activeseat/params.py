@@ -61,3 +61,32 @@ def save_params(params: PlantParams, path: str | Path) -> Path:
 def copy_params(params: PlantParams) -> PlantParams:
     """An independent copy (the bound structs are mutable)."""
     return copy.deepcopy(params)
+
+
+def scaled_plant(
+    params: PlantParams,
+    *,
+    m_d_kg: float | None = None,
+    k_s_N_per_m: float | None = None,
+    c_s_N_s_per_m: float | None = None,
+    name: str | None = None,
+) -> PlantParams:
+    """A copy of ``params`` with another driver mass, suspension stiffness or damping, applied
+    to the nonlinear plant as ``paper_perturbed.toml`` does: k_s through the scissor's horizontal
+    spring (k_h scaled by k_s/k_s,0, since k_s = k_h·tan²θ0), c_s through the Bouc–Wen viscous
+    term c_h (eq. 46) and the suspension's c_s. Validated (ValueError names the field)."""
+    p = copy_params(params)
+    if m_d_kg is not None:
+        p.driver_seat.m_d_kg = float(m_d_kg)
+    if k_s_N_per_m is not None:
+        p.scissor.k_h_N_per_m = (
+            params.scissor.k_h_N_per_m * k_s_N_per_m / params.suspension.k_s_N_per_m
+        )
+        p.suspension.k_s_N_per_m = float(k_s_N_per_m)
+    if c_s_N_s_per_m is not None:
+        p.suspension.c_s_N_s_per_m = float(c_s_N_s_per_m)
+        p.bouc_wen.c_h_N_s_per_m = float(c_s_N_s_per_m)
+    if name is not None:
+        p.name = name
+    validate_plant_params(p)
+    return p

@@ -42,7 +42,7 @@ from activeseat.experiments import (
     ride_metrics,
     stepped_sine_transmissibility,
 )
-from activeseat.params import PlantParams, copy_params, load_params, passive_damper_baseline
+from activeseat.params import PlantParams, load_params, passive_damper_baseline, scaled_plant
 from activeseat.sim import SimulationOptions, simulate
 
 #: The reduction band of the paper's headline figure [Hz] (math.md §7).
@@ -198,27 +198,21 @@ def _skyhook(p):
 
 
 def vertex_plants(plant: PlantParams, spec) -> list[PlantParams]:
-    """The nonlinear plants at the 8 vertices of the (m_d, k_s, c_s) box of ``spec``.
-
-    k_s enters the scissor plant through the horizontal spring (k_h scaled with k_s, as in
-    ``paper_perturbed.toml``), c_s through the Bouc–Wen viscous term c_h (eq. 46) and the
-    suspension's c_s. k_u is not a free parameter of the nonlinear plant (it follows the
-    scissor geometry, eq. 39)."""
-    out = []
-    for m_d in (spec.m_d_kg.min, spec.m_d_kg.max):
-        for k_s in (spec.k_s_N_per_m.min, spec.k_s_N_per_m.max):
-            for c_s in (spec.c_s_N_s_per_m.min, spec.c_s_N_s_per_m.max):
-                p = copy_params(plant)
-                p.driver_seat.m_d_kg = m_d
-                p.scissor.k_h_N_per_m = (
-                    plant.scissor.k_h_N_per_m * k_s / plant.suspension.k_s_N_per_m
-                )
-                p.suspension.k_s_N_per_m = k_s
-                p.suspension.c_s_N_s_per_m = c_s
-                p.bouc_wen.c_h_N_s_per_m = c_s
-                p.name = f"vertex m_d={m_d:g} kg, k_s={k_s:g} N/m, c_s={c_s:g} N·s/m"
-                out.append(p)
-    return out
+    """The nonlinear plants at the 8 vertices of the (m_d, k_s, c_s) box of ``spec``
+    (``params.scaled_plant``: k_s through the scissor spring, c_s through the Bouc–Wen c_h). k_u
+    is not a free parameter of the nonlinear plant (it follows the scissor geometry, eq. 39)."""
+    return [
+        scaled_plant(
+            plant,
+            m_d_kg=m_d,
+            k_s_N_per_m=k_s,
+            c_s_N_s_per_m=c_s,
+            name=f"vertex m_d={m_d:g} kg, k_s={k_s:g} N/m, c_s={c_s:g} N·s/m",
+        )
+        for m_d in (spec.m_d_kg.min, spec.m_d_kg.max)
+        for k_s in (spec.k_s_N_per_m.min, spec.k_s_N_per_m.max)
+        for c_s in (spec.c_s_N_s_per_m.min, spec.c_s_N_s_per_m.max)
+    ]
 
 
 # ---- measurements ----------------------------------------------------------------------------
