@@ -48,7 +48,8 @@ NUMERIC_AXES = {
 #: Categorical axes.
 CATEGORICAL_AXES = {
     "excitation": 'ISO 7096 "EM1"–"EM9", "road:<A-H>:<speed m/s>", "random:<rms m/s²>" '
-    '(0.5–10 Hz), "shock:<peak m/s²>" (half-sine, 0.1 s)',
+    '(0.5–10 Hz), "shock:<peak m/s²>" (half-sine, 0.1 s), "replay:<rig log .csv/.h5>" (its '
+    "platform_acceleration column, truncated to duration_s)",
     "controller": '"passive", "default" (data/controllers/default.toml), "skyhook", or a '
     "controller file path",
 }
@@ -273,6 +274,15 @@ def make_excitation(name: str, duration_s: float, seed: int):
         return excitation.band_limited_random(
             float(rest), 0.5, 10.0, duration_s=duration_s, seed=seed
         )
+    if kind == "replay":
+        from activeseat import io
+
+        log = io.load_log(rest)
+        t, a = log.column("time"), log.column("platform_acceleration")
+        if t is None or a is None:
+            raise ValueError(f"replay log '{rest}' has no time and platform_acceleration columns")
+        sel = t <= t[0] + duration_s
+        return excitation.replay(t[sel] - t[0], a[sel])
     if kind == "shock":
         return excitation.half_sine_shock(
             float(rest), pulse_duration_s=0.1, duration_s=min(duration_s, 5.0)

@@ -153,3 +153,21 @@ def test_comfort_fraction_counts_runs_meeting_the_targets(serial):
         expected = np.mean((g["seat"] < 0.5) & g["stable"] & g["ok"])
         assert table.loc[ctrl, "meets_targets"] == pytest.approx(expected)
         assert table.loc[ctrl, "seat_worst"] == g["seat"].max()
+
+
+def test_replay_axis_plays_a_rig_log():
+    path = a.io.rig_logs_dir() / "plant_random_500hz.csv"
+    log = a.io.load_log(path)
+    exc = campaign.make_excitation(f"replay:{path}", 3.0, 1)
+    t = log.column("time")
+    n = int(np.sum(t <= t[0] + 3.0))
+    # Inside the record (past the tapers) the replayed acceleration is the logged one up to the
+    # replay's drift removal, which subtracts a cubic from the displacement: a linear function
+    # of time in the acceleration (ReplayExcitation, step 2).
+    mid = slice(n // 3, 2 * n // 3)
+    tt = (t - t[0])[mid]
+    diff = exc.evaluate(tt)[2] - log.column("platform_acceleration")[mid]
+    line = np.polyval(np.polyfit(tt, diff, 1), tt)
+    assert np.max(np.abs(diff - line)) < 1e-6
+    with pytest.raises(ValueError, match=r"axes.excitation\[0\].*not found"):
+        campaign.load_study({**STUDY, "axes": {"excitation": ["replay:/no/such.csv"]}})
