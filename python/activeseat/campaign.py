@@ -696,3 +696,59 @@ def summarize(result: CampaignResult) -> str:
     if len(df) and "controller" in df:
         lines.append(comfort_fraction(df, result.study.targets).to_string())
     return "\n".join(lines)
+
+
+def write_summary(result: CampaignResult, out: str | Path, metric: str = "seat") -> list[Path]:
+    """Write ``summary.md`` (comfort fraction per controller and input, worst cases) and
+    ``<metric>_ecdf.png`` (distribution per controller) to ``out``; return the paths."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    df = result.results
+    by = [k for k in ("controller", "excitation") if k in df]
+    paths = []
+    if not len(df) or not by:
+        return paths
+    table = comfort_fraction(df, result.study.targets, by=by)
+    worst = worst_cases(df, "max_abs_x_m", n=3, by=by[0])
+    text = [
+        f"# Campaign '{result.study.name}'",
+        "",
+        f"{len(df)} runs; targets: "
+        + ", ".join(f"{k} < {v:g}" for k, v in result.study.targets.items())
+        + " (and stable).",
+        "",
+        table.to_markdown() if _has_tabulate() else "```\n" + table.to_string() + "\n```",
+        "",
+        "Largest stroke per controller:",
+        "",
+        "```\n" + worst.drop(columns=["message"], errors="ignore").to_string() + "\n```",
+        "",
+        f"![{metric}]({metric}_ecdf.png)",
+        "",
+    ]
+    paths.append(out / "summary.md")
+    paths[-1].write_text("\n".join(text))
+    fig, ax = plt.subplots(figsize=(7, 4))
+    plot_distributions(df, metric, by=by[0], ax=ax)
+    if metric in result.study.targets:
+        ax.axvline(result.study.targets[metric], color="k", ls="--", lw=0.8, label="target")
+        ax.legend()
+    ax.set_title(f"{result.study.name}: {metric} over {len(df)} runs")
+    fig.tight_layout()
+    paths.append(out / f"{metric}_ecdf.png")
+    fig.savefig(paths[-1], dpi=110)
+    plt.close(fig)
+    return paths
+
+
+def _has_tabulate() -> bool:
+    try:
+        import tabulate  # noqa: F401
+    except ImportError:
+        return False
+    return True

@@ -47,7 +47,9 @@ def _cmd_campaign(args: argparse.Namespace) -> int:
         progress=not args.no_progress,
     )
     print(campaign.summarize(result))
-    print(f"\nresults: {out}/part-*.parquet (activeseat.campaign.load_results)")
+    files = campaign.write_summary(result, out)
+    print(f"\nresults: {out}/part-*.parquet (activeseat.campaign.load_results); ", end="")
+    print(", ".join(str(f) for f in files))
     return 0
 
 

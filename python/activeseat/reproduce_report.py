@@ -126,30 +126,12 @@ def plots(out: Path, results, curves, vertex_curves, worst, runs, pert_curves, s
 
     fig, ax = plt.subplots(figsize=(7.5, 4.5))
     shade(ax)
-    ax.semilogx(
-        curves[ACTIVE].frequency,
-        curves[ACTIVE].magnitude,
-        "o-",
-        ms=3,
-        color="C0",
-        label="active, nominal plant",
-    )
-    ax.semilogx(
-        pert_curves[ACTIVE].frequency,
-        pert_curves[ACTIVE].magnitude,
-        "s--",
-        ms=3,
-        color="C0",
-        label="active, perturbed plant (same controller)",
-    )
-    ax.semilogx(
-        pert_curves[DAMPER].frequency,
-        pert_curves[DAMPER].magnitude,
-        "s--",
-        ms=3,
-        color="C2",
-        label=DAMPER + ", perturbed plant",
-    )
+    for c, style, color, label in (
+        (curves[ACTIVE], "o-", "C0", "active, nominal plant"),
+        (pert_curves[ACTIVE], "s--", "C0", "active, perturbed plant (same controller)"),
+        (pert_curves[DAMPER], "s--", "C2", DAMPER + ", perturbed plant"),
+    ):
+        ax.semilogx(c.frequency, c.magnitude, style, ms=3, color=color, label=label)
     ax.semilogx(curves[SEAT].frequency, curves[SEAT].magnitude, "o-", ms=3, color="C3", label=SEAT)
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("transmissibility [-]")

@@ -140,6 +140,8 @@ def test_cli_runs_a_study_file_and_reports_errors(tmp_path):
     assert "study 'cli': 6 runs" in proc.stdout
     df, _ = campaign.load_results(out)
     assert sorted(df["m_d_kg"].unique()) == [55.0, 75.0, 95.0]
+    assert (out / "seat_ecdf.png").read_bytes()[:4] == b"\x89PNG"
+    assert "Campaign 'cli'" in (out / "summary.md").read_text()
     path.write_text('[study]\nsampling = "grid"\n[axes]\nm_d_kg = { min = 55.0, max = 95.0 }\n')
     proc = subprocess.run([*cmd, "--no-progress"], capture_output=True, text=True, timeout=600)
     assert proc.returncode == 2 and "axes.m_d_kg.points" in proc.stderr
