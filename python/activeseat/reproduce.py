@@ -13,7 +13,7 @@ Scenarios (math.md §5 and §7, issue 4):
 2. band-limited random input: time histories, deformation against ±x_max, force against ±F_max;
 3. the perturbed plant (m_d = 52 kg, k_s = 5400 N/m, c_s = 554 N·s/m) with the same controller;
 4. beyond the paper: an input-level sweep (adaptive against fixed weight ρ ≡ 1), ISO 7096 EM3
-   and EM5 (Wk r.m.s., VDV, SEAT), a half-sine shock, and a delay sweep up to 4·τ̄ with the
+   and EM5 (Wk r.m.s., VDV, SEAT), a half-sine shock, and a delay sweep up to 12·τ̄ with the
    Theorem-1 certificate, the exact-delay spectral abscissa and the simulated reduction.
 
 Every figure is measured by this module on the simulated signals; nothing is tuned to the
