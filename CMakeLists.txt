@@ -88,6 +88,15 @@ endif()
 if(ACTIVESEAT_BUILD_PYTHON)
   find_package(Python 3.11 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
+  # pybind11_add_module links with -flto (-fno-fat-lto-objects) unless
+  # CMAKE_INTERPROCEDURAL_OPTIMIZATION is defined: every rebuild then re-generates the code of
+  # all binding objects at link time (~50 s on a 2-core machine, after any change in the core,
+  # which the module links). The bindings are thin wrappers around the (non-LTO) core, so this
+  # is off unless asked for.
+  option(ACTIVESEAT_PYTHON_LTO "Link the Python module with pybind11's LTO flags" OFF)
+  if(NOT ACTIVESEAT_PYTHON_LTO AND NOT DEFINED CMAKE_INTERPROCEDURAL_OPTIMIZATION)
+    set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
+  endif()
   file(GLOB ACTIVESEAT_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/bindings/*.cpp)
   pybind11_add_module(_core MODULE ${ACTIVESEAT_BINDING_SOURCES})
   target_link_libraries(_core PRIVATE activeseat_core)
