@@ -165,6 +165,8 @@ class AdaptiveWeightedController final : public Controller {
   ControlOutput Step(const SensorSignals& sensors) noexcept override;
   /// "adaptive_weighted", or "fixed_weight" when adaptive_rho is false.
   std::string name() const override;
+  /// The configured T_s (config().sample_time_s) [s]. RT-safe.
+  double sample_time_s() const noexcept override { return cfg_.sample_time_s; }
 
   /// Requests enable (α ramps to 1) or disable (α ramps to 0), see the class comment. RT-safe
   /// and lock-free; may be called from another thread than Step (the request is an atomic flag

@@ -43,6 +43,11 @@ class Controller {
   virtual ControlOutput Step(const SensorSignals& sensors) noexcept = 0;
   /// Short description, e.g. "passive".
   virtual std::string name() const = 0;
+  /// T_s, the sample period this controller is discretised for [s]. NaN (the default) means the
+  /// controller works at any rate (it reads SensorSignals::sample_time_s, or is memoryless). The
+  /// simulator refuses to run a controller whose finite T_s differs from its own sample period
+  /// (ConfigError naming "controller.sample_time_s"). RT-safe.
+  virtual double sample_time_s() const noexcept { return NAN; }
 };
 
 /// The passive baseline: always commands 0 V. RT-safe.

@@ -115,6 +115,15 @@ SimulationResult Simulate(const SeatPlant& plant, const Excitation& excitation,
   Validate(options);
   const auto wall0 = std::chrono::steady_clock::now();
   const double Ts = options.sample_time_s;
+  // Same tolerance as the controllers' own per-sample check (1e-9 of their T_s), so a run that
+  // passes here never has its commands zeroed by a rate mismatch.
+  const double Tc = controller.sample_time_s();
+  if (std::isfinite(Tc) && !(std::abs(Tc - Ts) <= 1e-9 * std::abs(Tc)))
+    throw ConfigError("controller.sample_time_s",
+                      "= " + FormatValue(Tc) + " s (controller '" + controller.name() +
+                          "' is discretised for this period; it must equal the "
+                          "simulation's sample_time_s = " +
+                          FormatValue(Ts) + " s)");
   const double t_end = std::isnan(options.t_end_s) ? excitation.duration_s() : options.t_end_s;
   RequirePositive("t_end_s (excitation duration)", t_end);
   const long n_samples = static_cast<long>(std::llround(t_end / Ts));

@@ -18,7 +18,9 @@ void Validate(const SimulationOptions& options);
 ///   1. sensors are formed from the state (x_b, x_s = x_b + x, ẍ_s, ẍ_d) and recorded;
 ///   2. controller.Step() returns u_k, which reaches the actuator at t_k + τ_k (DelayProfile);
 ///   3. the plant is integrated to t_{k+1}, with every delayed-input switch a breakpoint.
-/// The controller is Reset() first. Configuration errors throw ConfigError before anything runs;
+/// The controller is Reset() first. Configuration errors throw ConfigError before anything runs,
+/// among them "controller.sample_time_s" when the controller reports a finite sample time
+/// (Controller::sample_time_s) that differs from options.sample_time_s by more than 1e-9 of it;
 /// solver failure and divergence are reported in the result's status and message, with the
 /// signals recorded up to that point. All working memory is allocated before the loop.
 SimulationResult Simulate(const SeatPlant& plant, const Excitation& excitation,

@@ -49,6 +49,17 @@ class PyController : public Controller {
     if (f) return f().cast<std::string>();
     return "python";
   }
+  // A Python sample_time_s() override, if any; NaN (any rate) without one or if it fails.
+  double sample_time_s() const noexcept override {
+    try {
+      py::gil_scoped_acquire gil;
+      py::function f = py::get_override(static_cast<const Controller*>(this), "sample_time_s");
+      if (f) return f().cast<double>();
+    } catch (...) {
+      const_cast<PyController*>(this)->SaveError();
+    }
+    return NAN;
+  }
   // The first exception raised by the Python code, re-raised after the simulation.
   std::exception_ptr error;
 
@@ -87,7 +98,10 @@ void DefineSim(py::module_& m) {
       .def(py::init<>())
       .def("reset", &Controller::Reset)
       .def("step", &Controller::Step, py::arg("sensors"))
-      .def("name", &Controller::name);
+      .def("name", &Controller::name)
+      .def("sample_time_s", &Controller::sample_time_s,
+           "T_s the controller is discretised for [s]; NaN: any rate. simulate() raises "
+           "ValueError naming controller.sample_time_s if it differs from the simulation's.");
   py::enum_<IntegratorKind>(m, "IntegratorKind")
       .value("rk4", IntegratorKind::kFixedStepRk4)
       .value("cvode", IntegratorKind::kCvode);

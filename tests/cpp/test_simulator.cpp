@@ -10,6 +10,7 @@
 
 #include "common/config_error.hpp"
 #include "plant/seat_plant.hpp"
+#include "runtime/adaptive_weighted_controller.hpp"
 #include "runtime/deformation_feedback_controller.hpp"
 #include "sim/simulator.hpp"
 
@@ -311,6 +312,51 @@ TEST(Simulator, BadOptionsNameTheField) {
   o = {};
   o.initial_state[kDeformation] = NAN;
   expect_field(o, "initial_state[0]");
+}
+
+TEST(Simulator, ControllerSampleTimeMustMatchTheSimulation) {
+  // Issue 4: a controller discretised for another period is a configuration error, not a run
+  // whose commands are silently zeroed by the controller's per-sample rate check.
+  SeatPlant plant(PlantParams{});
+  SinesExcitation exc({2.0}, {0.01}, 0.5);
+  AdaptiveWeightedConfig cfg;
+  cfg.K = {52.07, -23.94, -0.8065, 0.0047};  // the nominal design of the reference study
+  cfg.sample_time_s = 0.001;
+  cfg.enable_ramp_s = 0.0;
+  AdaptiveWeightedController ctrl(cfg);
+  EXPECT_EQ(ctrl.sample_time_s(), 0.001);
+  SimulationOptions o;
+  o.sample_time_s = 0.002;
+  try {
+    Simulate(plant, exc, ctrl, o);
+    ADD_FAILURE() << "expected ConfigError for controller.sample_time_s";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "controller.sample_time_s") << e.what();
+    const std::string what = e.what();
+    EXPECT_NE(what.find("0.001"), std::string::npos) << what;
+    EXPECT_NE(what.find("0.002"), std::string::npos) << what;
+  }
+
+  // Matching rates (exactly, and within the 1e-9 relative tolerance): the controller acts on
+  // every sample, so no command is the kInvalidInput value 0 once the deformation is non-zero.
+  for (double ts : {0.001, 0.001 * (1.0 + 1e-12)}) {
+    o.sample_time_s = ts;
+    const SimulationResult r = Simulate(plant, exc, ctrl, o);
+    ASSERT_EQ(r.status, SimulationStatus::kOk) << r.message;
+    int zero_commands = 0;
+    for (Eigen::Index i = 1; i + 1 < r.signals.rows(); ++i)
+      zero_commands += r.signals(i, kSigCommand) == 0.0 && r.signals(i, kSigDeformation) != 0.0;
+    EXPECT_EQ(zero_commands, 0) << "T_s = " << ts;
+    EXPECT_GT(r.signals.col(kSigCommand).cwiseAbs().maxCoeff(), 0.0);
+  }
+
+  // A controller that works at any rate (NaN, the default) runs at any sample period.
+  DeformationFeedbackController any_rate(DeformationFeedbackParams{});
+  EXPECT_TRUE(std::isnan(any_rate.sample_time_s()));
+  for (double ts : {0.001, 0.002, 0.005}) {
+    o.sample_time_s = ts;
+    EXPECT_EQ(Simulate(plant, exc, any_rate, o).status, SimulationStatus::kOk) << ts;
+  }
 }
 
 TEST(Simulator, DivergenceIsAStatusNotACrash) {

@@ -111,6 +111,38 @@ def test_python_controller_exception_propagates():
         aseat.simulate(aseat.load_params("paper_nominal"), sine(2.0, 0.005, 0.2), Broken())
 
 
+def test_controller_sample_time_must_match_the_simulation():
+    # Issue 4: a controller discretised for another period is a clear error, not a silent run
+    # with every command zeroed by the controller's own rate check.
+    cfg = aseat.AdaptiveWeightedConfig(K=[52.07, -23.94, -0.8065, 0.0047], sample_time_s=0.001)
+    ctrl = aseat.AdaptiveWeightedController(cfg)
+    assert ctrl.sample_time_s() == 0.001
+    p = aseat.load_params("paper_nominal")
+    exc = sine(2.0, 0.005, 0.5)
+    with pytest.raises(ValueError, match=r"controller\.sample_time_s = 0\.001 s.*= 0\.002 s"):
+        aseat.simulate(p, exc, ctrl, sample_time_s=0.002)
+    res = aseat.simulate(p, exc, ctrl, sample_time_s=0.001)
+    assert res.ok
+    assert np.allclose(np.diff(res.time), 0.001)
+    moving = res.deformation[1:-1] != 0.0
+    assert moving.all()
+    assert np.all(res.command[1:-1][moving] != 0.0)  # no sample was rejected (command 0)
+
+
+def test_python_controller_may_declare_its_sample_time():
+    class At5ms(PyProportional):
+        def sample_time_s(self):
+            return 0.005
+
+    p = aseat.load_params("paper_nominal")
+    with pytest.raises(ValueError, match=r"controller\.sample_time_s = 0\.005 s"):
+        aseat.simulate(p, sine(2.0, 0.005, 0.5), At5ms(-30.0))
+    assert aseat.simulate(p, sine(2.0, 0.005, 0.5), At5ms(-30.0), sample_time_s=0.005).ok
+    # Without an override a Python controller works at any rate (NaN).
+    assert math.isnan(PyProportional(-30.0).sample_time_s())
+    assert aseat.simulate(p, sine(2.0, 0.005, 0.5), PyProportional(-30.0), sample_time_s=0.001).ok
+
+
 def test_rk4_and_cvode_agree_from_python():
     p = aseat.load_params("paper_nominal")
     exc = sine(2.3, 0.01, 3.0, fade_in_s=1.0)
