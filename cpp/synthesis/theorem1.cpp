@@ -12,6 +12,7 @@
 #include "synthesis/dsdp_solver.hpp"
 #include "synthesis/gamma_search.hpp"
 #include "synthesis/lmi_builder.hpp"
+#include "synthesis/lmi_margins.hpp"
 
 namespace activeseat {
 namespace {
@@ -19,14 +20,6 @@ namespace {
 using Eigen::MatrixXd;
 
 MatrixXd Eye(int n) { return MatrixXd::Identity(n, n); }
-
-double MaxEigenvalue(const MatrixXd& m) {
-  const MatrixXd s = 0.5 * (m + m.transpose());
-  if (!s.allFinite()) return std::nan("");
-  Eigen::SelfAdjointEigenSolver<MatrixXd> es(s, Eigen::EigenvaluesOnly);
-  return es.eigenvalues().maxCoeff();
-}
-double MinEigenvalue(const MatrixXd& m) { return -MaxEigenvalue(-m); }
 
 void RequireFiniteGain(const Eigen::RowVector4d& K) {
   for (int i = 0; i < 4; ++i) RequireFinite("K[" + std::to_string(i) + "]", K(i));
@@ -153,8 +146,7 @@ CertificationResult CheckTheorem1Once(const DesignSpec& spec, const Eigen::RowVe
   const LmiSolution sol = lmi.Solve(DsdpSolver(), options);
   result.iterations = sol.sdp.iterations;
   result.solve_time_s = sol.sdp.solve_time_s;
-  const std::string sdp_info =
-      std::string("SDP ") + SdpStatusName(sol.status()) + " (" + sol.message() + ")";
+  const std::string sdp_info = SdpInfo(sol);
   const std::string where = "gamma = " + FormatG(gamma) + ", tau_bar = " + FormatG(spec.tau_bar_s) +
                             " s, " + std::to_string(vertices.size()) + " vertices" +
                             (with_constraints ? "" : ", without (16)");
@@ -173,25 +165,16 @@ CertificationResult CheckTheorem1Once(const DesignSpec& spec, const Eigen::RowVe
     result.N1.setZero();
     result.N2.setZero();
   }
-  bool ok = true;
-  double worst_phi = -std::numeric_limits<double>::infinity();
-  auto add = [&](const std::string& name, double m, double required) {
-    result.margins.push_back({name, m});
-    if (!(m >= required)) ok = false;
-  };
-  const double tiny = std::numeric_limits<double>::min();
-  add("P", MinEigenvalue(result.P), tiny);
-  if (delayed) add("Z", MinEigenvalue(result.Z), tiny);
-  for (size_t i = 0; i < v.phis.size(); ++i) {
-    const double m = -MaxEigenvalue(sol.Value(v.phis[i]));
-    worst_phi = std::max(worst_phi, -m);
-    add("phi[" + std::to_string(i) + "]", m, 0.5 * margin);
-  }
+  MarginCheck check(result.margins);
+  check.PositiveDefinite("P", result.P);
+  if (delayed) check.PositiveDefinite("Z", result.Z);
+  for (size_t i = 0; i < v.phis.size(); ++i) check.VertexLmi(i, sol.Value(v.phis[i]), margin);
   if (with_constraints) {
-    add("u_max", -MaxEigenvalue(sol.Value(v.con_u)), tiny);
-    add("x_max", -MaxEigenvalue(sol.Value(v.con_x)), tiny);
+    check.NegativeDefinite("u_max", sol.Value(v.con_u));
+    check.NegativeDefinite("x_max", sol.Value(v.con_x));
   }
-  if (ok) {
+  const double worst_phi = check.worst_phi();
+  if (check.ok()) {
     result.status = SynthesisStatus::kFeasible;
     result.message =
         "certified (" + where + "): max eig of phi = " + FormatG(worst_phi) + "; " + sdp_info;
@@ -277,8 +260,8 @@ CertificationResult CertifyGain(const DesignSpec& spec, const Eigen::RowVector4d
   double gamma_lb = std::nan("");
   bool lb_ok = sol.sdp.y.size() > 0;
   if (lb_ok) {
-    for (const LmiExpr& phi : v.phis) lb_ok = lb_ok && MaxEigenvalue(sol.Value(phi)) < 0.0;
-    lb_ok = lb_ok && MinEigenvalue(sol.Value(v.P)) > 0.0;
+    for (const LmiExpr& phi : v.phis) lb_ok = lb_ok && MaxSymmetricEigenvalue(sol.Value(phi)) < 0.0;
+    lb_ok = lb_ok && MinSymmetricEigenvalue(sol.Value(v.P)) > 0.0;
     const double g = sol.Value(g2)(0, 0);
     lb_ok = lb_ok && std::isfinite(g) && g > 0.0;
     if (lb_ok) gamma_lb = std::sqrt(g);

@@ -13,6 +13,7 @@
 #include "synthesis/dsdp_solver.hpp"
 #include "synthesis/gamma_search.hpp"
 #include "synthesis/lmi_builder.hpp"
+#include "synthesis/lmi_margins.hpp"
 
 namespace activeseat {
 namespace {
@@ -20,15 +21,6 @@ namespace {
 using Eigen::MatrixXd;
 
 MatrixXd Eye(int n) { return MatrixXd::Identity(n, n); }
-
-// λ_max of the symmetric part of m.
-double MaxEigenvalue(const MatrixXd& m) {
-  const MatrixXd s = 0.5 * (m + m.transpose());
-  if (!s.allFinite()) return std::nan("");
-  Eigen::SelfAdjointEigenSolver<MatrixXd> es(s, Eigen::EigenvaluesOnly);
-  return es.eigenvalues().maxCoeff();
-}
-double MinEigenvalue(const MatrixXd& m) { return -MaxEigenvalue(-m); }
 
 // True if the margin problem stopped early at a point that satisfies its blocks, with a gap so
 // small compared with the objective t that the optimal t is certainly above −margin/2: the
@@ -154,8 +146,7 @@ SynthesisResult SolveTheorem2Impl(const PlantParams& plant, const DesignSpec& sp
   const LmiSolution sol = lmi.Solve(DsdpSolver(), options);
   result.iterations = sol.sdp.iterations;
   result.solve_time_s = sol.sdp.solve_time_s;
-  const std::string sdp_info =
-      std::string("SDP ") + SdpStatusName(sol.status()) + " (" + sol.message() + ")";
+  const std::string sdp_info = SdpInfo(sol);
   if (sol.sdp.y.size() == 0) {
     result.status = SynthesisStatus::kNumericalTrouble;
     result.message = "no point computed: " + sdp_info;
@@ -174,31 +165,24 @@ SynthesisResult SolveTheorem2Impl(const PlantParams& plant, const DesignSpec& sp
     result.N2bar.setZero();
   }
   const Eigen::Matrix4d Xs = 0.5 * (result.X + result.X.transpose());
-  bool ok = true;
-  double worst_phi = -std::numeric_limits<double>::infinity();
-  auto add = [&](const std::string& name, double m, double required) {
-    result.margins.push_back({name, m});
-    if (!(m >= required)) ok = false;
-  };
   // Strict LMIs: X, Z̄ ≻ 0 and (33) ≺ 0 need a positive recomputed margin; Φ̄_i needs λ_max(Φ̄_i)
   // ≤ −margin/2 (the reference's tolerance for the margin problem's floating-point optimum).
-  add("X", MinEigenvalue(Xs), std::numeric_limits<double>::min());
-  if (delayed) add("Zbar", MinEigenvalue(result.Zbar), std::numeric_limits<double>::min());
-  for (size_t i = 0; i < phis.size(); ++i) {
-    const double m = -MaxEigenvalue(sol.Value(phis[i]));
-    worst_phi = std::max(worst_phi, -m);
-    add("phi[" + std::to_string(i) + "]", m, 0.5 * margin);
-  }
-  add("u_max", -MaxEigenvalue(sol.Value(con_u)), std::numeric_limits<double>::min());
-  add("x_max", -MaxEigenvalue(sol.Value(con_x)), std::numeric_limits<double>::min());
+  MarginCheck check(result.margins);
+  check.PositiveDefinite("X", Xs);
+  if (delayed) check.PositiveDefinite("Zbar", result.Zbar);
+  for (size_t i = 0; i < phis.size(); ++i) check.VertexLmi(i, sol.Value(phis[i]), margin);
+  check.NegativeDefinite("u_max", sol.Value(con_u));
+  check.NegativeDefinite("x_max", sol.Value(con_x));
   if (target != nullptr) result.margins.push_back({"target", sol.Value(te)(0, 0)});
 
-  if (result.X.allFinite() && result.Y.allFinite() && MinEigenvalue(Xs) > 0.0) {
+  if (result.X.allFinite() && result.Y.allFinite() && MinSymmetricEigenvalue(Xs) > 0.0) {
     const Eigen::RowVector4d K_scaled = result.Y * Xs.inverse();
     result.K = UnscaleGain(K_scaled, spec);
   } else {
-    ok = false;
+    check.Fail();
   }
+  const bool ok = check.ok();
+  const double worst_phi = check.worst_phi();
 
   const std::string where = "gamma = " + FormatG(gamma) + ", epsilon = " + FormatG(epsilon) +
                             ", tau_bar = " + FormatG(tau) + " s, " +
