@@ -440,4 +440,31 @@ FitResult RunFit(const Model& model, const Model* validation, std::vector<FitPar
   return finish(res);
 }
 
+/// RunFit of `model`, with metrics on the model that `make_validation(validation)` builds from the
+/// validation records if there are any.
+template <class Model, class Record, class MakeValidation>
+FitResult RunFitWithValidation(const Model& model, const std::vector<Record>& validation,
+                               const MakeValidation& make_validation,
+                               std::vector<FitParameter> params, const FitOptions& options,
+                               const std::string& model_name) {
+  if (validation.empty())
+    return RunFit<Model>(model, nullptr, std::move(params), options, model_name);
+  const Model val = make_validation(validation);
+  return RunFit(model, &val, std::move(params), options, model_name);
+}
+
+/// The public *Residuals functions: plain residuals and the Jacobian (free parameters, physical
+/// units) at the parameters' values, copied to the outputs that are not null. Throws
+/// ConfigError("config.parameters", ...) if the model output is not finite.
+template <class Model>
+void ModelResiduals(const Model& model, const std::vector<FitParameter>& params,
+                    std::vector<double>* residuals, Eigen::MatrixXd* jacobian) {
+  std::vector<double> r;
+  Eigen::MatrixXd j;
+  if (!EvaluateModel(model, params, &r, nullptr, &j))
+    throw ConfigError("config.parameters", "the model output is not finite at these values");
+  if (residuals) *residuals = std::move(r);
+  if (jacobian) *jacobian = std::move(j);
+}
+
 }  // namespace activeseat::ident_detail

@@ -73,42 +73,17 @@ class ComponentModel {
   bool n_free_;
 };
 
-FitParameter Param(const char* name, double value, double lo, double hi, bool fixed, double scale,
-                   double s_lo, double s_hi) {
-  FitParameter p;
-  p.name = name;
-  p.value = value;
-  p.lower = lo;
-  p.upper = hi;
-  p.fixed = fixed;
-  p.scale = scale;
-  p.start_lower = s_lo;
-  p.start_upper = s_hi;
-  return p;
-}
-
 void ValidateConfig(const ComponentFitConfig& c) {
-  ValidateParameters(c.parameters, "config.parameters");
-  const auto ref = DefaultComponentParameters();
-  if (c.parameters.size() != ref.size())
-    throw ConfigError("config.parameters", "has " + std::to_string(c.parameters.size()) +
-                                               " entries (the component model has " +
-                                               std::to_string(ref.size()) + ")");
-  for (std::size_t i = 0; i < ref.size(); ++i)
-    if (c.parameters[i].name != ref[i].name)
-      throw ConfigError("config.parameters[" + std::to_string(i) + "]",
-                        "is '" + c.parameters[i].name + "', expected '" + ref[i].name + "'");
-  if (c.parameters[kVeps].lower <= 0.0)
-    throw ConfigError("config.parameters.v_eps_m_per_s.lower",
-                      "= " + FormatValue(c.parameters[kVeps].lower) + " (must be > 0)");
+  RequireParameterLayout(c.parameters, DefaultComponentParameters(), "config.parameters",
+                         "the component model");
+  RequirePositiveLowerBound(c.parameters, kVeps, "config.parameters");
   if (c.parameters[kN].lower < 1.0 && !c.parameters[kN].fixed)
     throw ConfigError("config.parameters.n.lower",
                       "= " + FormatValue(c.parameters[kN].lower) + " (must be >= 1)");
   if (c.parameters[kN].value < 1.0)
     throw ConfigError("config.parameters.n.value",
                       "= " + FormatValue(c.parameters[kN].value) + " (must be >= 1)");
-  if (c.substeps < 1 || c.substeps > 100)
-    throw ConfigError("config.substeps", "= " + std::to_string(c.substeps) + " (must be 1..100)");
+  RequireSubsteps("config.substeps", c.substeps);
   if (c.rate_half_window < 1 || c.rate_half_window > 1000)
     throw ConfigError("config.rate_half_window",
                       "= " + std::to_string(c.rate_half_window) + " (must be 1..1000)");
@@ -144,26 +119,20 @@ ComponentModel MakeModel(const std::vector<ComponentRecord>& recs, const std::st
   return ComponentModel(std::move(prepared), c.substeps, !c.parameters[kN].fixed);
 }
 
-void ToEigen(const std::vector<double>& r, const Eigen::MatrixXd& j, std::vector<double>* out_r,
-             Eigen::MatrixXd* out_j) {
-  if (out_r) *out_r = r;
-  if (out_j) *out_j = j;
-}
-
 }  // namespace
 
 std::vector<FitParameter> DefaultComponentParameters() {
   return {
-      Param("f_c_N", 40.0, 0.0, 1e4, false, 10.0, 2.0, 200.0),
-      Param("v_eps_m_per_s", 0.005, 1e-5, 0.1, false, 0.005, 1e-3, 0.02),
-      Param("c_h_N_s_per_m", 426.0, 0.0, 1e5, false, 100.0, 20.0, 2000.0),
-      Param("alpha_N_per_m", 4000.0, 0.0, 1e6, false, 1000.0, 200.0, 2e4),
-      Param("A", 1.0, 1e-3, 1e3, true, 1.0, 0.5, 2.0),
-      Param("beta_per_m", 150.0, -1e4, 1e4, false, 100.0, 0.0, 1000.0),
-      Param("gamma_per_m", 50.0, -1e4, 1e4, false, 100.0, -500.0, 500.0),
-      Param("n", 1.0, 1.0, 4.0, true, 1.0, 1.0, 2.0),
-      Param("k0_N_per_m", 0.0, -1e6, 1e6, true, 1000.0, -1e3, 1e3),
-      Param("f0_N", 0.0, -1e4, 1e4, true, 10.0, -10.0, 10.0),
+      MakeFitParameter("f_c_N", 40.0, 0.0, 1e4, false, 10.0, 2.0, 200.0),
+      MakeFitParameter("v_eps_m_per_s", 0.005, 1e-5, 0.1, false, 0.005, 1e-3, 0.02),
+      MakeFitParameter("c_h_N_s_per_m", 426.0, 0.0, 1e5, false, 100.0, 20.0, 2000.0),
+      MakeFitParameter("alpha_N_per_m", 4000.0, 0.0, 1e6, false, 1000.0, 200.0, 2e4),
+      MakeFitParameter("A", 1.0, 1e-3, 1e3, true, 1.0, 0.5, 2.0),
+      MakeFitParameter("beta_per_m", 150.0, -1e4, 1e4, false, 100.0, 0.0, 1000.0),
+      MakeFitParameter("gamma_per_m", 50.0, -1e4, 1e4, false, 100.0, -500.0, 500.0),
+      MakeFitParameter("n", 1.0, 1.0, 4.0, true, 1.0, 1.0, 2.0),
+      MakeFitParameter("k0_N_per_m", 0.0, -1e6, 1e6, true, 1000.0, -1e3, 1e3),
+      MakeFitParameter("f0_N", 0.0, -1e4, 1e4, true, 10.0, -10.0, 10.0),
   };
 }
 
@@ -174,23 +143,17 @@ FitResult FitComponent(const std::vector<ComponentRecord>& fit,
   Validate(options);
   if (fit.empty()) throw ConfigError("fit", "no record given");
   const ComponentModel model = MakeModel(fit, "fit", config);
-  if (validation.empty())
-    return ident_detail::RunFit<ComponentModel>(model, nullptr, config.parameters, options,
-                                                "component");
-  const ComponentModel val = MakeModel(validation, "validation", config);
-  return ident_detail::RunFit(model, &val, config.parameters, options, "component");
+  return ident_detail::RunFitWithValidation(
+      model, validation,
+      [&](const std::vector<ComponentRecord>& v) { return MakeModel(v, "validation", config); },
+      config.parameters, options, "component");
 }
 
 ComponentPrediction PredictComponent(const ComponentRecord& record,
                                      const ComponentFitConfig& config,
                                      const std::vector<double>& values) {
   ValidateConfig(config);
-  if (values.size() != config.parameters.size())
-    throw ConfigError("values", "has " + std::to_string(values.size()) + " entries, expected " +
-                                    std::to_string(config.parameters.size()));
-  for (std::size_t i = 0; i < values.size(); ++i)
-    RequireFinite("values[" + std::to_string(i) + "] (" + config.parameters[i].name + ")",
-                  values[i]);
+  RequireParameterValues(values, config.parameters);
   const ComponentModel model = MakeModel({record}, "record", config);
   const int n = model.BlockSize(0);
   ComponentPrediction out;
@@ -207,11 +170,7 @@ void ComponentResiduals(const std::vector<ComponentRecord>& records,
   ValidateConfig(config);
   if (records.empty()) throw ConfigError("records", "no record given");
   const ComponentModel model = MakeModel(records, "records", config);
-  std::vector<double> r;
-  Eigen::MatrixXd j;
-  if (!ident_detail::EvaluateModel(model, config.parameters, &r, nullptr, &j))
-    throw ConfigError("config.parameters", "the model output is not finite at these values");
-  ToEigen(r, j, residuals, jacobian);
+  ident_detail::ModelResiduals(model, config.parameters, residuals, jacobian);
 }
 
 }  // namespace activeseat

@@ -48,4 +48,48 @@ void ValidateParameters(const std::vector<FitParameter>& params, const std::stri
   }
 }
 
+FitParameter MakeFitParameter(const std::string& name, double value, double lower, double upper,
+                              bool fixed, double scale, double start_lower, double start_upper) {
+  FitParameter p;
+  p.name = name;
+  p.value = value;
+  p.lower = lower;
+  p.upper = upper;
+  p.fixed = fixed;
+  p.scale = scale;
+  p.start_lower = start_lower;
+  p.start_upper = start_upper;
+  return p;
+}
+
+void RequireParameterLayout(const std::vector<FitParameter>& params,
+                            const std::vector<FitParameter>& reference, const std::string& field,
+                            const std::string& model) {
+  ValidateParameters(params, field);
+  if (params.size() != reference.size())
+    throw ConfigError(field, "has " + std::to_string(params.size()) + " entries (" + model +
+                                 " has " + std::to_string(reference.size()) + ")");
+  for (std::size_t i = 0; i < reference.size(); ++i)
+    if (params[i].name != reference[i].name)
+      throw ConfigError(field + "[" + std::to_string(i) + "]",
+                        "is '" + params[i].name + "', expected '" + reference[i].name + "'");
+}
+
+void RequirePositiveLowerBound(const std::vector<FitParameter>& params, int index,
+                               const std::string& field) {
+  const FitParameter& p = params[index];
+  if (p.lower <= 0.0)
+    throw ConfigError(field + "." + p.name + ".lower",
+                      "= " + FormatValue(p.lower) + " (must be > 0)");
+}
+
+void RequireParameterValues(const std::vector<double>& values,
+                            const std::vector<FitParameter>& params) {
+  if (values.size() != params.size())
+    throw ConfigError("values", "has " + std::to_string(values.size()) + " entries, expected " +
+                                    std::to_string(params.size()));
+  for (std::size_t i = 0; i < values.size(); ++i)
+    RequireFinite("values[" + std::to_string(i) + "] (" + params[i].name + ")", values[i]);
+}
+
 }  // namespace activeseat

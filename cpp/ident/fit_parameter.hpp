@@ -36,4 +36,26 @@ void FixParameter(std::vector<FitParameter>* params, const std::string& name, do
 /// the start range; `field` prefixes the ConfigError field names.
 void ValidateParameters(const std::vector<FitParameter>& params, const std::string& field);
 
+/// A parameter row of a model's default table (value, bounds [lower, upper], fixed, scale and the
+/// start range [start_lower, start_upper]; see FitParameter).
+FitParameter MakeFitParameter(const std::string& name, double value, double lower, double upper,
+                              bool fixed, double scale, double start_lower, double start_upper);
+
+/// ValidateParameters(params, field), then throws ConfigError unless `params` are the rows of
+/// `reference` (a model's default table) in number ("<field>": "has N entries (<model> has M)")
+/// and names, in order ("<field>[i]": "is 'a', expected 'b'").
+void RequireParameterLayout(const std::vector<FitParameter>& params,
+                            const std::vector<FitParameter>& reference, const std::string& field,
+                            const std::string& model);
+
+/// Throws ConfigError("<field>.<name>.lower", ...) unless params[index].lower > 0 (masses,
+/// v_ε: a division by the parameter must stay defined over its whole range).
+void RequirePositiveLowerBound(const std::vector<FitParameter>& params, int index,
+                               const std::string& field);
+
+/// Throws ConfigError("values", ...) unless `values` has one entry per parameter of `params`,
+/// and ConfigError("values[i] (<name>)", ...) for the first non-finite one.
+void RequireParameterValues(const std::vector<double>& values,
+                            const std::vector<FitParameter>& params);
+
 }  // namespace activeseat

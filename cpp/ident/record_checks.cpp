@@ -54,4 +54,9 @@ void RequireVaryingSignal(const std::string& field, const std::vector<double>& x
                                  "): it carries no information for the fit");
 }
 
+void RequireSubsteps(const std::string& field, int substeps) {
+  if (substeps < 1 || substeps > 100)
+    throw ConfigError(field, "= " + std::to_string(substeps) + " (must be 1..100)");
+}
+
 }  // namespace activeseat

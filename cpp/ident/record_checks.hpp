@@ -21,4 +21,8 @@ void RequireLoggedSignal(const std::string& field, const std::vector<double>& x,
 /// constant input carries no information for the fit.
 void RequireVaryingSignal(const std::string& field, const std::vector<double>& x);
 
+/// Throws ConfigError(field, ...) unless 1 <= substeps <= 100 (RK4 steps per sample interval of
+/// the models' integration along a record).
+void RequireSubsteps(const std::string& field, int substeps);
+
 }  // namespace activeseat
