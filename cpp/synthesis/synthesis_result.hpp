@@ -63,6 +63,9 @@ struct SynthesisResult {
   double solve_time_s = 0.0;  ///< wall-clock time (summed over solves for MinimizeGamma) [s]
   int vertex_count = 0;       ///< number of vertices of the parameter box
   int solve_count = 0;        ///< number of SDP solves behind this result
+  /// Theorem2GammaBound only: a lower bound of γ_min(ε) from the backend's dual bound [-] (NaN
+  /// elsewhere, or when the bound is not available).
+  double gamma_lower_bound = std::nan("");
 
   bool feasible() const { return status == SynthesisStatus::kFeasible; }
   /// Smallest recomputed margin (NaN if none).

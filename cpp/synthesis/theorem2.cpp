@@ -39,15 +39,25 @@ bool InfeasibleByDualBound(const LmiSolution& sol, double margin) {
 
 namespace {
 
-// Theorem 2 at (γ, ε): the margin problem (target == nullptr) or the target-gain second pass.
+// What SolveTheorem2Impl solves.
+enum class Theorem2Problem {
+  kMargin,      // fixed γ: min t s.t. Φ̄_i ⪯ tI, (33)
+  kTargetGain,  // fixed γ: min μ (distance to the target gain) s.t. Φ̄_i ≺ 0, (33)
+  kGammaBound,  // γ² = g free: min g s.t. Φ̄_i(g) ≺ 0, without (33)
+};
+
+// Theorem 2 at (γ, ε) for kMargin and kTargetGain; for kGammaBound γ is unused (pass 1).
 SynthesisResult SolveTheorem2Impl(const PlantParams& plant, const DesignSpec& spec, double gamma,
                                   double epsilon, const Eigen::RowVector4d* target,
-                                  const SdpOptions& options) {
+                                  const SdpOptions& options,
+                                  Theorem2Problem problem = Theorem2Problem::kMargin) {
   Validate(plant);
   Validate(spec);
   Validate(options);
   RequirePositive("gamma", gamma);
   RequirePositive("epsilon", epsilon);
+  if (target != nullptr) problem = Theorem2Problem::kTargetGain;
+  const bool free_gamma = problem == Theorem2Problem::kGammaBound;
 
   constexpr int n = kAugmentedStateDim;
   constexpr int nw = kDisturbanceDim;
@@ -76,8 +86,11 @@ SynthesisResult SolveTheorem2Impl(const PlantParams& plant, const DesignSpec& sp
   const LmiVar Y = lmi.Full(1, n, "Y");
   const LmiVar N1 = lmi.Full(n, n, "N1bar");
   const LmiVar N2 = lmi.Full(n, n, "N2bar");
-  const LmiVar t = lmi.Scalar("t");
+  const LmiVar t = lmi.Scalar(free_gamma ? "gamma2" : "t");
   const LmiExpr Xe = X, Ze = Zb, Ye = Y, N1e = N1, N2e = N2, te = t;
+  // −γ²I of the w-block: a constant, or −g·I with g = γ² the decision variable t.
+  const LmiExpr minus_g2 =
+      free_gamma ? LmiExpr(-(te * Eye(nw))) : LmiExpr(MatrixXd(-gamma * gamma * Eye(nw)));
 
   lmi.AddLmi(Xe, LmiRelation::kPositiveDefinite, "X");
   if (delayed) lmi.AddLmi(Ze, LmiRelation::kPositiveDefinite, "Zbar");
@@ -91,7 +104,7 @@ SynthesisResult SolveTheorem2Impl(const PlantParams& plant, const DesignSpec& sp
       const LmiExpr r11 = A * Xe + Xe * MatrixXd(A.transpose()) + N1e + N1e.Transpose();
       const LmiExpr r21 = Ye.Transpose() * MatrixXd(B.transpose()) - N1e.Transpose() + N2e;
       const LmiExpr r22 = -(N2e + N2e.Transpose());
-      const LmiExpr r33 = LmiExpr(MatrixXd(-gamma * gamma * Eye(nw)));
+      const LmiExpr r33 = minus_g2;
       const LmiExpr r44 = tau * (epsilon * epsilon * Ze - 2.0 * epsilon * Xe);
       phi = SymmetricBlockMatrix({
           {r11},
@@ -109,12 +122,12 @@ SynthesisResult SolveTheorem2Impl(const PlantParams& plant, const DesignSpec& sp
           A * Xe + Xe * MatrixXd(A.transpose()) + B * Ye + Ye.Transpose() * MatrixXd(B.transpose());
       phi = SymmetricBlockMatrix({
           {r11},
-          {LmiExpr(MatrixXd(E.transpose())), LmiExpr(MatrixXd(-gamma * gamma * Eye(nw)))},
+          {LmiExpr(MatrixXd(E.transpose())), minus_g2},
           {C * Xe + D * Ye, LmiExpr(F), LmiExpr(MatrixXd(-Eye(nz)))},
       });
     }
     const int size = phi.rows();
-    if (target == nullptr) {
+    if (problem == Theorem2Problem::kMargin) {
       lmi.AddLmi(phi - te * Eye(size), LmiRelation::kNegativeSemidefinite,
                  "phi[" + std::to_string(i) + "]");
     } else {
@@ -128,8 +141,10 @@ SynthesisResult SolveTheorem2Impl(const PlantParams& plant, const DesignSpec& sp
       {{-Xe}, {sqrt_beta * Ye, LmiExpr(MatrixXd::Constant(1, 1, -u_max * u_max))}});
   const LmiExpr con_x = SymmetricBlockMatrix(
       {{-Xe}, {sqrt_beta * (Cx * Xe), LmiExpr(MatrixXd::Constant(1, 1, -x_max * x_max))}});
-  lmi.AddLmi(con_u, LmiRelation::kNegativeDefinite, "u_max");
-  lmi.AddLmi(con_x, LmiRelation::kNegativeDefinite, "x_max");
+  if (!free_gamma) {
+    lmi.AddLmi(con_u, LmiRelation::kNegativeDefinite, "u_max");
+    lmi.AddLmi(con_x, LmiRelation::kNegativeDefinite, "x_max");
+  }
   LmiExpr con_target;
   if (target == nullptr) {
     lmi.Minimize(te);
@@ -171,9 +186,22 @@ SynthesisResult SolveTheorem2Impl(const PlantParams& plant, const DesignSpec& sp
   check.PositiveDefinite("X", Xs);
   if (delayed) check.PositiveDefinite("Zbar", result.Zbar);
   for (size_t i = 0; i < phis.size(); ++i) check.VertexLmi(i, sol.Value(phis[i]), margin);
-  check.NegativeDefinite("u_max", sol.Value(con_u));
-  check.NegativeDefinite("x_max", sol.Value(con_x));
+  if (!free_gamma) {
+    check.NegativeDefinite("u_max", sol.Value(con_u));
+    check.NegativeDefinite("x_max", sol.Value(con_x));
+  }
   if (target != nullptr) result.margins.push_back({"target", sol.Value(te)(0, 0)});
+  if (free_gamma) {
+    // The verified point certifies γ = √g (Φ̄_i(g) ≺ 0; (33) not imposed), and the backend's
+    // dual bound gives γ_lb ≤ the smallest γ for which Φ̄_i(γ²) ⪯ −margin·I has a solution.
+    const double g = sol.Value(te)(0, 0);
+    result.gamma = g > 0.0 ? std::sqrt(g) : std::nan("");
+    const double gap = sol.sdp.relative_gap;
+    const double g_low = std::isfinite(gap) && gap >= 0.0 && gap <= 1e-2
+                             ? g - gap * (2.0 + 2.0 * std::abs(g))
+                             : std::nan("");
+    result.gamma_lower_bound = g_low > 0.0 ? std::sqrt(g_low) : std::nan("");
+  }
 
   if (result.X.allFinite() && result.Y.allFinite() && MinSymmetricEigenvalue(Xs) > 0.0) {
     const Eigen::RowVector4d K_scaled = result.Y * Xs.inverse();
@@ -184,9 +212,10 @@ SynthesisResult SolveTheorem2Impl(const PlantParams& plant, const DesignSpec& sp
   const bool ok = check.ok();
   const double worst_phi = check.worst_phi();
 
-  const std::string where = "gamma = " + FormatG(gamma) + ", epsilon = " + FormatG(epsilon) +
-                            ", tau_bar = " + FormatG(tau) + " s, " +
-                            std::to_string(vertices.size()) + " vertices";
+  const std::string where =
+      (free_gamma ? "gamma free (min gamma^2 without (33))" : "gamma = " + FormatG(gamma)) +
+      ", epsilon = " + FormatG(epsilon) + ", tau_bar = " + FormatG(tau) + " s, " +
+      std::to_string(vertices.size()) + " vertices";
   if (ok) {
     result.status = SynthesisStatus::kFeasible;
     result.message = "feasible (" + where + "): max eig of phi = " + FormatG(worst_phi) +
@@ -194,15 +223,15 @@ SynthesisResult SolveTheorem2Impl(const PlantParams& plant, const DesignSpec& sp
                                               FormatG(sol.Value(te)(0, 0))
                                         : std::string()) +
                      "; " + sdp_info;
-  } else if (target != nullptr) {
+  } else if (target != nullptr || free_gamma) {
     // Strict LMIs without a margin variable: DSDP's verified infeasibility is the evidence.
     result.status = sol.status() == SdpStatus::kInfeasible ? SynthesisStatus::kInfeasible
                                                            : SynthesisStatus::kNumericalTrouble;
     result.message =
         std::string(result.status == SynthesisStatus::kInfeasible ? "infeasible"
                                                                   : "no verified point") +
-        " (" + where + ", target-gain pass): min margin " + FormatG(result.MinMargin()) + "; " +
-        sdp_info;
+        " (" + where + (free_gamma ? ", gamma bound" : ", target-gain pass") + "): min margin " +
+        FormatG(result.MinMargin()) + "; " + sdp_info;
   } else if (sol.status() == SdpStatus::kSolved || sol.status() == SdpStatus::kIterationLimit ||
              sol.status() == SdpStatus::kInfeasible) {
     // The margin problem is always feasible; at its (verified) optimum some Φ̄_i is not
@@ -237,7 +266,14 @@ SynthesisResult SolveTheorem2TargetGain(const PlantParams& plant, const DesignSp
   return SolveTheorem2Impl(plant, spec, gamma, epsilon, &target_gain, options);
 }
 
-SynthesisResult MinimizeGamma(const PlantParams& plant, const DesignSpec& spec, double rel_tol) {
+SynthesisResult Theorem2GammaBound(const PlantParams& plant, const DesignSpec& spec, double epsilon,
+                                   const SdpOptions& options) {
+  return SolveTheorem2Impl(plant, spec, 1.0, epsilon, nullptr, options,
+                           Theorem2Problem::kGammaBound);
+}
+
+SynthesisResult MinimizeGamma(const PlantParams& plant, const DesignSpec& spec, double rel_tol,
+                              GammaSearchMethod method) {
   Validate(plant);
   Validate(spec);
   RequirePositive("rel_tol", rel_tol);
@@ -247,19 +283,44 @@ SynthesisResult MinimizeGamma(const PlantParams& plant, const DesignSpec& spec, 
   int iterations = 0, solves = 0;
   double time_s = 0.0;
   std::string per_eps;
+  auto count = [&](const SynthesisResult& r) {
+    iterations += r.iterations;
+    time_s += r.solve_time_s;
+    ++solves;
+  };
   for (double eps : spec.epsilon_grid) {
     SynthesisResult eps_best;
+    std::vector<double> grid = kGrid;
+    double floor = 1e-3;
+    if (method == GammaSearchMethod::kBoundThenVerify) {
+      // γ_lb(ε) ≤ γ_min(ε) because (33) only shrinks the feasible set. If even γ_lb cannot beat
+      // the incumbent, skip ε. Otherwise scan from just above the bound's point (then the coarse
+      // grid above it) and bisect down to γ_lb: if (33) is inactive the first value is feasible
+      // and the bracket [γ_lb, √g·(1 + rel_tol/2)] is already (or almost) rel_tol wide.
+      const SynthesisResult bound = Theorem2GammaBound(plant, spec, eps);
+      count(bound);
+      const double lb = bound.gamma_lower_bound;  // NaN if unknown: no pruning, no bracket
+      if (bound.status == SynthesisStatus::kInfeasible || (best.feasible() && lb >= best.gamma)) {
+        per_eps += " eps=" + FormatG(eps) + ":>" + FormatG(lb);
+        continue;
+      }
+      if (bound.feasible() && lb > 0.0) {  // false for NaN
+        const double start = std::max(bound.gamma, lb) * (1.0 + 0.5 * rel_tol);
+        grid.assign(1, start);
+        for (double g : kGrid)
+          if (g > start) grid.push_back(g);
+        floor = lb;
+      }
+    }
     const GammaSearch s = SmallestFeasibleGamma(
         [&](double g) {
           SynthesisResult r = SolveTheorem2(plant, spec, g, eps);
-          iterations += r.iterations;
-          time_s += r.solve_time_s;
-          ++solves;
+          count(r);
           const bool ok = r.feasible();
           if (ok && (!eps_best.feasible() || g < eps_best.gamma)) eps_best = std::move(r);
           return ok;
         },
-        kGrid, rel_tol, 1e-3, best.feasible() ? best.gamma : 0.0);
+        grid, rel_tol, floor, best.feasible() ? best.gamma : 0.0);
     per_eps += " eps=" + FormatG(eps) + ":" + (s.found ? FormatG(s.gamma) : std::string("-"));
     if (s.found && (!best.feasible() || eps_best.gamma < best.gamma)) best = std::move(eps_best);
   }

@@ -40,14 +40,37 @@ SynthesisResult SolveTheorem2TargetGain(const PlantParams& plant, const DesignSp
                                         const Eigen::RowVector4d& target_gain,
                                         const SdpOptions& options = {});
 
-/// γ_min of Theorem 2: for each ε of spec.epsilon_grid, a coarse γ scan (1, 1.25, 1.6, 2, 3, 5,
-/// 10, 30, 100) finds the first feasible γ (feasibility is not monotone in γ since β = γ²w_max),
-/// then a geometric bisection between it and the previous grid value to relative width
-/// `rel_tol`. An ε whose bracket cannot beat the incumbent is not bisected. Returns the best
-/// (smallest γ) verified-feasible result, with iterations, solve_time_s and solve_count summed
-/// over all solves; kInfeasible (message naming the search) if no γ of the grid is feasible.
+/// The γ bound of Theorem 2 at ε: one SDP with g = γ² a decision variable, minimise g subject to
+/// Φ̄_i(g) ≺ 0 at every vertex and X, Z̄ ≻ 0, *without* the constraints (33) (their β = γ²w_max
+/// makes them non-convex in γ). Since (33) only removes points, √g_min ≤ γ_min(ε). The result's
+/// gamma is √g of the verified point (kFeasible: the recomputed Φ̄_i hold at that γ, which is
+/// then an upper bound of the unconstrained minimum); gamma_lower_bound is √(g − gap·(2 + 2g))
+/// from the backend's relative gap, a lower bound of γ_min(ε) (NaN if the gap is unknown or
+/// above 1e-2). kInfeasible if DSDP proves that no gain meets Φ̄_i ≺ 0 at any γ.
+SynthesisResult Theorem2GammaBound(const PlantParams& plant, const DesignSpec& spec, double epsilon,
+                                   const SdpOptions& options = {});
+
+/// How MinimizeGamma searches γ for each ε.
+enum class GammaSearchMethod {
+  /// Theorem2GammaBound first: skip ε if its lower bound γ_lb cannot beat the incumbent; else
+  /// the scan starts at max(√g, γ_lb)·(1 + rel_tol/2) (then the coarse grid above it) and
+  /// bisects down to γ_lb. When (33) is inactive the first value is feasible and at most one or
+  /// two bisection steps remain: 2–4 solves per ε.
+  kBoundThenVerify,
+  /// The coarse scan and geometric bisection alone (about 9 solves per ε).
+  kScanBisection,
+};
+
+/// γ_min of Theorem 2. For each ε of spec.epsilon_grid (with the default method, after the
+/// bound of kBoundThenVerify), a coarse γ scan (1, 1.25, 1.6, 2, 3, 5, 10, 30, 100) finds the
+/// first feasible γ (feasibility is not monotone in γ since β = γ²w_max), then a geometric
+/// bisection between it and the previous grid value to relative width `rel_tol`. An ε whose
+/// bracket cannot beat the incumbent is not bisected. Returns the best (smallest γ)
+/// verified-feasible result, with iterations, solve_time_s and solve_count summed over all
+/// solves; kInfeasible (message naming the search) if no γ of the grid is feasible.
 SynthesisResult MinimizeGamma(const PlantParams& plant, const DesignSpec& spec,
-                              double rel_tol = 1e-3);
+                              double rel_tol = 1e-3,
+                              GammaSearchMethod method = GammaSearchMethod::kBoundThenVerify);
 
 /// τ̄_max of Theorem 2 at a fixed γ (math.md §3.5, "τ̄_max for a given γ can also be found by
 /// bisection"): a τ̄ counts as feasible if SolveTheorem2 is feasible for some ε of

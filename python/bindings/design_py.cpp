@@ -84,6 +84,7 @@ void DefineDesign(py::module_& m) {
   AS_RO(sr, SynthesisResult, solve_time_s);
   AS_RO(sr, SynthesisResult, vertex_count);
   AS_RO(sr, SynthesisResult, solve_count);
+  AS_RO(sr, SynthesisResult, gamma_lower_bound);
   sr.def_property_readonly("feasible", &SynthesisResult::feasible);
   sr.def("min_margin", &SynthesisResult::MinMargin);
   sr.def("__repr__", [](const SynthesisResult& r) { return StatusRepr("SynthesisResult", r); });
@@ -153,8 +154,15 @@ void DefineDesign(py::module_& m) {
         py::arg("gamma"), py::arg("epsilon"), py::arg("target_gain"),
         py::arg("options") = SdpOptions{}, release,
         "Second pass: the point of (32)-(33) with gain closest to target_gain (X-weighted).");
+  py::enum_<GammaSearchMethod>(m, "GammaSearchMethod", "How minimize_gamma searches gamma.")
+      .value("bound_then_verify", GammaSearchMethod::kBoundThenVerify)
+      .value("scan_bisection", GammaSearchMethod::kScanBisection);
+  m.def("theorem2_gamma_bound", &Theorem2GammaBound, py::arg("plant"), py::arg("spec"),
+        py::arg("epsilon"), py::arg("options") = SdpOptions{}, release,
+        "min gamma^2 of Theorem 2 at epsilon without the constraints (33): a lower bound.");
   m.def("minimize_gamma", &MinimizeGamma, py::arg("plant"), py::arg("spec"),
-        py::arg("rel_tol") = 1e-3, release, "gamma_min of Theorem 2 over spec.epsilon_grid.");
+        py::arg("rel_tol") = 1e-3, py::arg("method") = GammaSearchMethod::kBoundThenVerify, release,
+        "gamma_min of Theorem 2 over spec.epsilon_grid.");
   m.def("maximize_tau_bar", &MaximizeTauBar, py::arg("plant"), py::arg("spec"), py::arg("gamma"),
         py::arg("rel_tol") = 1e-2, py::arg("tau_limit_s") = 1.0, release,
         "tau_bar_max of Theorem 2 at a fixed gamma (bisection; feasible for some epsilon).");

@@ -98,5 +98,44 @@ TEST(Theorem2, OnePercentBelowGammaMinIsInfeasible) {
   EXPECT_EQ(below.status, SynthesisStatus::kInfeasible) << below.message;
 }
 
+// The bound-then-verify search and the plain scan + bisection find the same γ_min to the
+// tolerance, on the nominal spec and on the isolation spec (whose w_max = 0.01 constraints are
+// looser), and the bound's lower end is below both (it ignores (33)).
+TEST(Theorem2, BoundThenVerifyAgreesWithScanBisection) {
+  DesignSpec iso = IsolationDesignSpec(PlantParams{});
+  iso.epsilon_grid = {0.1, 1.0};
+  for (const DesignSpec& spec : {NominalEps1(), iso}) {
+    const SynthesisResult fast =
+        MinimizeGamma(PlantParams{}, spec, 1e-3, GammaSearchMethod::kBoundThenVerify);
+    const SynthesisResult slow =
+        MinimizeGamma(PlantParams{}, spec, 1e-3, GammaSearchMethod::kScanBisection);
+    ASSERT_TRUE(fast.feasible()) << fast.message;
+    ASSERT_TRUE(slow.feasible()) << slow.message;
+    EXPECT_NEAR(fast.gamma, slow.gamma, 1.5e-3 * slow.gamma) << fast.message << "\n"
+                                                             << slow.message;
+    EXPECT_LE(fast.solve_count, slow.solve_count);
+    const SynthesisResult bound = Theorem2GammaBound(PlantParams{}, spec, fast.epsilon);
+    ASSERT_TRUE(bound.feasible()) << bound.message;
+    const double lb = bound.gamma_lower_bound;
+    EXPECT_GT(lb, 0.0) << bound.message;
+    EXPECT_LE(lb, slow.gamma * (1.0 + 1e-9));
+    EXPECT_LE(lb, bound.gamma * (1.0 + 1e-9));
+    std::printf("gamma_min %.5f (%d solves) vs %.5f (%d solves); bound [%.5f, %.5f]\n", fast.gamma,
+                fast.solve_count, slow.gamma, slow.solve_count, lb, bound.gamma);
+  }
+}
+
+// Below the bound's lower end no γ is feasible, even without the constraints: checked by the
+// fixed-γ margin problem at 0.99·γ_lb.
+TEST(Theorem2, BelowTheGammaBoundIsInfeasible) {
+  const DesignSpec spec = NominalEps1();
+  const SynthesisResult bound = Theorem2GammaBound(PlantParams{}, spec, 1.0);
+  ASSERT_TRUE(bound.feasible()) << bound.message;
+  const double lb = bound.gamma_lower_bound;
+  ASSERT_GT(lb, 0.0);
+  const SynthesisResult below = SolveTheorem2(PlantParams{}, spec, 0.99 * lb, 1.0);
+  EXPECT_EQ(below.status, SynthesisStatus::kInfeasible) << below.message;
+}
+
 }  // namespace
 }  // namespace activeseat
