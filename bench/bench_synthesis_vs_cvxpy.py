@@ -74,6 +74,17 @@ def main() -> int:
                 f"cvxpy {r_p.gamma_min:.4f} ({r_p.n_solves} solves)",
             )
         )
+        scan = _core.GammaSearchMethod.scan_bisection
+        t_s, r_s = median_time(lambda: _core.minimize_gamma(plant, nom, 1e-3, scan), 1)
+        rows.append(
+            (
+                "  same, C++ scan + bisection (old method)",
+                t_s,
+                t_p,
+                f"gamma_min {r_s.gamma:.4f} ({r_s.solve_count} solves); "
+                f"bound-first is {t_s / t_c:.1f}x faster",
+            )
+        )
     print(f"{'case':44s} {'C++/DSDP':>10s} {'cvxpy':>10s} {'ratio':>7s}")
     for name, t_c, t_p, note in rows:
         print(f"{name:44s} {t_c * 1e3:8.1f}ms {t_p * 1e3:8.1f}ms {t_p / t_c:6.2f}x  {note}")
