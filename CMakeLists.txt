@@ -46,7 +46,8 @@ file(GLOB ACTIVESEAT_CORE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/cpp/metrics/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/cpp/runtime/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/cpp/synthesis/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/cpp/ident/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/cpp/ident/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/cpp/device/*.cpp)
 add_library(activeseat_core STATIC ${ACTIVESEAT_CORE_SOURCES})
 target_include_directories(activeseat_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
 target_compile_options(activeseat_core PRIVATE -Wall -Wextra -Wno-unused-parameter)
