@@ -1,0 +1,154 @@
+// The sim backend in the RT loop, checked against the simulator (a second implementation of the
+// same sampled-data loop), and closed-loop with the shipped controller: stable, bounded stroke.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "allocation_counter.hpp"
+#include "device/rt_loop.hpp"
+#include "device/sim_backend.hpp"
+#include "plant/random_excitation.hpp"
+#include "runtime/adaptive_weighted_controller.hpp"
+#include "sim/simulator.hpp"
+#include "synthesis/controller_file.hpp"
+
+namespace activeseat {
+namespace {
+
+AdaptiveWeightedConfig ShippedController() {
+  return LoadControllerFile(std::string(ACTIVESEAT_DATA_DIR) + "/controllers/default.toml")
+      .controller;
+}
+
+BandLimitedRandomParams Road() {
+  BandLimitedRandomParams p;  // 1.5 m/s² r.m.s., 1–10 Hz: platform within the ±50 mm sensor
+  p.low_frequency_hz = 1.0;
+  p.duration_s = 10.0;
+  p.seed = 11;
+  return p;
+}
+
+// Runs `cycles` cycles of the sim backend in an RtLoop on a FakeClock; arms before cycle 0.
+std::vector<LogRecord> RunLoop(const SimBackendConfig& bc, const Excitation& exc,
+                               const SupervisorConfig& sc, long cycles) {
+  SimBackend backend(bc, exc);
+  Calibration cal(bc.calibration);
+  AdaptiveWeightedController ctrl(ShippedController());
+  FakeClock clock;
+  LogRing<LogRecord> ring(static_cast<std::size_t>(cycles));
+  RtLoop loop(clock, backend, ctrl, cal, sc, &ring, RtLoopConfig{});
+  EXPECT_TRUE(backend.Configure().ok());
+  EXPECT_TRUE(backend.Activate().ok());
+  loop.Request(SupervisorRequest::kArm);
+  loop.Run(cycles);
+  EXPECT_TRUE(backend.Deactivate().ok());
+  EXPECT_EQ(backend.held_command_V(), 0.0);  // deactivate left the DAC at the safe value
+  std::vector<LogRecord> log;
+  LogRecord r;
+  while (ring.pop(r)) log.push_back(r);
+  EXPECT_EQ(ring.overflows(), 0u);
+  return log;
+}
+
+TEST(DeviceSim, LoopReproducesTheSimulatorWithIdealConverters) {
+  const PlantParams plant;  // paper_nominal defaults
+  const BandLimitedRandomExcitation exc(Road());
+  // Reference: Simulate, same plant, excitation, controller and delay (τ̄ = 10 ms).
+  AdaptiveWeightedController ref_ctrl(ShippedController());
+  const SimulationResult ref = Simulate(SeatPlant(plant), exc, ref_ctrl);
+  ASSERT_EQ(ref.status, SimulationStatus::kOk);
+  // The device loop with near-ideal converters and a transparent supervisor.
+  SimBackendConfig bc;
+  bc.plant = plant;
+  for (auto& ch : bc.calibration.channels) ch.adc_volts_per_count = 4e-9;  // int32 up to 8.5 V
+  bc.calibration.output.dac_volts_per_count = 1e-8;
+  bc.calibration.output.dac_min_counts = -2000000000;
+  bc.calibration.output.dac_max_counts = 2000000000;
+  SupervisorConfig sc;
+  sc.ramp_s = 0.0;
+  sc.u_max_V = 20.0;
+  sc.slew_rate_V_per_s = INFINITY;
+  const long n = static_cast<long>(ref.time.size()) - 1;
+  const std::vector<LogRecord> log = RunLoop(bc, exc, sc, n);
+  ASSERT_EQ(static_cast<long>(log.size()), n);
+  double peak_x = 0.0, peak_u = 0.0, err_x = 0.0, err_u = 0.0;
+  for (long k = 0; k < n; ++k) {
+    ASSERT_EQ(log[k].state, SupervisorState::kRunning) << k;
+    peak_x = std::max(peak_x, std::fabs(ref.signals(k, kSigDeformation)));
+    peak_u = std::max(peak_u, std::fabs(ref.signals(k, kSigCommand)));
+    err_x = std::max(err_x, std::fabs(log[k].sample.stroke_m() - ref.signals(k, kSigDeformation)));
+    err_u = std::max(err_u, std::fabs(log[k].command.command_V - ref.signals(k, kSigCommand)));
+  }
+  EXPECT_GT(peak_x, 1e-3);  // the test is not trivial: the seat moves and the controller acts
+  EXPECT_GT(peak_u, 0.1);
+  EXPECT_LT(err_x, 1e-6 * peak_x) << "peak " << peak_x;
+  EXPECT_LT(err_u, 1e-5 * peak_u) << "peak " << peak_u;
+}
+
+TEST(DeviceSim, ShippedControllerClosedLoopIsStableAndBounded) {
+  const BandLimitedRandomExcitation exc(Road());
+  SimBackendConfig bc;  // 16-bit converters, default supervisor (ramped arm, slew limit)
+  const long n = static_cast<long>(13.0 / bc.sample_time_s);  // 10 s road, then 3 s at rest
+  const std::vector<LogRecord> log = RunLoop(bc, exc, SupervisorConfig{}, n);
+  ASSERT_EQ(static_cast<long>(log.size()), n);
+  const EndStopParams es;
+  double peak_x = 0.0, peak_u = 0.0;
+  for (long k = 0; k < n; ++k) {
+    ASSERT_EQ(log[k].faults, 0u) << k;
+    ASSERT_NE(log[k].state, SupervisorState::kFault) << k;
+    ASSERT_EQ(log[k].sample.seq, static_cast<std::uint32_t>(k));
+    peak_x = std::max(peak_x, std::fabs(log[k].sample.stroke_m()));
+    peak_u = std::max(peak_u, std::fabs(log[k].command.command_V));
+  }
+  EXPECT_LT(peak_x, es.x_max_m);  // the stroke constraint (4) of the design holds
+  EXPECT_GT(peak_u, 0.1);         // the controller was acting
+  // Stable: with the platform at rest the seat settles (the last second moves < 0.2 mm).
+  double lo = INFINITY, hi = -INFINITY;
+  for (long k = n - 500; k < n; ++k) {
+    lo = std::min(lo, log[k].sample.stroke_m());
+    hi = std::max(hi, log[k].sample.stroke_m());
+  }
+  EXPECT_LT(hi - lo, 2e-4);
+}
+
+TEST(DeviceSim, BackendCycleAllocatesNothing) {
+  const BandLimitedRandomExcitation exc(Road());
+  SimBackendConfig bc;
+  SimBackend backend(bc, exc);
+  Calibration cal(bc.calibration);
+  AdaptiveWeightedController ctrl(ShippedController());
+  FakeClock clock;
+  LogRing<LogRecord> ring(100);
+  RtLoop loop(clock, backend, ctrl, cal, SupervisorConfig{}, &ring, RtLoopConfig{});
+  ASSERT_TRUE(backend.Configure().ok());
+  ASSERT_TRUE(backend.Activate().ok());
+  loop.Request(SupervisorRequest::kArm);
+  loop.Run(10);
+  test_support::AllocationCounter count;
+  loop.Run(3000);
+  EXPECT_EQ(count.count(), 0);
+  EXPECT_EQ(loop.supervisor().state(), SupervisorState::kRunning);
+}
+
+TEST(DeviceSim, InvalidConfigIsNamed) {
+  const BandLimitedRandomExcitation exc(Road());
+  SimBackendConfig bc;
+  bc.plant.driver_seat.m_d_kg = -1.0;
+  try {
+    SimBackend b(bc, exc);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "plant.driver_seat.m_d_kg");
+  }
+  bc = {};
+  bc.delay_s = 1.0;
+  EXPECT_THROW(SimBackend(bc, exc), ConfigError);
+  bc = {};
+  bc.substeps = 0;
+  EXPECT_THROW(SimBackend(bc, exc), ConfigError);
+}
+
+}  // namespace
+}  // namespace activeseat
