@@ -58,6 +58,12 @@ target_link_libraries(activeseat_core
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
           DSDP::dsdp tomlplusplus::tomlplusplus Threads::Threads Ceres::ceres)
 
+# ---- device executables -------------------------------------------------------------------------
+# activeseat-virtual-rig: the UDP I/O box simulator (cpp/device/virtual_rig.hpp, docs/rig.md).
+add_executable(activeseat-virtual-rig tools/activeseat_virtual_rig.cpp)
+target_link_libraries(activeseat-virtual-rig PRIVATE activeseat_core)
+target_compile_options(activeseat-virtual-rig PRIVATE -Wall -Wextra -Wno-unused-parameter)
+
 # ---- C++ tests ---------------------------------------------------------------------------------
 if(ACTIVESEAT_BUILD_TESTS)
   enable_testing()
@@ -67,7 +73,9 @@ if(ACTIVESEAT_BUILD_TESTS)
   add_executable(activeseat_tests ${ACTIVESEAT_TEST_SOURCES})
   target_link_libraries(activeseat_tests PRIVATE activeseat_core GTest::gtest_main)
   target_compile_definitions(activeseat_tests PRIVATE
-    ACTIVESEAT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+    ACTIVESEAT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    ACTIVESEAT_VIRTUAL_RIG="$<TARGET_FILE:activeseat-virtual-rig>")
+  add_dependencies(activeseat_tests activeseat-virtual-rig)
   gtest_discover_tests(activeseat_tests DISCOVERY_TIMEOUT 60)
 endif()
 
@@ -102,6 +110,8 @@ if(ACTIVESEAT_BUILD_PYTHON)
   pybind11_add_module(_core MODULE ${ACTIVESEAT_BINDING_SOURCES})
   target_link_libraries(_core PRIVATE activeseat_core)
   install(TARGETS _core LIBRARY DESTINATION activeseat COMPONENT python)
+  # The virtual rig travels next to the module (activeseat/bin/activeseat-virtual-rig).
+  install(TARGETS activeseat-virtual-rig RUNTIME DESTINATION activeseat/bin COMPONENT python)
 endif()
 
 # Shipped parameter sets travel inside the wheel (activeseat.params.data_dir finds them there),

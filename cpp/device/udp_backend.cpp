@@ -1,0 +1,181 @@
+#include "device/udp_backend.hpp"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+
+#include "common/config_error.hpp"
+
+namespace activeseat {
+
+namespace {
+
+std::int64_t MonotonicNs() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+bool ParseIpv4(const std::string& s, in_addr* out) {
+  return inet_pton(AF_INET, s.c_str(), out) == 1;
+}
+
+}  // namespace
+
+void Validate(const UdpBackendConfig& c) {
+  in_addr a{};
+  if (!ParseIpv4(c.box_address, &a))
+    throw ConfigError("box_address", "= \"" + c.box_address + "\" (not an IPv4 address)");
+  if (c.box_port < 1 || c.box_port > 65535)
+    throw ConfigError("box_port", "= " + std::to_string(c.box_port) + " (must be in [1, 65535])");
+  if (!ParseIpv4(c.local_address, &a))
+    throw ConfigError("local_address", "= \"" + c.local_address + "\" (not an IPv4 address)");
+  if (c.local_port < 0 || c.local_port > 65535)
+    throw ConfigError("local_port",
+                      "= " + std::to_string(c.local_port) + " (must be in [0, 65535])");
+}
+
+UdpBackend::UdpBackend(const UdpBackendConfig& config) : cfg_(config) { Validate(cfg_); }
+
+UdpBackend::~UdpBackend() {
+  if (fd_ >= 0) {
+    if (state() != LifecycleState::kFinalized) Send(kCommandResetWatchdog, cfg_.safe_dac_counts, 0);
+    ::close(fd_);
+  }
+}
+
+BackendResult UdpBackend::OnConfigure() {
+  fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (fd_ < 0) return {BackendStatus::kError, std::string("udp: socket: ") + std::strerror(errno)};
+  sockaddr_in local{};
+  local.sin_family = AF_INET;
+  local.sin_port = htons(static_cast<std::uint16_t>(cfg_.local_port));
+  ParseIpv4(cfg_.local_address, &local.sin_addr);
+  sockaddr_in box{};
+  box.sin_family = AF_INET;
+  box.sin_port = htons(static_cast<std::uint16_t>(cfg_.box_port));
+  ParseIpv4(cfg_.box_address, &box.sin_addr);
+  if (::bind(fd_, reinterpret_cast<sockaddr*>(&local), sizeof local) != 0 ||
+      ::connect(fd_, reinterpret_cast<sockaddr*>(&box), sizeof box) != 0) {
+    const std::string err = std::strerror(errno);
+    ::close(fd_);
+    fd_ = -1;
+    return {BackendStatus::kError, "udp: bind/connect: " + err};
+  }
+  socklen_t len = sizeof local;
+  ::getsockname(fd_, reinterpret_cast<sockaddr*>(&local), &len);
+  bound_port_ = ntohs(local.sin_port);
+  // The hello: a safe command, so the box learns where to send its samples.
+  if (Send(kCommandResetWatchdog, cfg_.safe_dac_counts, 0) != WriteStatus::kOk) {
+    ::close(fd_);
+    fd_ = -1;
+    return {BackendStatus::kError, std::string("udp: send: ") + std::strerror(errno)};
+  }
+  return {BackendStatus::kOk, "udp: " + cfg_.box_address + ":" + std::to_string(cfg_.box_port) +
+                                  " from port " + std::to_string(bound_port_)};
+}
+
+BackendResult UdpBackend::OnActivate() { return {BackendStatus::kOk, "ok"}; }
+BackendResult UdpBackend::OnDeactivate() { return {BackendStatus::kOk, "ok"}; }
+BackendResult UdpBackend::OnShutdown() {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  return {BackendStatus::kOk, "ok"};
+}
+
+WriteStatus UdpBackend::Send(std::uint32_t flags, std::int32_t counts,
+                             std::uint32_t echo) noexcept {
+  CommandFrame f;
+  f.seq = cmd_seq_++;
+  f.flags = flags;
+  f.t_ns = MonotonicNs();
+  f.echo_sample_seq = echo;
+  f.dac_counts = counts;
+  std::array<std::uint8_t, kCommandFrameSize> buf;
+  EncodeCommand(f, buf);
+  const ssize_t n = ::send(fd_, buf.data(), buf.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
+  if (n != static_cast<ssize_t>(buf.size())) {
+    ++stats_.send_errors;
+    return WriteStatus::kError;
+  }
+  ++stats_.commands_sent;
+  return WriteStatus::kOk;
+}
+
+WriteStatus UdpBackend::write(const Command& c) noexcept {
+  if (!active()) return WriteStatus::kNotActive;
+  return Send(c.drive_enable ? kCommandDriveEnable : 0u,
+              c.drive_enable ? c.dac_counts : cfg_.safe_dac_counts, c.echo_sample_seq);
+}
+
+WriteStatus UdpBackend::write_safe() noexcept {
+  if (!configured() || fd_ < 0) return WriteStatus::kNotReady;
+  return Send(kCommandResetWatchdog, cfg_.safe_dac_counts, last_delivered_);
+}
+
+bool UdpBackend::Drain(SampleFrame* newest, bool* have) noexcept {
+  std::uint8_t buf[256];
+  for (;;) {
+    const ssize_t n = ::recv(fd_, buf, sizeof buf, MSG_DONTWAIT);
+    if (n < 0) {
+      if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return true;
+      if (errno == ECONNREFUSED) {  // ICMP port unreachable: the box is not (yet) there
+        ++stats_.receive_errors;
+        continue;
+      }
+      ++stats_.receive_errors;
+      return false;
+    }
+    SampleFrame f;
+    if (DecodeSample(buf, static_cast<std::size_t>(n), &f) != FrameStatus::kOk) {
+      ++stats_.bad_frames;
+      continue;
+    }
+    ++stats_.frames_received;
+    if (have_delivered_ && static_cast<std::int32_t>(f.seq - last_delivered_) <= 0) {
+      ++stats_.late;
+      continue;
+    }
+    if (*have) {
+      ++stats_.superseded;  // one of the two is dropped
+      if (static_cast<std::int32_t>(f.seq - newest->seq) <= 0) continue;
+    }
+    *newest = f;
+    *have = true;
+  }
+}
+
+ReadStatus UdpBackend::read(SensorSample& s, std::int64_t timeout_ns) noexcept {
+  if (!configured() || fd_ < 0) return ReadStatus::kNotReady;
+  const std::int64_t deadline = MonotonicNs() + (timeout_ns > 0 ? timeout_ns : 0);
+  SampleFrame f;
+  bool have = false;
+  for (;;) {
+    if (!Drain(&f, &have)) return ReadStatus::kError;
+    if (have) break;
+    const std::int64_t left = deadline - MonotonicNs();
+    if (left <= 0) return ReadStatus::kNoNewSample;
+    pollfd p{fd_, POLLIN, 0};
+    timespec ts{static_cast<time_t>(left / 1000000000LL), static_cast<long>(left % 1000000000LL)};
+    if (::ppoll(&p, 1, &ts, nullptr) < 0 && errno != EINTR) return ReadStatus::kError;
+  }
+  have_delivered_ = true;
+  last_delivered_ = f.seq;
+  ++stats_.delivered;
+  s.seq = f.seq;
+  s.t_device_ns = f.t_ns;
+  s.t_host_ns = MonotonicNs();
+  s.last_command_seq = f.last_command_seq;
+  s.status = f.status & ~static_cast<std::uint32_t>(kStatusAllChannelsValid);
+  for (int i = 0; i < kNumSensorChannels; ++i) s.raw_counts[i] = f.raw[i];
+  return ReadStatus::kOk;
+}
+
+}  // namespace activeseat

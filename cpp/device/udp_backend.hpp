@@ -1,0 +1,86 @@
+// The `udp` backend: the frame protocol of udp_frame.hpp to an I/O box over a UDP socket.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "device/io_backend.hpp"
+#include "device/udp_frame.hpp"
+
+namespace activeseat {
+
+/// Settings of UdpBackend.
+struct UdpBackendConfig {
+  std::string box_address = "127.0.0.1";  ///< IPv4 address of the box (dotted quad)
+  int box_port = 0;                       ///< UDP port of the box, 1..65535
+  std::string local_address = "0.0.0.0";  ///< local IPv4 address to bind
+  int local_port = 0;                     ///< local UDP port, 0..65535 (0 = any)
+  /// The DAC code of a zero command, sent by write_safe; must equal
+  /// Calibration::CommandToCounts(0) of the rig's calibration. Default 0 (no offset).
+  std::int32_t safe_dac_counts = 0;
+};
+
+/// Throws ConfigError naming the first invalid field.
+void Validate(const UdpBackendConfig& config);
+
+/// Counters of the receive and send paths.
+struct UdpBackendStats {
+  std::uint64_t frames_received = 0;  ///< valid sample frames received
+  std::uint64_t delivered = 0;        ///< samples handed to the loop
+  std::uint64_t bad_frames = 0;       ///< datagrams discarded (size, CRC, magic, version, type)
+  std::uint64_t late = 0;             ///< valid frames not newer than the last delivered one
+  std::uint64_t superseded = 0;       ///< valid frames replaced by a newer one in the same read
+  std::uint64_t commands_sent = 0;    ///< command frames sent (write and write_safe)
+  std::uint64_t send_errors = 0;
+  std::uint64_t receive_errors = 0;
+};
+
+/// The host side of the UDP protocol. The box owns the sample clock (or answers each command, in
+/// the host-clocked mode of activeseat-virtual-rig), so the backend paces the loop
+/// (caps().paces_loop): read() waits, with ppoll on a non-blocking socket, up to its timeout for
+/// the next sample. Each read drains every queued datagram and delivers only the newest valid
+/// sample (design notes §1.5: reading one datagram per cycle lets a backlog build up); older or
+/// repeated ones are counted as late, never delivered, so reordered frames cannot move the
+/// loop's time backwards. write() sends one command frame (seq +1 per frame, flags from
+/// drive_enable); write_safe() sends drive_enable = 0, the zero DAC code and reset_watchdog,
+/// which is what lets a bitten box watchdog re-arm: the box re-enables the drive only on a
+/// later enable = 1 (the supervisor's arm after an explicit reset). Configure opens and connects
+/// the socket and sends one safe frame, so the box learns the host's address. read, write and
+/// write_safe are RT-safe (fixed buffers, the only system calls are recv, ppoll, send and
+/// clock_gettime).
+class UdpBackend final : public IoBackend {
+ public:
+  explicit UdpBackend(const UdpBackendConfig& config);
+  ~UdpBackend() override;
+
+  ReadStatus read(SensorSample& sample, std::int64_t timeout_ns) noexcept override;
+  WriteStatus write(const Command& command) noexcept override;
+  WriteStatus write_safe() noexcept override;
+  BackendCapabilities caps() const noexcept override { return {true, true}; }
+  std::string name() const override { return "udp"; }
+
+  const UdpBackendStats& stats() const noexcept { return stats_; }
+  /// The local UDP port after configure (useful with local_port = 0).
+  int local_port() const noexcept { return bound_port_; }
+
+ protected:
+  BackendResult OnConfigure() override;
+  BackendResult OnActivate() override;
+  BackendResult OnDeactivate() override;
+  BackendResult OnShutdown() override;
+
+ private:
+  WriteStatus Send(std::uint32_t flags, std::int32_t counts, std::uint32_t echo) noexcept;
+  // Receives every queued datagram; keeps the newest valid sample newer than the last delivered.
+  bool Drain(SampleFrame* newest, bool* have) noexcept;
+
+  UdpBackendConfig cfg_;
+  int fd_ = -1;
+  int bound_port_ = 0;
+  std::uint32_t cmd_seq_ = 0;
+  bool have_delivered_ = false;
+  std::uint32_t last_delivered_ = 0;
+  UdpBackendStats stats_;
+};
+
+}  // namespace activeseat
