@@ -30,6 +30,11 @@ RtLoop::RtLoop(Clock& clock, IoBackend& backend, Controller& controller,
     throw ConfigError("supervisor.sample_time_s",
                       "= " + FormatValue(supervisor.sample_time_s) +
                           " (must equal period_s = " + FormatValue(cfg_.period_s) + ")");
+  const double ctrl_T = controller_.sample_time_s();
+  if (std::isfinite(ctrl_T) && std::fabs(ctrl_T - cfg_.period_s) > 1e-9 * cfg_.period_s)
+    throw ConfigError(
+        "controller.sample_time_s",
+        "= " + FormatValue(ctrl_T) + " (must equal period_s = " + FormatValue(cfg_.period_s) + ")");
   paced_ = backend_.caps().paces_loop;
   period_ns_ = static_cast<std::int64_t>(std::llround(cfg_.period_s * 1e9));
   read_timeout_ns_ =

@@ -84,7 +84,8 @@ struct RtLoopStats {
 class RtLoop {
  public:
   /// All references must outlive the loop. `log` may be null (no logging). Validates `config`
-  /// and the supervisor config (ConfigError), and that their periods agree.
+  /// and the supervisor config (ConfigError), and that their periods and the controller's
+  /// (Controller::sample_time_s, if finite) agree.
   RtLoop(Clock& clock, IoBackend& backend, Controller& controller, const Calibration& calibration,
          const SupervisorConfig& supervisor, LogRing<LogRecord>* log, const RtLoopConfig& config);
 

@@ -100,7 +100,11 @@ WriteStatus UdpBackend::Send(std::uint32_t flags, std::int32_t counts,
   f.dac_counts = counts;
   std::array<std::uint8_t, kCommandFrameSize> buf;
   EncodeCommand(f, buf);
-  const ssize_t n = ::send(fd_, buf.data(), buf.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
+  ssize_t n = ::send(fd_, buf.data(), buf.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
+  // A pending ICMP "port unreachable" from an earlier datagram is reported (and cleared) by
+  // this call without sending; it says nothing about this frame, so send it once more.
+  if (n < 0 && errno == ECONNREFUSED)
+    n = ::send(fd_, buf.data(), buf.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
   if (n != static_cast<ssize_t>(buf.size())) {
     ++stats_.send_errors;
     return WriteStatus::kError;

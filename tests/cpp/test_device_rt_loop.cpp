@@ -182,6 +182,15 @@ TEST(DeviceRtLoop, PeriodMismatchIsAConfigError) {
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.field(), "supervisor.sample_time_s");
   }
+  AdaptiveWeightedConfig cc = ShippedController();
+  cc.sample_time_s = 0.001;  // a controller discretised for 1 kHz in a 500 Hz loop
+  AdaptiveWeightedController fast(cc);
+  try {
+    RtLoop loop(clock, b, fast, cal, SupervisorConfig{}, nullptr, RtLoopConfig{});
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "controller.sample_time_s");
+  }
 }
 
 }  // namespace

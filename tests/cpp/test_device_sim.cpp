@@ -141,6 +141,7 @@ TEST(DeviceSim, InvalidConfigIsNamed) {
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.field(), "plant.driver_seat.m_d_kg");
+    EXPECT_EQ(std::string(e.what()).find("plant.driver_seat.m_d_kg = -1"), 0u) << e.what();
   }
   bc = {};
   bc.delay_s = 1.0;

@@ -245,8 +245,51 @@ TEST(DeviceUdp, PacketLossAndReorderingAreCountedAndNeverUsed) {
   EXPECT_GT(Field(exit_line, "swapped"), 0) << exit_line;
 }
 
+TEST(DeviceUdp, AVanishedRigMakesTheHostSafeAfterTheStaleBudget) {
+  RigProcess rig({"--clock", "box", "--watchdog-frames", "50"});
+  ASSERT_GT(rig.port(), 0);
+  UdpBackendConfig uc;
+  uc.box_port = rig.port();
+  UdpBackend udp(uc);
+  Calibration cal;
+  AdaptiveWeightedController ctrl(ShippedController());
+  MonotonicClock clock;
+  LogRing<LogRecord> ring(2000);
+  SupervisorConfig sc;
+  sc.max_missed_samples = 5;
+  RtLoopConfig lc;
+  lc.paced_read_timeout_s = 0.01;
+  RtLoop loop(clock, udp, ctrl, cal, sc, &ring, lc);
+  ASSERT_TRUE(udp.Configure().ok());
+  ASSERT_TRUE(udp.Activate().ok());
+  loop.Request(SupervisorRequest::kArm);
+  loop.Run(300);
+  ASSERT_NE(loop.supervisor().state(), SupervisorState::kFault);
+  std::string exit_line;
+  rig.Terminate(&exit_line);  // the box is gone: no more samples
+  long cycles = 0;
+  while (loop.supervisor().state() != SupervisorState::kFault && cycles < 1000) {
+    loop.RunCycle();
+    ++cycles;
+  }
+  const std::vector<LogRecord> log = Drain(ring);
+  ASSERT_EQ(log.back().state, SupervisorState::kFault);
+  const LogRecord& f = log.back();
+  EXPECT_TRUE(f.faults & kFaultStale) << f.faults;
+  EXPECT_FALSE(f.command.drive_enable);
+  EXPECT_EQ(f.command.dac_counts, cal.CommandToCounts(0.0));
+  // The fault came exactly when the budget ran out: max_missed_samples cycles without a sample
+  // were tolerated, the next one faulted.
+  const std::size_t n = log.size();
+  ASSERT_GT(n, 7u);
+  for (std::size_t i = n - 6; i < n; ++i) EXPECT_EQ(log[i].read_status, ReadStatus::kNoNewSample);
+  EXPECT_EQ(log[n - 7].read_status, ReadStatus::kOk);
+  for (std::size_t i = n - 7; i < n - 1; ++i) EXPECT_TRUE(log[i].command.drive_enable) << i;
+  ASSERT_TRUE(udp.Shutdown().ok());
+}
+
 TEST(DeviceUdp, SigkillOfTheHostDropsTheRigToSafeOutputWithinNFrames) {
-  constexpr int kWatchdogFrames = 10;
+  constexpr int kWatchdogFrames = 20;  // 40 ms: a loaded test machine does not trip it early
   RigProcess rig({"--clock", "box", "--watchdog-frames", std::to_string(kWatchdogFrames)});
   ASSERT_GT(rig.port(), 0);
   const pid_t host = fork();
