@@ -132,6 +132,32 @@ TEST(DeviceSim, BackendCycleAllocatesNothing) {
   EXPECT_EQ(loop.supervisor().state(), SupervisorState::kRunning);
 }
 
+TEST(DeviceSim, RealClockSmokeRunRecordsJitterWithoutJudgingIt) {
+  // 0.5 s at 500 Hz on CLOCK_MONOTONIC. The statistics are recorded, never asserted against a
+  // bound (CI machines wake several ms late); only their bookkeeping is checked.
+  const BandLimitedRandomExcitation exc(Road());
+  SimBackendConfig bc;
+  SimBackend backend(bc, exc);
+  Calibration cal(bc.calibration);
+  AdaptiveWeightedController ctrl(ShippedController());
+  MonotonicClock clock;
+  SupervisorConfig sc;
+  sc.max_consecutive_overruns = 1000000;  // a loaded machine must not fault the smoke run
+  sc.max_overruns_per_window = 1000000;
+  RtLoop loop(clock, backend, ctrl, cal, sc, nullptr, RtLoopConfig{});
+  ASSERT_TRUE(backend.Configure().ok());
+  ASSERT_TRUE(backend.Activate().ok());
+  loop.Request(SupervisorRequest::kArm);
+  EXPECT_EQ(loop.Run(250), 250u);
+  const RtLoopStats& st = loop.stats();
+  std::uint64_t total = 0;
+  for (auto n : st.jitter_histogram) total += n;
+  EXPECT_EQ(total, 250u);
+  EXPECT_EQ(st.cycles, 250u);
+  EXPECT_GE(st.max_latency_ns, 0);
+  EXPECT_NE(loop.supervisor().state(), SupervisorState::kFault);
+}
+
 TEST(DeviceSim, InvalidConfigIsNamed) {
   const BandLimitedRandomExcitation exc(Road());
   SimBackendConfig bc;

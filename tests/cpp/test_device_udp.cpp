@@ -148,6 +148,8 @@ TEST(DeviceUdp, ClosedLoopMatchesTheInProcessSimBackendWithNoGap) {
   loop.Request(SupervisorRequest::kArm);
   loop.Run(kCycles);
   ASSERT_TRUE(udp.Deactivate().ok());
+  // Deactivate's safe write reached the box: it disables the drive.
+  EXPECT_NE(rig.WaitFor("drive disabled"), "");
   const std::vector<LogRecord> log = Drain(ring);
 
   // The same loop in-process on the sim backend, with the rig's plant, excitation and converters.
