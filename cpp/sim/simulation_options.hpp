@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 
 #include "plant/seat_plant.hpp"
 #include "sim/delay_profile.hpp"
@@ -19,6 +20,20 @@ enum class IntegratorKind {
   kCvode,
 };
 
+/// White Gaussian measurement noise on the signals the controller sees (the recorded signals stay
+/// the true ones). Each sample draws four standard normals in a fixed order (x_b, x_s, ẍ_s, ẍ_d)
+/// from GaussianRng(seed), so equal seeds give equal runs and the streams do not shift when a
+/// σ is 0. The noise is white at the sample rate: its one-sided PSD is 2σ²·T_s.
+struct SensorNoise {
+  /// σ of each laser displacement sensor (x_b and x_s, independent) [m], finite and >= 0.
+  /// Default 0 (off). An ILD1302-100 has a repeatability of about 10 µm (device.md §5.1); the
+  /// 16-bit conversion of a 100 mm range adds a quantisation σ of about 0.5 µm.
+  double displacement_std_m = 0.0;
+  /// σ of each accelerometer (ẍ_s and ẍ_d, independent) [m/s²], finite and >= 0. Default 0.
+  double acceleration_std_m_per_s2 = 0.0;
+  std::uint64_t seed = 1;  ///< seed of the noise stream
+};
+
 /// Simulation options. Validated by Simulate(); an invalid value throws ConfigError naming it.
 struct SimulationOptions {
   double sample_time_s = 0.002;  ///< T_s, controller period [s], > 0 (500 Hz [T])
@@ -31,6 +46,7 @@ struct SimulationOptions {
   long max_num_steps = 100000;  ///< CVODE step limit per output interval
   int record_every = 1;         ///< record every n-th sample (>= 1)
   DelayProfile delay;           ///< actuation delay of each command
+  SensorNoise sensor_noise;     ///< measurement noise seen by the controller (default none)
   PlantState initial_state{};   ///< state at t = 0 (relative coordinates), default at rest
 };
 

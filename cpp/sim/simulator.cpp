@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/config_error.hpp"
+#include "plant/gaussian_rng.hpp"
 #include "sim/cvode_integrator.hpp"
 #include "sim/rk4_integrator.hpp"
 
@@ -39,6 +40,11 @@ void Validate(const SimulationOptions& o) {
     throw ConfigError("max_num_steps", "= " + std::to_string(o.max_num_steps) + " (must be >= 1)");
   if (o.record_every < 1)
     throw ConfigError("record_every", "= " + std::to_string(o.record_every) + " (must be >= 1)");
+  RequireFinite("sensor_noise.displacement_std_m", o.sensor_noise.displacement_std_m);
+  RequireNonNegative("sensor_noise.displacement_std_m", o.sensor_noise.displacement_std_m);
+  RequireFinite("sensor_noise.acceleration_std_m_per_s2", o.sensor_noise.acceleration_std_m_per_s2);
+  RequireNonNegative("sensor_noise.acceleration_std_m_per_s2",
+                     o.sensor_noise.acceleration_std_m_per_s2);
   const DelayProfile& d = o.delay;
   if (!std::isnan(d.tau_s)) RequireNonNegative("delay.tau_s", d.tau_s);
   RequireNonNegative("delay.tau_min_s", d.tau_min_s);
@@ -162,6 +168,10 @@ SimulationResult Simulate(const SeatPlant& plant, const Excitation& excitation,
   r.message = "ok";
   const double eps_t = 1e-12 * std::max(1.0, t_end);
 
+  const SensorNoise& noise = options.sensor_noise;
+  const bool noisy = noise.displacement_std_m > 0.0 || noise.acceleration_std_m_per_s2 > 0.0;
+  GaussianRng noise_rng(noise.seed);
+
   for (long k = 0; k <= n_samples; ++k) {
     const double t_k = k * Ts;
     while (!pending.empty() && pending.front_arrival() <= t_k + eps_t) {
@@ -180,6 +190,12 @@ SimulationResult Simulate(const SeatPlant& plant, const Excitation& excitation,
     sensors.seat_displacement_m = pm.displacement_m + s[kDeformation];
     sensors.seat_acceleration_m_per_s2 = out.seat_acceleration_m_per_s2;
     sensors.driver_acceleration_m_per_s2 = out.driver_acceleration_m_per_s2;
+    if (noisy) {
+      sensors.platform_displacement_m += noise.displacement_std_m * noise_rng.Next();
+      sensors.seat_displacement_m += noise.displacement_std_m * noise_rng.Next();
+      sensors.seat_acceleration_m_per_s2 += noise.acceleration_std_m_per_s2 * noise_rng.Next();
+      sensors.driver_acceleration_m_per_s2 += noise.acceleration_std_m_per_s2 * noise_rng.Next();
+    }
     ControlOutput cmd;
     if (k < n_samples) {
       cmd = controller.Step(sensors);
@@ -192,7 +208,7 @@ SimulationResult Simulate(const SeatPlant& plant, const Excitation& excitation,
         rw[kSigPlatformDisplacement] = pm.displacement_m;
         rw[kSigPlatformVelocity] = pm.velocity_m_per_s;
         rw[kSigPlatformAcceleration] = pm.acceleration_m_per_s2;
-        rw[kSigSeatDisplacement] = sensors.seat_displacement_m;
+        rw[kSigSeatDisplacement] = pm.displacement_m + s[kDeformation];
         rw[kSigSeatAcceleration] = out.seat_acceleration_m_per_s2;
         rw[kSigDriverAcceleration] = out.driver_acceleration_m_per_s2;
         rw[kSigDeformation] = s[kDeformation];

@@ -43,6 +43,8 @@ NUMERIC_AXES = {
     "bw_beta_per_m": "Bouc–Wen β",
     "bw_gamma_per_m": "Bouc–Wen γ",
     "delay_s": "constant actuation delay τ",
+    "displacement_noise_m": "σ of the laser displacement sensors seen by the controller",
+    "acceleration_noise_m_per_s2": "σ of the accelerometers seen by the controller",
     "seed": "random seed of the excitation record",
 }
 #: Categorical axes.
@@ -54,6 +56,7 @@ CATEGORICAL_AXES = {
     "controller file path",
 }
 SAMPLINGS = ("grid", "lhs", "random")
+_NON_NEGATIVE = ("delay_s", "f_c_N", "displacement_noise_m", "acceleration_noise_m_per_s2")
 #: EU physical agents directive 2002/44/EC daily exposure action value A(8) [m/s²].
 EU_ACTION_VALUE_M_PER_S2 = 0.5
 #: Rest after the excitation over which the response must die out ("stable").
@@ -196,9 +199,9 @@ def _check_value(axis: str, v: Any, where: str) -> None:
             raise StudyError(f"study: {where}: {v!r} (must be a finite number)")
         if axis == "seed" and (v < 0 or v != int(v)):
             raise StudyError(f"study: {where}: {v!r} (a seed is an integer >= 0)")
-        if axis in ("delay_s", "f_c_N") and v < 0:
+        if axis in _NON_NEGATIVE and v < 0:
             raise StudyError(f"study: {where}: {v!r} (must be >= 0)")
-        if axis not in ("delay_s", "f_c_N", "seed", "bw_gamma_per_m") and v <= 0:
+        if axis not in (*_NON_NEGATIVE, "seed", "bw_gamma_per_m") and v <= 0:
             raise StudyError(f"study: {where}: {v!r} (must be > 0)")
         return
     if not isinstance(v, str):
@@ -349,6 +352,11 @@ def simulate_run(study: dict, run: dict) -> dict:
     opts = SimulationOptions()
     if "delay_s" in run:
         opts.delay.tau_s = run["delay_s"]
+    opts.sensor_noise = _core.SensorNoise(
+        displacement_std_m=run.get("displacement_noise_m", 0.0),
+        acceleration_std_m_per_s2=run.get("acceleration_noise_m_per_s2", 0.0),
+        seed=seed,
+    )
     limits = {
         "F_max_N": plant.actuator.F_max_N,
         "x_max_m": plant.end_stop.x_max_m,

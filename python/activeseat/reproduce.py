@@ -58,6 +58,10 @@ SHOCK_PEAK_M_PER_S2 = 9.81
 SHOCK_PULSE_S = 0.1
 #: Rest appended after every random record, over which the response must die out (stability).
 REST_S = 5.0
+#: "Settles": the seat acceleration r.m.s. over the last 2 s of rest is at most this fraction of
+#: its r.m.s. under excitation. [A] 10 %: noise-free stable runs here reach 0.01–0.1 %, runs with
+#: sensor noise 1.5–5 %.
+SETTLE_RATIO = 0.1
 
 ACTIVE = "active (adaptive ρ)"
 FIXED = "fixed weight (ρ ≡ 1)"
@@ -260,8 +264,10 @@ def random_run(case: Case, exc, t_end_s: float, limits: dict, options=None) -> R
     tail = t >= t_end_s - 2.0
     a_d = res.driver_acceleration
     x = res.deformation
-    # Stable: after the input stops the motion dies out (r.m.s. of the seat acceleration over the
-    # last 2 s of rest below 1 % of its value under excitation) and stays bounded.
+    # Stable: after the input stops the motion dies down: the r.m.s. of the seat acceleration
+    # over the last 2 s of rest is below SETTLE_RATIO of its value under excitation. Sensor noise
+    # keeps a small noise-driven motion going (a few % for 0.2 mm / 0.2 m/s² of noise); an
+    # unstable or limit-cycling loop stays at a large fraction of the driven level.
     a_drive = float(np.sqrt(np.mean(a_d[driven] ** 2)))
     a_tail = float(np.sqrt(np.mean(a_d[tail] ** 2)))
     m.update(
@@ -272,7 +278,7 @@ def random_run(case: Case, exc, t_end_s: float, limits: dict, options=None) -> R
         force_rms_N=float(np.sqrt(np.mean(res.actuator_force[driven] ** 2))),
         saturation_time_percent=_saturation_percent(res, limits, driven),
         tail_to_drive_rms_ratio=a_tail / a_drive if a_drive > 0 else 0.0,
-        settles=bool(a_tail <= 0.01 * a_drive),
+        settles=bool(a_tail <= SETTLE_RATIO * a_drive),
         within_force_limit=bool(m["max_abs_actuator_force_N"] <= limits["F_max_N"] * (1 + 1e-9)),
         within_stroke_limit=bool(m["max_abs_deformation_m"] <= limits["x_max_m"]),
         sample_rate_hz=fs,

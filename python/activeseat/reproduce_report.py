@@ -13,6 +13,7 @@ from activeseat.reproduce import (
     DAMPER,
     FIXED,
     SEAT,
+    SETTLE_RATIO,
     SHOCK_PEAK_M_PER_S2,
     SHOCK_PULSE_S,
     SKYHOOK,
@@ -342,7 +343,8 @@ def report(results: dict) -> str:
         f"{results['scenario2_random']['excitation']}; metrics over the "
         f"{results['scenario2_random']['duration_s']:g} s record, then "
         f"{results['scenario2_random']['rest_s']:g} s of rest ('settles': the seat acceleration "
-        "over the last 2 s of rest is below 1 % of its r.m.s. under excitation).",
+        f"over the last 2 s of rest is below {100 * SETTLE_RATIO:g} % of its r.m.s. under "
+        "excitation).",
         "",
         RUN_HEADER,
     ]

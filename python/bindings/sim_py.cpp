@@ -117,6 +117,13 @@ void DefineSim(py::module_& m) {
       .def_readwrite("frequency_hz", &DelayProfile::frequency_hz)
       .def_readwrite("seed", &DelayProfile::seed);
 
+  py::class_<SensorNoise> sn(m, "SensorNoise",
+                             "White Gaussian measurement noise seen by the controller (seeded).");
+  DefKeywordInit(sn);
+  sn.def_readwrite("displacement_std_m", &SensorNoise::displacement_std_m)
+      .def_readwrite("acceleration_std_m_per_s2", &SensorNoise::acceleration_std_m_per_s2)
+      .def_readwrite("seed", &SensorNoise::seed);
+
   py::class_<SimulationOptions> so(m, "SimulationOptions", "Options of simulate().");
   so.def("__copy__", [](const SimulationOptions& o) { return o; });
   so.def(
@@ -132,6 +139,7 @@ void DefineSim(py::module_& m) {
       .def_readwrite("max_num_steps", &SimulationOptions::max_num_steps)
       .def_readwrite("record_every", &SimulationOptions::record_every)
       .def_readwrite("delay", &SimulationOptions::delay)
+      .def_readwrite("sensor_noise", &SimulationOptions::sensor_noise)
       .def_readwrite("initial_state", &SimulationOptions::initial_state);
 
   py::enum_<SimulationStatus>(m, "SimulationStatus")

@@ -116,6 +116,7 @@ def test_resume_after_interruption(tmp_path, serial):
         ({"axes": {"excitation": ["EM3", "bumpy"]}}, "axes.excitation[1]"),
         ({"axes": {"controller": ["nope.toml"]}}, "axes.controller[0]"),
         ({"study": {"sampling": "grid"}}, "points"),
+        ({"axes": {"displacement_noise_m": [-1e-4]}}, "axes.displacement_noise_m[0]"),
     ],
 )
 def test_invalid_study_names_the_field(patch, needle):
@@ -173,3 +174,22 @@ def test_replay_axis_plays_a_rig_log():
     assert np.max(np.abs(diff - line)) < 1e-6
     with pytest.raises(ValueError, match=r"axes.excitation\[0\].*not found"):
         campaign.load_study({**STUDY, "axes": {"excitation": ["replay:/no/such.csv"]}})
+
+
+def test_sensor_noise_axes_reach_the_controller():
+    study = {
+        "study": {**STUDY["study"], "sampling": "grid", "duration_s": 4.0},
+        "axes": {
+            "displacement_noise_m": [0.0, 2e-4],
+            "acceleration_noise_m_per_s2": [0.0, 0.2],
+            "controller": ["default"],
+            "excitation": ["EM5"],
+        },
+    }
+    df = campaign.run_study(study, executor="serial", progress=False).results
+    quiet = df.query("displacement_noise_m == 0 and acceleration_noise_m_per_s2 == 0").iloc[0]
+    noisy = df.query("displacement_noise_m > 0 and acceleration_noise_m_per_s2 > 0").iloc[0]
+    # The noise changes what the controller does (its force), not the platform input.
+    assert noisy["a_w_platform_m_per_s2"] == quiet["a_w_platform_m_per_s2"]
+    assert noisy["rms_force_N"] != quiet["rms_force_N"]
+    assert bool(noisy["stable"])
