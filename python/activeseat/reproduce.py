@@ -185,9 +185,8 @@ def fixed_weight_controller_file(f, params):
 def skyhook_params(f, plant: PlantParams):
     """The skyhook baseline: u = −(c_sky/k_u(h0))·v̂_s on the seat's absolute velocity estimate,
     with the same saturation and rate filter as controller file ``f``."""
-    k_u0 = _core.Scissor(plant.scissor).force_gain(plant.scissor.h0_m)
     return _core.DeformationFeedbackParams(
-        k_skyhook_V_s_per_m=-SKYHOOK_N_S_PER_M / k_u0,
+        k_skyhook_V_s_per_m=-SKYHOOK_N_S_PER_M / synthesis.nominal_force_gain(plant),
         rate_filter_hz=f.controller.rate_filter_hz,
         u_max_V=f.controller.u_max_V,
     )

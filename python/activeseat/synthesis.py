@@ -212,7 +212,14 @@ def friction_compensation_V(params, f_c_N: float | None = None) -> float:
     f_c = plant.friction.f_c_N if f_c_N is None else float(f_c_N)
     if not np.isfinite(f_c) or f_c < 0:
         raise ValueError(f"f_c_N = {f_c} (must be finite and >= 0)")
-    return f_c / _core.Scissor(plant.scissor).force_gain(plant.scissor.h0_m)
+    return f_c / nominal_force_gain(plant)
+
+
+def nominal_force_gain(params) -> float:
+    """k_u(h0), the scissor's force gain at the equilibrium height [N/V] (eq. 39): the gain that
+    turns a force [N] into the command [V] of the runtime's feed-forward and baselines."""
+    plant = _plant(params)
+    return _core.Scissor(plant.scissor).force_gain(plant.scissor.h0_m)
 
 
 def controller_file(
