@@ -265,8 +265,12 @@ def _run_id(run: dict) -> str:
     return hashlib.sha1(text.encode()).hexdigest()[:16]
 
 
+@lru_cache(maxsize=64)
 def make_excitation(name: str, duration_s: float, seed: int):
-    """The platform motion named ``name`` (see CATEGORICAL_AXES["excitation"])."""
+    """The platform motion named ``name`` (see CATEGORICAL_AXES["excitation"]). Cached per
+    (name, duration, seed): the excitations are immutable, so the runs of a batch that share one
+    (every controller and plant of a paired study) share its record instead of regenerating it
+    (or re-reading a replayed log)."""
     kind, _, rest = name.partition(":")
     if kind.upper().startswith("EM") and not rest:
         return excitation.iso7096(kind.upper(), duration_s=duration_s, seed=seed)
