@@ -40,9 +40,7 @@ void Validate(const SimulationOptions& o) {
     throw ConfigError("max_num_steps", "= " + std::to_string(o.max_num_steps) + " (must be >= 1)");
   if (o.record_every < 1)
     throw ConfigError("record_every", "= " + std::to_string(o.record_every) + " (must be >= 1)");
-  RequireFinite("sensor_noise.displacement_std_m", o.sensor_noise.displacement_std_m);
   RequireNonNegative("sensor_noise.displacement_std_m", o.sensor_noise.displacement_std_m);
-  RequireFinite("sensor_noise.acceleration_std_m_per_s2", o.sensor_noise.acceleration_std_m_per_s2);
   RequireNonNegative("sensor_noise.acceleration_std_m_per_s2",
                      o.sensor_noise.acceleration_std_m_per_s2);
   const DelayProfile& d = o.delay;
