@@ -37,6 +37,30 @@ endif()
 find_package(DSDP REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(Threads REQUIRED)
+# Device layer: HDF5 (C API, serial build) for the telemetry writer, nlohmann/json for the
+# control socket's JSON lines, comedilib (optional) for DAQ cards.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HDF5_SERIAL QUIET IMPORTED_TARGET hdf5-serial)
+if(HDF5_SERIAL_FOUND)
+  add_library(activeseat_hdf5 ALIAS PkgConfig::HDF5_SERIAL)
+  message(STATUS "HDF5 ${HDF5_SERIAL_VERSION} (pkg-config hdf5-serial)")
+else()
+  # Debian's plain `hdf5` pkg-config module may be the MPI build; ask CMake's module for serial.
+  set(HDF5_PREFER_PARALLEL OFF)
+  find_package(HDF5 REQUIRED COMPONENTS C)
+  add_library(activeseat_hdf5 INTERFACE)
+  target_link_libraries(activeseat_hdf5 INTERFACE HDF5::HDF5)
+endif()
+find_package(nlohmann_json 3.9 REQUIRED)
+option(ACTIVESEAT_WITH_COMEDI "Build the comedi DAQ backend when comedilib is found" ON)
+if(ACTIVESEAT_WITH_COMEDI)
+  pkg_check_modules(COMEDI QUIET IMPORTED_TARGET comedilib)
+endif()
+if(COMEDI_FOUND)
+  message(STATUS "comedilib ${COMEDI_VERSION}: the comedi backend is built")
+else()
+  message(STATUS "comedilib not found: the comedi backend is not built")
+endif()
 
 # ---- core library: one folder per area under cpp/ -------------------------------------------
 file(GLOB ACTIVESEAT_CORE_SOURCES CONFIGURE_DEPENDS
@@ -48,6 +72,10 @@ file(GLOB ACTIVESEAT_CORE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/cpp/synthesis/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/cpp/ident/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/cpp/device/*.cpp)
+# cpp/device/comedi_*.cpp need comedilib; without it they are left out (ACTIVESEAT_HAVE_COMEDI).
+if(NOT COMEDI_FOUND)
+  list(FILTER ACTIVESEAT_CORE_SOURCES EXCLUDE REGEX "/cpp/device/comedi_[^/]*\\.cpp$")
+endif()
 add_library(activeseat_core STATIC ${ACTIVESEAT_CORE_SOURCES})
 target_include_directories(activeseat_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
 target_compile_options(activeseat_core PRIVATE -Wall -Wextra -Wno-unused-parameter)
@@ -56,7 +84,12 @@ target_compile_definitions(activeseat_core PUBLIC ACTIVESEAT_VERSION="${PROJECT_
 target_link_libraries(activeseat_core
   PUBLIC Eigen3::Eigen
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
-          DSDP::dsdp tomlplusplus::tomlplusplus Threads::Threads Ceres::ceres)
+          DSDP::dsdp tomlplusplus::tomlplusplus Threads::Threads Ceres::ceres
+          activeseat_hdf5 nlohmann_json::nlohmann_json)
+if(COMEDI_FOUND)
+  target_link_libraries(activeseat_core PRIVATE PkgConfig::COMEDI)
+  target_compile_definitions(activeseat_core PUBLIC ACTIVESEAT_HAVE_COMEDI=1)
+endif()
 
 # ---- device executables -------------------------------------------------------------------------
 # activeseat-virtual-rig: the UDP I/O box simulator (cpp/device/virtual_rig.hpp, docs/rig.md).
