@@ -134,6 +134,43 @@ def _cmd_fit(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_rig(args: argparse.Namespace) -> int:
+    import os
+
+    from activeseat.rig import RigClient, RigError
+
+    path = args.socket or os.environ.get("ACTIVESEAT_SOCKET")
+    if not path:
+        raise ValueError("rig: --socket is not given and ACTIVESEAT_SOCKET is not set")
+    action = args.action
+    try:
+        with RigClient(path, timeout_s=args.timeout) as client:
+            if action in ("status", "stats", "arm", "disarm", "reset", "shutdown"):
+                result = getattr(client, action)()
+            elif action == "log":
+                if args.what == "start":
+                    result = client.start_log(args.path, format=args.format)
+                else:
+                    result = client.stop_log()
+            elif action == "load-controller":
+                result = client.load_controller(args.path)
+            elif action == "excite":
+                if args.spec == "stop":
+                    result = client.stop_excitation()
+                else:
+                    result = client.start_excitation(args.spec, duration_s=args.duration)
+            else:  # pragma: no cover - argparse restricts the choices
+                raise ValueError(f"rig: unknown action {action!r}")
+    except RigError as exc:
+        print(f"activeseat: rig {action}: {exc.code}: {exc.message}", file=sys.stderr)
+        return 2 if isinstance(exc, ValueError) else 1
+    except (ConnectionError, TimeoutError) as exc:
+        print(f"activeseat: rig {action}: {exc}", file=sys.stderr)
+        return 1
+    print(json.dumps(result, indent=2, ensure_ascii=False))
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     from activeseat import __version__
 
@@ -214,6 +251,35 @@ def main(argv: list[str] | None = None) -> int:
     fit.add_argument("--h0", type=float, help="equilibrium height h0 [m] for height logs")
     fit.add_argument("--no-progress", action="store_true", help="no progress bar")
     fit.set_defaults(func=_cmd_fit)
+    rig = sub.add_parser(
+        "rig",
+        help="talk to a running activeseatd: status, stats, arm, disarm, reset, log, ...",
+        description="Sends one request to the rig daemon's control socket (--socket, or "
+        "$ACTIVESEAT_SOCKET) and prints the reply as JSON. Exit code 1 if the daemon refused "
+        "or cannot be reached, 2 if the request was invalid.",
+    )
+    rig.add_argument("--socket", help="the daemon's control socket ([control] socket)")
+    rig.add_argument("--timeout", type=float, default=5.0, help="reply timeout [s] (default: 5)")
+    rig_sub = rig.add_subparsers(dest="action", required=True)
+    for name, text in (
+        ("status", "state, faults, backend, controller, logging"),
+        ("stats", "loop statistics and the jitter histogram"),
+        ("arm", "arm the drive (ramped)"),
+        ("disarm", "disarm the drive (ramped)"),
+        ("reset", "clear a latched fault"),
+        ("shutdown", "ramp down, safe output, flush the log, exit"),
+    ):
+        rig_sub.add_parser(name, help=text)
+    log = rig_sub.add_parser("log", help="start or stop telemetry logging")
+    log.add_argument("what", choices=("start", "stop"))
+    log.add_argument("path", nargs="?", help="log file (.h5 or .csv; default: the daemon's)")
+    log.add_argument("--format", choices=("hdf5", "csv"), help="file format (default: suffix)")
+    load = rig_sub.add_parser("load-controller", help="load a controller file (while idle)")
+    load.add_argument("path", help="controller TOML file")
+    excite = rig_sub.add_parser("excite", help="start ('stop': stop) a platform excitation")
+    excite.add_argument("spec", help="sine:F:A, stepped_sine:F0:F1:A, random:RMS, EMn, shock:PEAK")
+    excite.add_argument("--duration", type=float, help="duration [s] (default: the profile's)")
+    rig.set_defaults(func=_cmd_rig)
     args = parser.parse_args(argv)
     try:
         return args.func(args)
