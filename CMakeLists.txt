@@ -104,7 +104,7 @@ if(ACTIVESEAT_BUILD_TESTS)
   include(GoogleTest)
   file(GLOB ACTIVESEAT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp/*.cpp)
   add_executable(activeseat_tests ${ACTIVESEAT_TEST_SOURCES})
-  target_link_libraries(activeseat_tests PRIVATE activeseat_core GTest::gtest_main)
+  target_link_libraries(activeseat_tests PRIVATE activeseat_core GTest::gtest_main activeseat_hdf5)
   target_compile_definitions(activeseat_tests PRIVATE
     ACTIVESEAT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     ACTIVESEAT_VIRTUAL_RIG="$<TARGET_FILE:activeseat-virtual-rig>")
@@ -120,7 +120,9 @@ if(ACTIVESEAT_BUILD_BENCH)
     add_executable(activeseat_bench ${ACTIVESEAT_BENCH_SOURCES})
     target_link_libraries(activeseat_bench PRIVATE activeseat_core benchmark::benchmark)
     target_compile_definitions(activeseat_bench PRIVATE
-      ACTIVESEAT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+      ACTIVESEAT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+      ACTIVESEAT_VIRTUAL_RIG="$<TARGET_FILE:activeseat-virtual-rig>")
+    add_dependencies(activeseat_bench activeseat-virtual-rig)
   else()
     message(STATUS "Google Benchmark not found: activeseat_bench is not built")
   endif()
