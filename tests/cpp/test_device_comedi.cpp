@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <string>
@@ -13,6 +14,8 @@
 #include "common/config_error.hpp"
 #include "device/daq_channel_map.hpp"
 #ifdef ACTIVESEAT_HAVE_COMEDI
+#include <comedilib.h>
+
 #include "device/comedi_backend.hpp"
 #endif
 
@@ -243,6 +246,54 @@ channel = 5
 }
 
 #ifdef ACTIVESEAT_HAVE_COMEDI
+// comedilib's own converters (comedi_to_phys / comedi_from_phys on a range table entry,
+// comedi_to_physical / comedi_from_physical on a calibration polynomial) need no device: they are
+// a second implementation to check the channel map's against.
+TEST(DeviceComedi, ConvertersAgreeWithComedilib) {
+  comedi_set_global_oor_behavior(COMEDI_OOR_NAN);
+  struct Case {
+    double min, max;
+    lsampl_t maxdata;
+  };
+  for (const Case& k : {Case{-10.0, 10.0, 65535}, Case{-5.0, 5.0, 4095}, Case{0.0, 5.0, 65535},
+                        Case{-0.2, 0.2, 65535}}) {
+    comedi_range r{k.min, k.max, UNIT_volt};
+    const DaqPolynomial to = LinearToVolts({k.min, k.max}, k.maxdata);
+    const DaqPolynomial from = LinearFromVolts({k.min, k.max}, k.maxdata);
+    for (lsampl_t raw = 1; raw < k.maxdata; raw += 37)
+      ASSERT_NEAR(to.Evaluate(raw), comedi_to_phys(raw, &r, k.maxdata), 1e-12 * (k.max - k.min))
+          << raw;
+    EXPECT_TRUE(std::isnan(comedi_to_phys(0, &r, k.maxdata)));  // what InputVolts mirrors
+    EXPECT_TRUE(std::isnan(comedi_to_phys(k.maxdata, &r, k.maxdata)));
+    for (double v = k.min - 0.37; v < k.max + 0.4; v += (k.max - k.min) / 997.3) {
+      double raw = std::round(from.Evaluate(v));
+      raw = std::clamp(raw, 0.0, static_cast<double>(k.maxdata));
+      ASSERT_EQ(static_cast<lsampl_t>(raw), comedi_from_phys(v, &r, k.maxdata)) << v;
+    }
+  }
+  // The channel map's output path on a ±10 V, 16-bit AO against comedi_from_phys.
+  ComediBackendConfig cfg;
+  DaqChannelMap map(cfg, Inputs16(), Card16());
+  comedi_range r10{-10.0, 10.0, UNIT_volt};
+  for (std::int32_t code = -32768; code <= 32767; code += 101)
+    ASSERT_EQ(map.OutputRaw(map.OutputVolts(code)),
+              comedi_from_phys(map.OutputVolts(code), &r10, 65535))
+        << code;
+  // A calibration polynomial (order 2, as comedi_soft_calibrate writes them).
+  comedi_polynomial_t p{};
+  p.order = 2;
+  p.expansion_origin = 32767.5;
+  p.coefficients[0] = 0.0012;
+  p.coefficients[1] = 3.0518e-4;
+  p.coefficients[2] = -2.1e-12;
+  DaqPolynomial q;
+  q.order = 2;
+  q.expansion_origin = p.expansion_origin;
+  q.coefficients = {p.coefficients[0], p.coefficients[1], p.coefficients[2], 0.0};
+  for (lsampl_t raw = 0; raw <= 65535; raw += 113)
+    ASSERT_NEAR(q.Evaluate(raw), comedi_to_physical(raw, &p), 1e-12) << raw;
+}
+
 void ExpectMissingDevice(const std::string& path) {
   ComediBackendConfig cfg;
   cfg.device = path;
