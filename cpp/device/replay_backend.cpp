@@ -106,6 +106,7 @@ void ReplayBackend::Load() {
 
   // Sequence numbers: from the log, or counted.
   std::vector<std::uint32_t> seq(n);
+  std::vector<bool> fresh(n, true);
   const int seq_col = cfg_.sequence_column.empty() ? -1 : log.find(cfg_.sequence_column);
   if (seq_col >= 0) {
     const std::vector<double>& s = log.values[static_cast<std::size_t>(seq_col)];
@@ -116,9 +117,11 @@ void ReplayBackend::Load() {
                                     std::to_string(start + i) + " = " + FormatValue(v) +
                                     " (must be an integer in [0, 2^32))");
       seq[i] = static_cast<std::uint32_t>(v);
-      if (i > 0 && !(seq[i] > seq[i - 1]))
-        throw ConfigError(path, "column '" + cfg_.sequence_column + "' is not increasing at row " +
+      if (i > 0 && seq[i] < seq[i - 1])
+        throw ConfigError(path, "column '" + cfg_.sequence_column + "' decreases at row " +
                                     std::to_string(start + i));
+      // A repeated number: the logged loop got no new sample in that cycle; so does the replay.
+      fresh[i] = i == 0 || seq[i] > seq[i - 1];
     }
   } else {
     for (std::size_t i = 0; i < n; ++i) seq[i] = static_cast<std::uint32_t>(i);
@@ -157,6 +160,7 @@ void ReplayBackend::Load() {
   for (std::size_t i = 0; i < n; ++i) t_ns[i] = std::llround((t[start + i] - t[start]) * 1e9);
   counts_ = std::move(counts);
   seq_ = std::move(seq);
+  fresh_.assign(fresh.begin(), fresh.end());
   t_ns_ = std::move(t_ns);
   metadata_ = log.metadata_json;
   period_s_ = T;
@@ -174,6 +178,7 @@ BackendResult ReplayBackend::OnConfigure() {
   }
   next_ = 0;
   laps_ = 0;
+  rows_ = 0;
   delivered_ = 0;
   finished_ = false;
   enabled_ = false;
@@ -189,12 +194,8 @@ ReadStatus ReplayBackend::read(SensorSample& sample, std::int64_t) noexcept {
   if (!configured() || n_ == 0) return ReadStatus::kNotReady;
   if (finished_) return ReadStatus::kNoNewSample;
   const std::size_t i = next_;
-  sample.seq = seq_[i] + static_cast<std::uint32_t>(laps_ * lap_seq_);
-  sample.t_device_ns = t_ns_[i] + static_cast<std::int64_t>(laps_) * lap_ns_;
-  sample.status = enabled_ ? kStatusDriveEnabled : 0u;
-  sample.last_command_seq = static_cast<std::uint32_t>(writes_);
-  sample.raw_counts = counts_[i];
-  ++delivered_;
+  const std::uint64_t lap = laps_;
+  ++rows_;
   if (++next_ == n_) {
     if (cfg_.loop) {
       next_ = 0;
@@ -203,6 +204,13 @@ ReadStatus ReplayBackend::read(SensorSample& sample, std::int64_t) noexcept {
       finished_ = true;
     }
   }
+  if (!fresh_[i]) return ReadStatus::kNoNewSample;  // the logged cycle had no new sample
+  sample.seq = seq_[i] + static_cast<std::uint32_t>(lap * lap_seq_);
+  sample.t_device_ns = t_ns_[i] + static_cast<std::int64_t>(lap) * lap_ns_;
+  sample.status = enabled_ ? kStatusDriveEnabled : 0u;
+  sample.last_command_seq = static_cast<std::uint32_t>(writes_);
+  sample.raw_counts = counts_[i];
+  ++delivered_;
   return ReadStatus::kOk;
 }
 

@@ -37,8 +37,10 @@ struct ReplayBackendConfig {
   /// name: the channel is not replayed (its sample is invalid, NaN after calibration). If the
   /// seat channel's column is absent but the log has "deformation", x_s = x_b + x is replayed.
   std::array<std::string, kNumSensorChannels> columns = DefaultColumns();
-  /// Column of the device sequence numbers (non-negative integers below 2^32, increasing), used
-  /// when the log has it; otherwise sequence numbers are counted from 0. Default "sequence".
+  /// Column of the device sequence numbers (non-negative integers below 2^32, never decreasing),
+  /// used when the log has it; otherwise sequence numbers are counted from 0. A row repeating the
+  /// previous row's number (a cycle of the logged loop without a new sample, as activeseatd logs
+  /// them) is replayed as a read without a new sample. Default "sequence" (activeseatd's name).
   std::string sequence_column = "sequence";
   /// The rig's calibration (the daemon's `[calibration]` table, not parsed from
   /// `[backend.replay]`): logged SI values become SensorSample::raw_counts through
@@ -68,11 +70,13 @@ ReplayBackendConfig ParseReplayBackendConfig(const toml::table& table, std::stri
 /// the median step: CSV times carry 9 significant digits); its period, the mean step, is
 /// sample_time_s().
 ///
-/// Each read() delivers the next logged sample (self-paced: caps().paces_loop is false, the RT
-/// loop's clock sets the pace, so at the log's rate when the loop period equals the log's): seq
-/// from the sequence column (offset on every lap so that it keeps increasing) or counted,
-/// t_device_ns = (time − time of the first replayed sample) + laps·duration, raw_counts from the
-/// log, status kStatusDriveEnabled while a write enabled the drive.
+/// Each read() replays the next log row and delivers its sample (self-paced: caps().paces_loop is
+/// false, the RT loop's clock sets the pace, so at the log's rate when the loop period equals the
+/// log's): seq from the sequence column (offset on every lap so that it keeps increasing) or
+/// counted, t_device_ns = (time − time of the first replayed sample) + laps·duration, raw_counts
+/// from the log, status kStatusDriveEnabled while a write enabled the drive. A row whose logged
+/// sequence number repeats the previous one returns ReadStatus::kNoNewSample (the sample
+/// untouched), so a daemon log with missed samples replays with the same misses.
 ///
 /// End of the log without `loop`: finished() becomes true as soon as the last sample has been
 /// delivered; every further read returns ReadStatus::kNoNewSample and leaves the sample
@@ -104,8 +108,10 @@ class ReplayBackend final : public IoBackend {
   double sample_time_s() const noexcept { return period_s_; }
   /// Samples replayed per lap (after configure): from the start offset to the end of the log.
   std::size_t samples_per_lap() const noexcept { return n_; }
-  /// Samples delivered so far.
+  /// Samples delivered so far (reads that returned kOk).
   std::uint64_t samples() const noexcept { return delivered_; }
+  /// Log rows replayed so far (one per read until the end, including rows without a new sample).
+  std::uint64_t rows() const noexcept { return rows_; }
   /// Completed laps.
   std::uint64_t laps() const noexcept { return laps_; }
   /// True once the last sample was delivered without `loop`.
@@ -128,6 +134,7 @@ class ReplayBackend final : public IoBackend {
   // The replayed part of the log, row-major: counts_[i][c], seq_[i], t_ns_[i].
   std::vector<std::array<std::int32_t, kNumSensorChannels>> counts_;
   std::vector<std::uint32_t> seq_;
+  std::vector<std::uint8_t> fresh_;  // 0: the row repeats the previous sequence number
   std::vector<std::int64_t> t_ns_;
   std::string metadata_;
   bool loaded_ = false;
@@ -137,6 +144,7 @@ class ReplayBackend final : public IoBackend {
   std::size_t n_ = 0;
   std::size_t next_ = 0;
   std::uint64_t laps_ = 0;
+  std::uint64_t rows_ = 0;
   std::uint64_t delivered_ = 0;
   bool finished_ = false;
   bool enabled_ = false;

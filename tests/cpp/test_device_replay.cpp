@@ -316,6 +316,40 @@ TEST(DeviceReplay, SeatFromDeformationNanValuesAndUnusedChannelsReadInvalid) {
   std::remove(path.c_str());
 }
 
+TEST(DeviceReplay, RepeatedSequenceNumbersReplayAsCyclesWithoutANewSample) {
+  // As activeseatd logs a cycle whose read brought nothing new: the previous sequence number and
+  // values again. The replay must miss that sample too, on every lap.
+  const std::string path = TempPath("repeat.csv");
+  {
+    std::ofstream f(path);
+    f << "time,platform_displacement,seat_displacement,seat_acceleration,driver_acceleration,"
+         "sequence\n";
+    const int seq[] = {10, 11, 11, 12, 14};
+    for (int k = 0; k < 5; ++k) f << k * 0.002 << "," << k * 0.001 << ",0,0,0," << seq[k] << "\n";
+  }
+  ReplayBackendConfig rc;
+  rc.file = path;
+  rc.loop = true;
+  ReplayBackend b(rc);
+  ASSERT_TRUE(b.Configure().ok());
+  const ReadStatus want[] = {ReadStatus::kOk, ReadStatus::kOk, ReadStatus::kNoNewSample,
+                             ReadStatus::kOk, ReadStatus::kOk};
+  const std::uint32_t want_seq[] = {10, 11, 11, 12, 14, 15, 16, 16, 17, 19};  // lap advance 5
+  Calibration cal(rc.calibration);
+  SensorSample s;
+  for (int i = 0; i < 10; ++i) {
+    ASSERT_EQ(b.read(s, 0), want[i % 5]) << i;
+    EXPECT_EQ(s.seq, want_seq[i]) << i;
+    cal.Apply(s);
+    const int row = want[i % 5] == ReadStatus::kOk ? i % 5 : i % 5 - 1;  // untouched on a miss
+    EXPECT_NEAR(s.platform_displacement_m, row * 0.001, 2e-5) << i;
+  }
+  EXPECT_EQ(b.rows(), 10u);
+  EXPECT_EQ(b.samples(), 8u);
+  EXPECT_EQ(b.laps(), 2u);
+  std::remove(path.c_str());
+}
+
 TEST(DeviceReplay, CycleAllocatesNothing) {
   ReplayBackendConfig rc;
   rc.file = WriteCsv("alloc.csv", 400, 0.002);
@@ -417,15 +451,22 @@ TEST(DeviceReplay, MissingColumnsAndBadFilesAreNamed) {
   EXPECT_TRUE(Has(m, "start_offset_s = 1")) << m;
   rc.start_offset_s = 0.0;
   std::remove(rc.file.c_str());
-  // Sequence column that goes backwards.
+  // Sequence column that goes backwards, or is not an integer.
   rc.file = TempPath("seq.csv");
   {
     std::ofstream f(rc.file);
     f << "time,platform_displacement,seat_displacement,seat_acceleration,driver_acceleration,"
-         "sequence\n0,0,0,0,0,5\n0.002,0,0,0,0,6\n0.004,0,0,0,0,6\n";
+         "sequence\n0,0,0,0,0,5\n0.002,0,0,0,0,6\n0.004,0,0,0,0,5\n";
   }
   m = LoadError(rc);
-  EXPECT_TRUE(Has(m, "column 'sequence' is not increasing at row 2")) << m;
+  EXPECT_TRUE(Has(m, "column 'sequence' decreases at row 2")) << m;
+  {
+    std::ofstream f(rc.file);
+    f << "time,platform_displacement,seat_displacement,seat_acceleration,driver_acceleration,"
+         "sequence\n0,0,0,0,0,5\n0.002,0,0,0,0,6.5\n";
+  }
+  m = LoadError(rc);
+  EXPECT_TRUE(Has(m, "column 'sequence' row 1 = 6.5")) << m;
   std::remove(rc.file.c_str());
   // HDF5: wrong unit attribute; no metadata attribute; not an HDF5 file.
   rc.file = WriteHdf5("unit.h5", 10, 0.002, 0, "mm");
