@@ -229,7 +229,12 @@ std::vector<std::string> LinkNames(hid_t group, H5_index_t index) {
 
 LogData ReadHdf5(const std::string& path) {
   QuietHdf5 quiet;
-  if (H5Fis_hdf5(path.c_str()) <= 0) throw ConfigError(path, "not an HDF5 file");
+#if H5_VERSION_GE(1, 12, 0)
+  const htri_t is_hdf5 = H5Fis_accessible(path.c_str(), H5P_DEFAULT);
+#else
+  const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
+#endif
+  if (is_hdf5 <= 0) throw ConfigError(path, "not an HDF5 file");
   H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!file.ok()) throw ConfigError(path, "cannot open the HDF5 file");
   LogData log;
