@@ -141,7 +141,7 @@ DaqChannelInfo Probe(comedi_t* dev, const std::string& field, int subdevice,
     } else {
       ok = comedi_get_hardcal_converter(dev, sd, ch, rg, dir, &p);
     }
-    if (ok == 0 && p.order >= 0 && p.order < 4) {
+    if (ok == 0 && p.order < 4) {  // order is unsigned
       DaqPolynomial q;
       q.order = static_cast<int>(p.order);
       q.expansion_origin = p.expansion_origin;
