@@ -26,7 +26,7 @@ struct ReplayBackendConfig {
   /// At the end of the log: true = start again at start_offset_s (sequence numbers keep
   /// advancing), false (default) = stop (see ReplayBackend for what the loop then sees).
   bool loop = false;
-  /// Time into the log of the first replayed sample [s], finite, >= 0 and before the last
+  /// Time into the log of the first replayed sample [s], finite, >= 0 and not after the last
   /// sample; the first sample at or after time[0] + start_offset_s. Default 0.
   double start_offset_s = 0.0;
   /// The loop period the log must have been sampled at [s]; NaN (default) = accept the log's.
@@ -78,8 +78,8 @@ ReplayBackendConfig ParseReplayBackendConfig(const toml::table& table, std::stri
 /// sequence number repeats the previous one returns ReadStatus::kNoNewSample (the sample
 /// untouched), so a daemon log with missed samples replays with the same misses.
 ///
-/// End of the log without `loop`: finished() becomes true as soon as the last sample has been
-/// delivered; every further read returns ReadStatus::kNoNewSample and leaves the sample
+/// End of the log without `loop`: finished() becomes true as soon as the last row has been
+/// replayed; every further read returns ReadStatus::kNoNewSample and leaves the sample
 /// untouched, like a device that has stopped sampling (a fault, not a clean end). The
 /// supervisor sees that as staleness: it latches kFaultStale after max_missed_samples + 1 cycles
 /// (safe output in that cycle). A daemon that wants a clean end polls finished() and stops.
@@ -114,7 +114,7 @@ class ReplayBackend final : public IoBackend {
   std::uint64_t rows() const noexcept { return rows_; }
   /// Completed laps.
   std::uint64_t laps() const noexcept { return laps_; }
-  /// True once the last sample was delivered without `loop`.
+  /// True once the last row was replayed without `loop`.
   bool finished() const noexcept { return finished_; }
   std::uint64_t writes() const noexcept { return writes_; }            ///< accepted write() calls
   std::uint64_t safe_writes() const noexcept { return safe_writes_; }  ///< write_safe() calls
