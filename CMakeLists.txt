@@ -96,6 +96,10 @@ endif()
 add_executable(activeseat-virtual-rig tools/activeseat_virtual_rig.cpp)
 target_link_libraries(activeseat-virtual-rig PRIVATE activeseat_core)
 target_compile_options(activeseat-virtual-rig PRIVATE -Wall -Wextra -Wno-unused-parameter)
+# activeseatd: the rig daemon (cpp/device/daemon.hpp, docs/rig.md).
+add_executable(activeseatd tools/activeseatd.cpp)
+target_link_libraries(activeseatd PRIVATE activeseat_core nlohmann_json::nlohmann_json)
+target_compile_options(activeseatd PRIVATE -Wall -Wextra -Wno-unused-parameter)
 
 # ---- C++ tests ---------------------------------------------------------------------------------
 if(ACTIVESEAT_BUILD_TESTS)
@@ -104,11 +108,13 @@ if(ACTIVESEAT_BUILD_TESTS)
   include(GoogleTest)
   file(GLOB ACTIVESEAT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp/*.cpp)
   add_executable(activeseat_tests ${ACTIVESEAT_TEST_SOURCES})
-  target_link_libraries(activeseat_tests PRIVATE activeseat_core GTest::gtest_main activeseat_hdf5)
+  target_link_libraries(activeseat_tests PRIVATE activeseat_core GTest::gtest_main
+    nlohmann_json::nlohmann_json activeseat_hdf5)
   target_compile_definitions(activeseat_tests PRIVATE
     ACTIVESEAT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-    ACTIVESEAT_VIRTUAL_RIG="$<TARGET_FILE:activeseat-virtual-rig>")
-  add_dependencies(activeseat_tests activeseat-virtual-rig)
+    ACTIVESEAT_VIRTUAL_RIG="$<TARGET_FILE:activeseat-virtual-rig>"
+    ACTIVESEATD="$<TARGET_FILE:activeseatd>")
+  add_dependencies(activeseat_tests activeseat-virtual-rig activeseatd)
   gtest_discover_tests(activeseat_tests DISCOVERY_TIMEOUT 60)
 endif()
 
@@ -147,6 +153,7 @@ if(ACTIVESEAT_BUILD_PYTHON)
   install(TARGETS _core LIBRARY DESTINATION activeseat COMPONENT python)
   # The virtual rig travels next to the module (activeseat/bin/activeseat-virtual-rig).
   install(TARGETS activeseat-virtual-rig RUNTIME DESTINATION activeseat/bin COMPONENT python)
+  install(TARGETS activeseatd RUNTIME DESTINATION activeseat/bin COMPONENT python)
 endif()
 
 # Shipped parameter sets travel inside the wheel (activeseat.params.data_dir finds them there),

@@ -109,6 +109,11 @@ const LogRecord& RtLoop::RunCycle() noexcept {
   in.last_write = last_write_;
   in.request = static_cast<SupervisorRequest>(request_.exchange(0, std::memory_order_acq_rel));
   const SupervisorOutput sup = supervisor_.Step(in);
+  if (in.request != SupervisorRequest::kNone) {
+    last_refused_.store(sup.request_refused, std::memory_order_relaxed);
+    pub_state_.store(static_cast<int>(sup.state), std::memory_order_relaxed);
+    requests_taken_.fetch_add(1, std::memory_order_release);
+  }
 
   // Write.
   Command cmd;
@@ -139,9 +144,16 @@ const LogRecord& RtLoop::RunCycle() noexcept {
   rec_.faults = sup.faults;
   rec_.latched_faults = sup.latched_faults;
   rec_.ramp_gain = sup.ramp_gain;
+  if (signals_) {
+    const AdaptiveWeightedSignals* sig = signals_->signals();
+    if (sig) rec_.controller_signals = *sig;
+  }
   if (log_ && !log_->push(rec_)) ++stats_.log_overflows;
 
   ++stats_.cycles;
+  pub_state_.store(static_cast<int>(sup.state), std::memory_order_relaxed);
+  pub_latched_.store(sup.latched_faults, std::memory_order_relaxed);
+  pub_cycles_.store(stats_.cycles, std::memory_order_release);
   next_ns_ += period_ns_;
   prev_exec_ns_ = clock_.now_ns() - wake;
   stats_.max_exec_ns = std::max(stats_.max_exec_ns, prev_exec_ns_);

@@ -4,12 +4,14 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <type_traits>
 
 #include "device/calibration.hpp"
 #include "device/clock.hpp"
 #include "device/io_backend.hpp"
 #include "device/log_ring.hpp"
 #include "device/supervisor.hpp"
+#include "runtime/adaptive_weighted_controller.hpp"
 #include "runtime/controller.hpp"
 
 namespace activeseat {
@@ -33,6 +35,19 @@ struct LogRecord {
   std::uint32_t faults = 0;          ///< faults detected in this cycle
   std::uint32_t latched_faults = 0;  ///< faults latched since the last reset
   double ramp_gain = 0.0;            ///< supervisor α
+  /// The controller's internal signals of its latest Step (filter states x3, x4, ẋ̂, ρ, α, ...),
+  /// if the loop has a ControllerSignalSource; zeros otherwise.
+  AdaptiveWeightedSignals controller_signals;
+};
+
+static_assert(std::is_trivially_copyable_v<LogRecord>);
+
+/// A controller (or a holder of one) whose internal signals the loop logs. RT-safe.
+class ControllerSignalSource {
+ public:
+  virtual ~ControllerSignalSource() = default;
+  /// The signals of the latest Step, or null if the controller has none. RT-safe.
+  virtual const AdaptiveWeightedSignals* signals() const noexcept = 0;
 };
 
 /// Loop settings.
@@ -96,6 +111,27 @@ class RtLoop {
   }
   /// Asks Run to return after the current cycle (any thread). Lock-free.
   void RequestStop() noexcept { stop_.store(true, std::memory_order_release); }
+  /// Logs the internal signals of `source` in every record (call before Run; may be null).
+  void SetSignalSource(const ControllerSignalSource* source) noexcept { signals_ = source; }
+
+  /// Published by the RT thread after every cycle, readable from any thread (lock-free):
+  /// cycles run, supervisor state, latched faults, and the requests taken so far (with whether
+  /// the supervisor refused the latest one), so that a request can be waited for.
+  std::uint64_t published_cycles() const noexcept {
+    return pub_cycles_.load(std::memory_order_acquire);
+  }
+  SupervisorState published_state() const noexcept {
+    return static_cast<SupervisorState>(pub_state_.load(std::memory_order_acquire));
+  }
+  std::uint32_t published_latched_faults() const noexcept {
+    return pub_latched_.load(std::memory_order_acquire);
+  }
+  std::uint64_t requests_taken() const noexcept {
+    return requests_taken_.load(std::memory_order_acquire);
+  }
+  bool last_request_refused() const noexcept {
+    return last_refused_.load(std::memory_order_acquire);
+  }
 
   /// Runs cycles until `max_cycles` have run (< 0: until RequestStop). Returns the cycles run.
   /// RT-safe.
@@ -121,6 +157,12 @@ class RtLoop {
   std::int64_t read_timeout_ns_;
   std::atomic<int> request_{0};
   std::atomic<bool> stop_{false};
+  const ControllerSignalSource* signals_ = nullptr;
+  std::atomic<std::uint64_t> pub_cycles_{0};
+  std::atomic<int> pub_state_{0};
+  std::atomic<std::uint32_t> pub_latched_{0};
+  std::atomic<std::uint64_t> requests_taken_{0};
+  std::atomic<bool> last_refused_{false};
   // Working memory.
   bool started_ = false;
   std::int64_t next_ns_ = 0;

@@ -1,0 +1,35 @@
+#include "device/backend_factory.hpp"
+
+#include <cmath>
+
+#include "common/config_error.hpp"
+#include "device/sim_backend.hpp"
+#include "device/udp_backend.hpp"
+#include "device/virtual_rig.hpp"
+
+namespace activeseat {
+
+BackendBundle MakeBackend(const DaemonConfig& c) {
+  BackendBundle b;
+  switch (c.backend) {
+    case BackendKind::kSim: {
+      VirtualRigConfig motion;  // the virtual rig's platform sine, for the same behaviour
+      motion.sine_hz = c.sim_sine_hz;
+      motion.sine_amplitude_m = c.sim_sine_amplitude_m;
+      motion.duration_s = INFINITY;
+      b.excitation = VirtualRigExcitation(motion);
+      b.backend = std::make_unique<SimBackend>(c.sim, *b.excitation);
+      break;
+    }
+    case BackendKind::kUdp:
+      b.backend = std::make_unique<UdpBackend>(c.udp);
+      break;
+    default:
+      // The comedi and replay backends are constructed here once they are built in.
+      throw ConfigError("backend", std::string("= \"") + BackendKindName(c.backend) +
+                                       "\" (not part of this build)");
+  }
+  return b;
+}
+
+}  // namespace activeseat

@@ -1,0 +1,428 @@
+#include "device/daemon.hpp"
+
+#include <poll.h>
+#include <sys/eventfd.h>
+#include <sys/signalfd.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "common/config_error.hpp"
+
+#ifndef ACTIVESEAT_VERSION
+#define ACTIVESEAT_VERSION ""
+#endif
+
+namespace activeseat {
+
+using json = nlohmann::json;
+
+namespace {
+
+constexpr double kRequestTimeoutS = 2.0;
+
+std::string CompactUtc() {
+  std::string s = UtcNowIso();  // 2026-12-13T19:00:00.123Z → 20261213T190000Z
+  std::string out;
+  for (char c : s.substr(0, 19))
+    if (c != '-' && c != ':') out += c;
+  return out + "Z";
+}
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
+
+std::vector<std::string> FaultNames(std::uint32_t f) {
+  static const char* names[] = {
+      "estop",  "device_watchdog", "sensor_invalid", "sensor_range", "stale",      "rate",
+      "stroke", "command",         "overrun",        "read_error",   "write_error"};
+  std::vector<std::string> v;
+  for (int i = 0; i < 11; ++i)
+    if (f & (1u << i)) v.push_back(names[i]);
+  for (int i = 11; i < 32; ++i)
+    if (f & (1u << i)) v.push_back("bit" + std::to_string(i));
+  return v;
+}
+
+Daemon::Daemon(const DaemonConfig& config, const DaemonOptions& options)
+    : cfg_(config),
+      opt_(options),
+      started_(std::chrono::steady_clock::now()),
+      calibration_(config.calibration),
+      backend_(MakeBackend(config)),
+      controller_(std::make_unique<ControllerSlot>(
+          std::make_unique<AdaptiveWeightedController>(config.controller.controller))),
+      ring_(static_cast<std::size_t>(config.rt.log_ring_capacity)),
+      writer_(ring_, config.rt.period_s, config.rt.jitter_bin_ns, config.log.flush_interval_s),
+      server_(config.control, *this) {
+  if (!opt_.events) opt_.events = stderr;
+  loop_ = std::make_unique<RtLoop>(clock_, *backend_.backend, *controller_, calibration_,
+                                   cfg_.supervisor, &ring_, cfg_.loop);
+  loop_->SetSignalSource(controller_.get());
+  controller_path_ = cfg_.controller_path;
+  controller_name_ = controller_->name();
+  controller_text_ = cfg_.controller_text;
+  wake_fd_ = ::eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
+}
+
+Daemon::~Daemon() {
+  loop_->RequestStop();
+  rt_thread_.Join();
+  if (backend_.backend) backend_.backend->Shutdown();
+  server_.Stop();
+  writer_.Stop();
+  if (wake_fd_ >= 0) ::close(wake_fd_);
+}
+
+void Daemon::RequestShutdown() noexcept {
+  shutdown_requested_.store(true);
+  const std::uint64_t one = 1;
+  [[maybe_unused]] ssize_t n = ::write(wake_fd_, &one, sizeof one);
+}
+
+void Daemon::Event(const std::string& text, const PeerCredentials* peer) {
+  std::string line = text;
+  if (peer)
+    line += " (uid " + std::to_string(peer->uid) + ", pid " + std::to_string(peer->pid) + ")";
+  std::fprintf(opt_.events, "activeseatd: %s\n", line.c_str());
+  std::fflush(opt_.events);
+  writer_.AddEvent(line);
+}
+
+int Daemon::Run(int signal_fd) {
+  // Real-time set-up.
+  RtCapabilities caps;
+  if (opt_.prepare_realtime)
+    caps = PrepareRealtime(cfg_.rt.priority);
+  else
+    caps.message = "real-time set-up skipped";
+  const bool rt_ok = caps.memory_locked && (cfg_.rt.priority == 0 || caps.fifo_permitted);
+  const bool allow_non_rt = opt_.allow_non_rt || cfg_.rt.allow_non_rt;
+  int priority = caps.fifo_permitted ? cfg_.rt.priority : 0;
+  Event(std::string("starting: backend ") + BackendKindName(cfg_.backend) + ", controller " +
+        controller_path_ + ", " + caps.message);
+  if (!caps.fifo_permitted || !caps.memory_locked) {
+    std::fprintf(opt_.events,
+                 "activeseatd: warning: not real-time (%s): cycle timing is not guaranteed\n",
+                 caps.message.c_str());
+    if (DrivesRealHardware(cfg_) && !allow_non_rt) {
+      std::fprintf(opt_.events,
+                   "activeseatd: error: refusing to drive real hardware (%s) without SCHED_FIFO "
+                   "and locked memory; pass --allow-non-rt to override\n",
+                   BackendKindName(cfg_.backend));
+      return kDaemonRefusedNonRt;
+    }
+  }
+  (void)rt_ok;
+  // The socket first: refuse before touching the device if another daemon runs.
+  try {
+    server_.Start();
+  } catch (const ConfigError& e) {
+    std::fprintf(opt_.events, "activeseatd: error: %s\n", e.what());
+    return kDaemonFailure;
+  }
+  IoBackend& be = *backend_.backend;
+  BackendResult r = be.Configure();
+  if (r.ok()) r = be.Activate();
+  if (!r.ok()) {
+    std::fprintf(opt_.events, "activeseatd: error: backend %s: %s\n", be.name().c_str(),
+                 r.message.c_str());
+    be.Shutdown();
+    server_.Stop();
+    return kDaemonFailure;
+  }
+  writer_.Start();
+  if (cfg_.log.autostart) {
+    try {
+      StartLog(json::object(), nullptr);
+    } catch (const ControlError& e) {
+      std::fprintf(opt_.events, "activeseatd: error: autostart log: %s\n", e.what());
+    }
+  }
+  std::string msg;
+  const std::int64_t cycles = opt_.cycles;
+  RtLoop* loop = loop_.get();
+  auto body = [this, loop, cycles] {
+    PrefaultStack();
+    loop->Run(cycles);
+    loop_done_.store(true);
+    const std::uint64_t one = 1;
+    [[maybe_unused]] ssize_t n = ::write(wake_fd_, &one, sizeof one);
+  };
+  if (!rt_thread_.Start(body, priority, cfg_.rt.cpu, &msg)) {
+    std::fprintf(opt_.events, "activeseatd: error: %s\n", msg.c_str());
+    be.Shutdown();
+    writer_.Stop();
+    server_.Stop();
+    return kDaemonFailure;
+  }
+  Event("running: " + msg + ", period " + FormatValue(cfg_.rt.period_s) + " s, socket " +
+        server_.path());
+
+  // Wait for a signal, a shutdown request or the end of the cycles.
+  for (;;) {
+    pollfd p[2] = {{wake_fd_, POLLIN, 0}, {signal_fd, POLLIN, 0}};
+    const int n = ::poll(p, signal_fd >= 0 ? 2 : 1, 500);
+    if (n < 0 && errno != EINTR) break;
+    if (signal_fd >= 0 && (p[1].revents & POLLIN)) {
+      signalfd_siginfo si{};
+      if (::read(signal_fd, &si, sizeof si) == sizeof si) {
+        Event(std::string("signal ") + strsignal(static_cast<int>(si.ssi_signo)) + " from pid " +
+              std::to_string(si.ssi_pid));
+        break;
+      }
+    }
+    if (shutdown_requested_.load() || loop_done_.load()) break;
+  }
+  Shutdown();
+  return kDaemonOk;
+}
+
+void Daemon::Shutdown() {
+  if (!loop_done_.load()) {
+    const SupervisorState s = loop_->published_state();
+    if (s == SupervisorState::kArmed || s == SupervisorState::kRunning) {
+      loop_->Request(SupervisorRequest::kDisarm);
+      const auto deadline = std::chrono::steady_clock::now() +
+                            std::chrono::duration<double>(cfg_.supervisor.ramp_s + 1.0);
+      while (std::chrono::steady_clock::now() < deadline && !loop_done_.load()) {
+        const SupervisorState now = loop_->published_state();
+        if (now == SupervisorState::kIdle || now == SupervisorState::kFault) break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      }
+    }
+    loop_->RequestStop();
+  }
+  rt_thread_.Join();
+  const BackendResult r = backend_.backend->Shutdown();  // deactivates first: safe output
+  Event("stopped after " + std::to_string(loop_->stats().cycles) + " cycles; backend " +
+        backend_.backend->name() + " shut down (" + r.message + "), safe output written");
+  const TelemetryFileStatus st = writer_.Close();
+  if (!st.path.empty() && st.records > 0)
+    std::fprintf(opt_.events, "activeseatd: log %s closed: %llu records, %llu overflows\n",
+                 st.path.c_str(), static_cast<unsigned long long>(st.records),
+                 static_cast<unsigned long long>(st.overflows));
+  writer_.Stop();
+  server_.Stop();
+  std::fprintf(opt_.events, "activeseatd: exit\n");
+  std::fflush(opt_.events);
+}
+
+// ---- Commands ---------------------------------------------------------------------------------
+
+json Daemon::Handle(const std::string& cmd, const json& req, const PeerCredentials& peer) {
+  if (cmd == "status") return Status();
+  if (cmd == "stats") return Stats();
+  if (cmd == "arm") return PostRequest(SupervisorRequest::kArm, "arm", peer);
+  if (cmd == "disarm") return PostRequest(SupervisorRequest::kDisarm, "disarm", peer);
+  if (cmd == "reset") return PostRequest(SupervisorRequest::kReset, "reset", peer);
+  if (cmd == "load_controller") return LoadController(req, peer);
+  if (cmd == "start_log") return StartLog(req, &peer);
+  if (cmd == "stop_log") return StopLog(&peer);
+  if (cmd == "start_excitation") {
+    if (!req.contains("excitation") || !req["excitation"].is_string())
+      throw ControlError("bad_request", "\"excitation\" is missing or not a string");
+    if (req.contains("duration_s") && !req["duration_s"].is_number())
+      throw ControlError("bad_request", "\"duration_s\" is not a number");
+    throw ControlError("rejected", std::string("backend ") + BackendKindName(cfg_.backend) +
+                                       ": this daemon cannot switch the platform excitation "
+                                       "(the sim backend runs [sim] sine_hz/sine_amplitude_m, "
+                                       "the virtual rig its --sine-hz/--sine-amp-m)");
+  }
+  if (cmd == "stop_excitation")
+    throw ControlError("rejected", "no excitation was started through the socket");
+  if (cmd == "shutdown") {
+    Event("shutdown requested", &peer);
+    RequestShutdown();
+    return json::object();
+  }
+  throw ControlError("unknown_command", "cmd = \"" + cmd + "\" (unknown command)");
+}
+
+json Daemon::Status() {
+  const SupervisorState s = loop_->published_state();
+  json st;
+  st["state"] = SupervisorStateName(s);
+  st["faults"] = FaultNames(loop_->published_latched_faults());
+  st["cycle"] = loop_->published_cycles();
+  st["backend"] = BackendKindName(cfg_.backend);
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    st["controller"] = {{"path", controller_path_}, {"name", controller_name_}};
+  }
+  const TelemetryFileStatus f = writer_.file_status();
+  st["logging"] = {{"active", f.active},
+                   {"path", f.path.empty() ? json(nullptr) : json(f.path)},
+                   {"records", f.records},
+                   {"overflows", f.overflows}};
+  st["excitation"] = {{"active", false}, {"name", nullptr}};
+  st["uptime_s"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  st["version"] = ACTIVESEAT_VERSION;
+  st["pid"] = static_cast<long>(::getpid());
+  return st;
+}
+
+json Daemon::Stats() {
+  const TelemetryStats s = writer_.stats();
+  json j;
+  j["cycles"] = s.cycles;
+  j["overrun_events"] = s.overrun_events;
+  j["missed_cycles"] = s.missed_cycles;
+  j["no_new_sample"] = s.no_new_sample;
+  j["read_errors"] = s.read_errors;
+  j["write_errors"] = s.write_errors;
+  j["log_overflows"] = s.log_overflows;
+  j["max_latency_ns"] = s.max_latency_ns;
+  j["max_exec_ns"] = s.max_exec_ns;
+  j["jitter_histogram"] = {
+      {"bin_ns", s.jitter_bin_ns},
+      {"counts", std::vector<std::uint64_t>(s.jitter_histogram.begin(), s.jitter_histogram.end())}};
+  j["latency_ns"] = {
+      {"p50", s.latency_p50_ns}, {"p99", s.latency_p99_ns}, {"max", s.max_latency_ns}};
+  return j;
+}
+
+json Daemon::PostRequest(SupervisorRequest r, const char* what, const PeerCredentials& peer) {
+  if (loop_done_.load() || shutdown_requested_.load())
+    throw ControlError("rejected", std::string(what) + ": the daemon is shutting down");
+  const std::uint64_t before = loop_->requests_taken();
+  loop_->Request(r);
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(kRequestTimeoutS);
+  while (loop_->requests_taken() == before) {
+    if (std::chrono::steady_clock::now() > deadline)
+      throw ControlError("internal", std::string(what) + ": the RT loop did not take the request");
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  const SupervisorState s = loop_->published_state();
+  if (loop_->last_request_refused()) {
+    std::string why =
+        std::string(what) + " refused by the supervisor in state " + SupervisorStateName(s);
+    const auto faults = FaultNames(loop_->published_latched_faults());
+    if (!faults.empty()) {
+      why += " (latched faults:";
+      for (const auto& f : faults) why += " " + f;
+      why += ")";
+    }
+    throw ControlError("rejected", why);
+  }
+  Event(std::string(what) + " -> " + SupervisorStateName(s), &peer);
+  return {{"state", SupervisorStateName(s)}};
+}
+
+json Daemon::LoadController(const json& req, const PeerCredentials& peer) {
+  if (!req.contains("path") || !req["path"].is_string())
+    throw ControlError("bad_request", "\"path\" is missing or not a string");
+  const std::string path = req["path"].get<std::string>();
+  const SupervisorState s = loop_->published_state();
+  if (s != SupervisorState::kIdle)
+    throw ControlError("rejected",
+                       std::string("load_controller is allowed only while idle (state ") +
+                           SupervisorStateName(s) + ")");
+  std::unique_ptr<AdaptiveWeightedController> next;
+  std::string text;
+  try {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw ConfigError("path", "= \"" + path + "\" (cannot be opened)");
+    std::ostringstream os;
+    os << in.rdbuf();
+    text = os.str();
+    const ControllerFile file = ParseControllerFile(text, path);
+    const double T = file.controller.sample_time_s;
+    if (std::fabs(T - cfg_.rt.period_s) > 1e-9 * cfg_.rt.period_s)
+      throw ConfigError(path + ": controller.sample_time_s",
+                        "= " + FormatValue(T) + " (must equal the loop period rt.period_s = " +
+                            FormatValue(cfg_.rt.period_s) + ")");
+    next = std::make_unique<AdaptiveWeightedController>(file.controller);
+  } catch (const ConfigError& e) {
+    Event(std::string("load_controller failed, the old controller keeps running: ") + e.what(),
+          &peer);
+    throw ControlError("invalid_argument", e.what());
+  }
+  const std::string name = next->name();
+  if (!controller_->Install(std::move(next), kRequestTimeoutS)) {
+    Event("load_controller failed: the RT loop did not take the controller", &peer);
+    throw ControlError("internal", "the RT loop did not take the new controller; the old one runs");
+  }
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    controller_path_ = path;
+    controller_name_ = name;
+    controller_text_ = text;
+  }
+  Event("load_controller " + path + " (" + name + ")", &peer);
+  return {{"path", path}, {"name", name}};
+}
+
+std::string Daemon::LogMetadata() const {
+  json m;
+  {
+    std::lock_guard<std::mutex> lk(const_cast<std::mutex&>(mu_));
+    m["controller_path"] = controller_path_;
+    m["controller_name"] = controller_name_;
+    m["controller_file"] = controller_text_;
+  }
+  m["config"] = cfg_.text;
+  m["config_path"] = cfg_.origin;
+  m["backend"] = BackendKindName(cfg_.backend);
+  m["version"] = ACTIVESEAT_VERSION;
+  m["start_utc"] = UtcNowIso();
+  m["period_s"] = cfg_.rt.period_s;
+  m["daemon_pid"] = static_cast<long>(::getpid());
+  m["provenance"] = "activeseatd";
+  return m.dump();
+}
+
+json Daemon::StartLog(const json& req, const PeerCredentials* peer) {
+  LogFormat format = cfg_.log.format;
+  std::string path;
+  bool has_format = false;
+  if (req.contains("format")) {
+    if (!req["format"].is_string()) throw ControlError("bad_request", "\"format\" is not a string");
+    const std::string f = req["format"].get<std::string>();
+    if (f == "hdf5")
+      format = LogFormat::kHdf5;
+    else if (f == "csv")
+      format = LogFormat::kCsv;
+    else
+      throw ControlError("invalid_argument",
+                         "format = \"" + f + "\" (must be \"hdf5\" or \"csv\")");
+    has_format = true;
+  }
+  if (req.contains("path")) {
+    if (!req["path"].is_string()) throw ControlError("bad_request", "\"path\" is not a string");
+    path = req["path"].get<std::string>();
+    if (path.empty()) throw ControlError("invalid_argument", "path = \"\" (must not be empty)");
+    if (!has_format) format = EndsWith(path, ".csv") ? LogFormat::kCsv : LogFormat::kHdf5;
+  } else {
+    path =
+        cfg_.log.dir + "/activeseat-" + CompactUtc() + (format == LogFormat::kCsv ? ".csv" : ".h5");
+  }
+  if (writer_.file_status().active)
+    throw ControlError("rejected", "a log is already open: " + writer_.file_status().path);
+  try {
+    writer_.Open(path, format, LogMetadata());
+  } catch (const ConfigError& e) {
+    throw ControlError("invalid_argument", e.what());
+  }
+  Event(std::string("start_log ") + path + " (" + LogFormatName(format) + ")", peer);
+  return {{"path", path}};
+}
+
+json Daemon::StopLog(const PeerCredentials* peer) {
+  if (!writer_.file_status().active) throw ControlError("rejected", "no log is open");
+  Event("stop_log", peer);  // recorded in the file's events
+  const TelemetryFileStatus st = writer_.Close();
+  return {{"path", st.path}, {"records", st.records}, {"overflows", st.overflows}};
+}
+
+}  // namespace activeseat

@@ -1,0 +1,149 @@
+// The configuration of the rig daemon activeseatd: one TOML file (data/rig/*.toml are examples).
+//
+// This header is the single source of the file format documentation (docs/rig.md refers here).
+//
+// ## Schema, format_version = 1
+//
+// Unknown keys or tables, wrong types and invalid values are errors: ConfigError naming the
+// dotted key (e.g. `supervisor.stroke_soft_limit_m`) and the value; the origin (file name)
+// prefixes the field. Relative paths are relative to the directory of the config file.
+//
+//   format_version = 1                 (optional) integer, the only supported version
+//   backend = "sim" | "udp" | "comedi" | "replay"      required; its table below is used
+//   controller_file = "..."            required: a controller file (synthesis/controller_file.hpp);
+//                                      its sample time must equal rt.period_s
+//
+//   [sim]                              (optional) SimBackendConfig: the simulated rig
+//   params_file = "..."                (optional) plant parameter TOML (default: paper nominal)
+//   delay_s = 0.004                    (optional) actuation delay [s] (default: plant τ̄)
+//   substeps = 8                       (optional) RK4 steps per sample, 1..1000
+//   sine_hz = 2.0                      (optional) platform sine frequency [Hz], > 0
+//   sine_amplitude_m = 0.0             (optional) its amplitude [m], >= 0 (0 = platform at rest);
+//                                      1 s fade-in, as activeseat-virtual-rig
+//   [udp]                              UdpBackendConfig (required for backend = "udp")
+//   box_address = "127.0.0.1"; box_port = 40000 (required); local_address; local_port
+//   [comedi], [replay]                 parsed by their backends' parse functions (the factory's
+//                                      extension points); not part of this build yet
+//
+//   [calibration.platform_displacement], [calibration.seat_displacement],
+//   [calibration.seat_acceleration], [calibration.driver_acceleration]   (optional each)
+//       ChannelCalibration fields: adc_volts_per_count, adc_offset_V, sensor_zero_V,
+//       si_per_volt, valid_min_V, valid_max_V, has_error_value, error_value_V, error_tolerance_V
+//   [calibration.output]               (optional) OutputCalibration fields: dac_volts_per_count,
+//                                      offset_V, polarity, dac_min_counts, dac_max_counts
+//
+//   [supervisor]                       (optional) SupervisorConfig fields, same names and units:
+//   min_value, max_value, max_rate_per_s = [4 numbers] (SensorChannel order; inf allowed for the
+//   rate), required = [4 booleans], max_missed_samples, stroke_soft_limit_m,
+//   stroke_hard_limit_m, u_max_V (default: the controller file's controller.u_max_V),
+//   slew_rate_V_per_s (inf = off), ramp_s, max_consecutive_overruns, max_overruns_per_window,
+//   overrun_window_cycles. sample_time_s is rt.period_s (not a key).
+//
+//   [rt]                               (optional)
+//   period_s = 0.002                   loop period T_s [s]
+//   priority = 80                      SCHED_FIFO priority 1..99; 0 = do not ask for SCHED_FIFO
+//   cpu = -1                           CPU to pin the RT thread to (-1 = no pinning)
+//   allow_non_rt = false               run (and drive real hardware) without SCHED_FIFO/mlockall
+//   paced_read_timeout_s               read timeout of paced backends [s] (default 1.5 periods)
+//   jitter_bin_ns = 10000              bin width of the loop's jitter histogram [ns]
+//   log_ring_capacity = 65536          records of the RT → writer ring (>= 16)
+//
+//   [log]                              (optional)
+//   dir = "."                          directory of the telemetry files and default socket
+//   format = "hdf5" | "csv"            default format of start_log
+//   autostart = false                  start logging at daemon start
+//   flush_interval_s = 1.0             HDF5/CSV flush period of the writer [s], > 0
+//
+//   [control]                          (optional) the control socket (docs/rig.md, contract)
+//   socket = "..."                     path (default <log.dir>/activeseatd.sock)
+//   allowed_uids = [ ... ]             peer uids allowed besides root and the daemon's owner
+//   allowed_gids = [ ... ]             peer gids allowed
+//   allow_owner = true                 allow the daemon's own uid
+//   allow_root = true                  allow uid 0
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "device/calibration.hpp"
+#include "device/rt_loop.hpp"
+#include "device/sim_backend.hpp"
+#include "device/supervisor.hpp"
+#include "device/udp_backend.hpp"
+#include "synthesis/controller_file.hpp"
+
+namespace activeseat {
+
+/// Which IoBackend the daemon drives.
+enum class BackendKind { kSim, kUdp, kComedi, kReplay };
+/// "sim", "udp", "comedi", "replay".
+const char* BackendKindName(BackendKind k) noexcept;
+
+/// Telemetry file format.
+enum class LogFormat { kHdf5, kCsv };
+/// "hdf5", "csv".
+const char* LogFormatName(LogFormat f) noexcept;
+
+/// [rt]: the RT thread.
+struct RtSettings {
+  double period_s = 0.002;  ///< T_s [s], finite and > 0
+  int priority = 80;        ///< SCHED_FIFO priority, 0 (none) or 1..99
+  int cpu = -1;             ///< CPU of the RT thread, -1 (none) or >= 0
+  bool allow_non_rt = false;
+  double paced_read_timeout_s = NAN;  ///< [s], > 0; NaN = 1.5·period_s
+  std::int64_t jitter_bin_ns = 10000;
+  std::int64_t log_ring_capacity = 65536;  ///< >= 16
+};
+
+/// [log].
+struct LogSettings {
+  std::string dir = ".";
+  LogFormat format = LogFormat::kHdf5;
+  bool autostart = false;
+  double flush_interval_s = 1.0;  ///< > 0
+};
+
+/// [control].
+struct ControlSettings {
+  std::string socket;  ///< resolved path (default <log.dir>/activeseatd.sock)
+  std::vector<std::int64_t> allowed_uids;
+  std::vector<std::int64_t> allowed_gids;
+  bool allow_owner = true;
+  bool allow_root = true;
+};
+
+/// A parsed and validated daemon configuration.
+struct DaemonConfig {
+  std::string origin;  ///< the file name (or "<string>")
+  std::string text;    ///< the TOML text as read (logged into the telemetry metadata)
+  BackendKind backend = BackendKind::kSim;
+  std::string controller_path;      ///< resolved path of controller_file
+  ControllerFile controller;        ///< its parsed content
+  std::string controller_text;      ///< its text
+  SimBackendConfig sim;             ///< [sim] (sample_time_s = rt.period_s, calibration below)
+  std::string sim_params_file;      ///< resolved [sim] params_file ("" = paper nominal defaults)
+  double sim_sine_hz = 2.0;         ///< [sim] platform sine frequency [Hz]
+  double sim_sine_amplitude_m = 0;  ///< [sim] platform sine amplitude [m]
+  UdpBackendConfig udp;             ///< [udp] (safe_dac_counts from the calibration)
+  CalibrationConfig calibration;
+  SupervisorConfig supervisor;  ///< sample_time_s = rt.period_s
+  RtSettings rt;
+  RtLoopConfig loop;  ///< derived from rt
+  LogSettings log;
+  ControlSettings control;
+};
+
+/// Parses and validates `toml` (relative paths against `base_dir`); the controller file is
+/// loaded and validated too. Throws ConfigError naming "<origin>: <dotted key>" and the value.
+DaemonConfig ParseDaemonConfig(const std::string& toml, const std::string& origin,
+                               const std::string& base_dir);
+
+/// Reads `path` and ParseDaemonConfig (base_dir = the file's directory). Throws ConfigError.
+DaemonConfig LoadDaemonConfig(const std::string& path);
+
+/// True if the backend drives real hardware: comedi, or udp to a non-loopback address.
+bool DrivesRealHardware(const DaemonConfig& config);
+
+}  // namespace activeseat

@@ -1,0 +1,132 @@
+// The telemetry writer of the rig daemon: drains the RT loop's LogRing on its own thread into
+// HDF5 or CSV files in the rig-log layout of python/activeseat/io.py (schema "plant").
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "device/daemon_config.hpp"
+#include "device/log_ring.hpp"
+#include "device/rt_loop.hpp"
+
+namespace activeseat {
+
+/// One column of the telemetry file: its io.py name, SI unit and value of a record.
+struct TelemetryColumn {
+  const char* name;
+  const char* unit;
+  double (*value)(const LogRecord& r, double period_s);
+};
+
+/// The columns, in file order: time (cycle·T_s, s), deformation (x_s − x_b), platform_displacement,
+/// seat_displacement, seat_acceleration, driver_acceleration, command (the command sent, V;
+/// 0 with the drive disabled), then the loop's bookkeeping (cycle, sequence, timestamps [ns],
+/// latency_ns, exec_ns, missed_cycles, read_status, write_status, status bits, drive_enable,
+/// dac_counts), the supervisor's (supervisor_state, faults, latched_faults, ramp_gain) and the
+/// controller's (controller_command, controller_status, rho, controller_deformation_rate,
+/// controller_acceleration, controller_x3, controller_x4, controller_command_unsaturated,
+/// controller_enable_gain). Enum columns hold the C++ enum values (docs/rig.md lists them).
+const std::vector<TelemetryColumn>& TelemetryColumns();
+
+/// Loop statistics computed by the writer from every record it drained (so they can be read from
+/// any thread), plus the ring's overflow count.
+struct TelemetryStats {
+  std::uint64_t cycles = 0;          ///< records drained
+  std::uint64_t overrun_events = 0;  ///< records with missed_cycles > 0
+  std::uint64_t missed_cycles = 0;   ///< sum of missed_cycles
+  std::uint64_t no_new_sample = 0;
+  std::uint64_t read_errors = 0;
+  std::uint64_t write_errors = 0;
+  std::uint64_t log_overflows = 0;  ///< records the ring refused since the start
+  std::int64_t max_latency_ns = 0;
+  std::int64_t max_exec_ns = 0;
+  std::int64_t jitter_bin_ns = 10000;
+  std::array<std::uint64_t, kJitterBins> jitter_histogram{};
+  std::int64_t latency_p50_ns = 0;  ///< upper edge of the 1 µs bin holding the median
+  std::int64_t latency_p99_ns = 0;
+};
+
+/// State of the current (or last) telemetry file.
+struct TelemetryFileStatus {
+  bool active = false;
+  std::string path;             ///< "" if never logged
+  std::uint64_t records = 0;    ///< records written to it
+  std::uint64_t overflows = 0;  ///< ring overflows while it was open
+};
+
+/// Drains a LogRing<LogRecord> on a writer thread, all the time (records are counted into the
+/// statistics even when no file is open); while a file is open every drained record is written
+/// to it. Lossless: the only loss is the ring's overflow, which is counted (stats, status, the
+/// file's metadata `log_overflows`), never silent. HDF5 files: root attribute `metadata` (JSON),
+/// `/signals/<column>` float64 datasets (chunked, extendible, with a `unit` attribute), flushed
+/// every flush_interval_s; the metadata attribute is rewritten at Close with the final counts and
+/// the event list. CSV files: the rows go to `<path>.part` while logging; Close writes `<path>`
+/// with the `# key = <JSON>` metadata lines (final counts and events included), the header row
+/// and the rows, and removes the part file. Not RT code: the RT thread only pushes to the ring.
+class TelemetryWriter {
+ public:
+  /// `ring` must outlive the writer. `period_s` is the loop period (the time column).
+  TelemetryWriter(LogRing<LogRecord>& ring, double period_s, std::int64_t jitter_bin_ns,
+                  double flush_interval_s);
+  ~TelemetryWriter();
+  TelemetryWriter(const TelemetryWriter&) = delete;
+  TelemetryWriter& operator=(const TelemetryWriter&) = delete;
+
+  /// Starts the writer thread.
+  void Start();
+  /// Drains the ring to its end, closes any open file and joins the thread.
+  void Stop();
+
+  /// Opens `path` in `format`; `metadata` is a JSON object text merged into the file's metadata
+  /// (config, controller text, version, ...). Records drained after this call go into the file.
+  /// Throws ConfigError("path", ...) if a file is already open or the file cannot be created.
+  void Open(const std::string& path, LogFormat format, const std::string& metadata_json);
+  /// Drains the ring, writes everything, closes the file; returns its final status. A no-op
+  /// (active = false) if no file is open.
+  TelemetryFileStatus Close();
+
+  /// Appends an event line (UTC time added) to the daemon's event list; events that happen while
+  /// a file is open go into its metadata `events`. Thread-safe.
+  void AddEvent(const std::string& text);
+
+  TelemetryFileStatus file_status() const;
+  TelemetryStats stats() const;
+  /// The newest drained record; false if none yet.
+  bool latest(LogRecord* out) const;
+
+ private:
+  struct File;
+  void Loop();
+  void DrainLocked();  // requires mu_
+  void CloseLocked(TelemetryFileStatus* st);
+  void AddEventLocked(const std::string& text);
+
+  LogRing<LogRecord>& ring_;
+  const double period_s_;
+  const double flush_interval_s_;
+  mutable std::mutex mu_;
+  std::condition_variable cv_;
+  std::thread thread_;
+  bool running_ = false;
+  bool stop_ = false;
+  std::unique_ptr<File> file_;
+  TelemetryFileStatus last_;
+  std::vector<std::string> events_;  // of the open file
+  TelemetryStats stats_;
+  std::vector<std::uint64_t> fine_hist_;  // 1 µs bins of latency_ns
+  bool have_latest_ = false;
+  LogRecord latest_;
+  LogRecord batch_[256];
+};
+
+/// "YYYY-MM-DDTHH:MM:SS.mmmZ" of the current UTC time.
+std::string UtcNowIso();
+
+}  // namespace activeseat

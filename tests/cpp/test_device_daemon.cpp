@@ -1,0 +1,665 @@
+// The rig daemon: in-process (sim backend, real time) for the commands of the contract, and as a
+// real process (activeseatd with the udp backend against activeseat-virtual-rig on 127.0.0.1)
+// for the closed loop, SIGTERM, SIGKILL and configuration errors. No timing is asserted; timeouts
+// only stop a hung test.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <hdf5.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "allocation_counter.hpp"
+#include "device/controller_slot.hpp"
+#include "device/daemon.hpp"
+#include "synthesis/controller_file.hpp"
+
+namespace activeseat {
+namespace {
+
+using json = nlohmann::json;
+const std::string kData = ACTIVESEAT_DATA_DIR;
+const std::string kController = kData + "/controllers/default.toml";
+
+std::string TempDir(const std::string& name) {
+  const std::string d = "/tmp/as_daemon_" + std::to_string(::getpid()) + "_" + name;
+  ::mkdir(d.c_str(), 0755);
+  return d;
+}
+
+void WriteFile(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+// One client connection (JSON lines).
+class Client {
+ public:
+  explicit Client(const std::string& path) {
+    for (int i = 0; i < 1000; ++i) {  // the daemon may still be starting
+      fd_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+      sockaddr_un a{};
+      a.sun_family = AF_UNIX;
+      std::snprintf(a.sun_path, sizeof a.sun_path, "%s", path.c_str());
+      if (::connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0) return;
+      ::close(fd_);
+      fd_ = -1;
+      usleep(10000);
+    }
+  }
+  ~Client() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  bool ok() const { return fd_ >= 0; }
+  json Call(const json& req) {
+    const std::string s = req.dump() + "\n";
+    if (::send(fd_, s.data(), s.size(), MSG_NOSIGNAL) != static_cast<ssize_t>(s.size()))
+      return json();
+    for (;;) {
+      const auto nl = buf_.find('\n');
+      if (nl != std::string::npos) {
+        const std::string l = buf_.substr(0, nl);
+        buf_.erase(0, nl + 1);
+        return json::parse(l, nullptr, false);
+      }
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, 20000) <= 0) return json();
+      char b[8192];
+      const ssize_t n = ::recv(fd_, b, sizeof b, 0);
+      if (n <= 0) return json();
+      buf_.append(b, static_cast<std::size_t>(n));
+    }
+  }
+  json Cmd(const std::string& cmd) { return Call({{"cmd", cmd}}); }
+
+ private:
+  int fd_ = -1;
+  std::string buf_;
+};
+
+// Waits until the daemon's state is `state` (polling status); false after 10 s.
+bool WaitState(Client& c, const std::string& state) {
+  for (int i = 0; i < 1000; ++i) {
+    const json r = c.Cmd("status");
+    if (r.is_object() && r["result"]["state"] == state) return true;
+    usleep(10000);
+  }
+  return false;
+}
+
+std::string SimConfig(const std::string& dir, const std::string& extra = "") {
+  return "backend = \"sim\"\ncontroller_file = \"" + kController +
+         "\"\n[sim]\nsine_hz = 2\nsine_amplitude_m = 0.004\n[rt]\npriority = 0\n"
+         "allow_non_rt = true\n[log]\ndir = \"" +
+         dir + "\"\n" + extra;
+}
+
+// The daemon on a thread of this process.
+class InProcess {
+ public:
+  explicit InProcess(const std::string& toml) {
+    cfg_ = ParseDaemonConfig(toml, "test.toml", "/");
+    DaemonOptions opt;
+    opt.prepare_realtime = false;
+    events_ = std::tmpfile();
+    opt.events = events_;
+    d_ = std::make_unique<Daemon>(cfg_, opt);
+    t_ = std::thread([this] { rc_ = d_->Run(-1); });
+  }
+  ~InProcess() {
+    Stop();
+    std::fclose(events_);
+  }
+  int Stop() {
+    if (t_.joinable()) {
+      d_->RequestShutdown();
+      t_.join();
+    }
+    return rc_;
+  }
+  const DaemonConfig& cfg() const { return cfg_; }
+  std::string events() {
+    std::fflush(events_);
+    std::rewind(events_);
+    std::string s;
+    char b[4096];
+    std::size_t n;
+    while ((n = std::fread(b, 1, sizeof b, events_)) > 0) s.append(b, n);
+    return s;
+  }
+
+ private:
+  DaemonConfig cfg_;
+  std::FILE* events_ = nullptr;
+  std::unique_ptr<Daemon> d_;
+  std::thread t_;
+  int rc_ = -1;
+};
+
+TEST(DeviceDaemon, StatusStatsAndTheSupervisorCommands) {
+  const std::string dir = TempDir("cmds");
+  InProcess d(SimConfig(dir));
+  Client c(d.cfg().control.socket);
+  ASSERT_TRUE(c.ok());
+  const json st = c.Call({{"id", "s1"}, {"cmd", "status"}});
+  ASSERT_EQ(st["ok"], true) << st;
+  EXPECT_EQ(st["id"], "s1");
+  const json& r = st["result"];
+  EXPECT_EQ(r["state"], "idle");
+  EXPECT_EQ(r["backend"], "sim");
+  EXPECT_EQ(r["controller"]["path"], kController);
+  EXPECT_EQ(r["controller"]["name"], "adaptive_weighted");
+  EXPECT_EQ(r["logging"]["active"], false);
+  EXPECT_TRUE(r["logging"]["path"].is_null());
+  EXPECT_EQ(r["excitation"]["active"], false);
+  EXPECT_EQ(r["pid"], static_cast<long>(::getpid()));
+  EXPECT_TRUE(r["faults"].is_array());
+  for (const char* k : {"cycle", "uptime_s", "version"}) EXPECT_TRUE(r.contains(k)) << k;
+
+  // disarm while idle is accepted and changes nothing (the supervisor's idempotent requests);
+  // reset without a latched fault is refused.
+  const json dis = c.Cmd("disarm");
+  EXPECT_EQ(dis["ok"], true);
+  EXPECT_EQ(dis["result"]["state"], "idle");
+  const json rst = c.Cmd("reset");
+  EXPECT_EQ(rst["error"]["code"], "rejected");
+  EXPECT_NE(rst["error"]["message"].get<std::string>().find("state idle"), std::string::npos);
+  EXPECT_EQ(c.Cmd("status")["result"]["state"], "idle");
+  // arm: the reply reflects the loop having taken it.
+  const json arm = c.Cmd("arm");
+  ASSERT_EQ(arm["ok"], true) << arm;
+  EXPECT_EQ(arm["result"]["state"], "armed");
+  EXPECT_TRUE(WaitState(c, "running"));
+  EXPECT_EQ(c.Cmd("arm")["result"]["state"], "running");  // already running: no change
+  // load_controller is refused unless idle.
+  const json lc = c.Call({{"cmd", "load_controller"}, {"path", kController}});
+  EXPECT_EQ(lc["error"]["code"], "rejected");
+  const json dis2 = c.Cmd("disarm");
+  ASSERT_EQ(dis2["ok"], true);
+  EXPECT_EQ(dis2["result"]["state"], "disarming");
+  EXPECT_TRUE(WaitState(c, "idle"));
+  const json stats = c.Cmd("stats");
+  ASSERT_EQ(stats["ok"], true);
+  for (const char* k : {"cycles", "overrun_events", "missed_cycles", "no_new_sample", "read_errors",
+                        "write_errors", "log_overflows", "max_latency_ns", "max_exec_ns"})
+    EXPECT_TRUE(stats["result"][k].is_number_integer()) << k;
+  EXPECT_EQ(stats["result"]["jitter_histogram"]["counts"].size(), 64u);
+  EXPECT_GT(stats["result"]["cycles"].get<std::uint64_t>(), 0u);
+  std::uint64_t sum = 0;
+  for (const auto& n : stats["result"]["jitter_histogram"]["counts"]) sum += n.get<std::uint64_t>();
+  EXPECT_EQ(sum, stats["result"]["cycles"].get<std::uint64_t>());
+  EXPECT_LE(stats["result"]["latency_ns"]["p50"].get<std::int64_t>(),
+            stats["result"]["latency_ns"]["p99"].get<std::int64_t>());
+  EXPECT_EQ(c.Cmd("bogus")["error"]["code"], "unknown_command");
+  EXPECT_EQ(c.Call({{"cmd", "load_controller"}})["error"]["code"], "bad_request");
+  EXPECT_EQ(d.Stop(), kDaemonOk);
+  // Every accepted state change is in the event log with the peer's uid.
+  const std::string ev = d.events();
+  EXPECT_NE(ev.find("arm -> armed (uid " + std::to_string(::getuid())), std::string::npos) << ev;
+  EXPECT_NE(ev.find("disarm -> disarming"), std::string::npos) << ev;
+}
+
+TEST(DeviceDaemon, ALoadFailureLeavesTheOldControllerAndTheLoopRunning) {
+  const std::string dir = TempDir("load");
+  // Three bad files: unreadable, not a controller file, another sample time.
+  const std::string garbage = dir + "/garbage.toml";
+  WriteFile(garbage, "this = [is not\n");
+  std::string text = ReadFile(kController);
+  const std::string fast = dir + "/fast.toml";
+  {
+    ControllerFile f = LoadControllerFile(kController);
+    f.controller.sample_time_s = 0.001;
+    f.controller.rate_filter_hz = std::min(f.controller.rate_filter_hz, 400.0);
+    SaveControllerFile(f, fast);
+  }
+  InProcess d(SimConfig(dir));
+  Client c(d.cfg().control.socket);
+  ASSERT_TRUE(c.ok());
+  for (const std::string& bad : {dir + "/missing.toml", garbage, fast}) {
+    SCOPED_TRACE(bad);
+    const std::uint64_t before = c.Cmd("status")["result"]["cycle"];
+    const json r = c.Call({{"cmd", "load_controller"}, {"path", bad}});
+    EXPECT_EQ(r["ok"], false);
+    EXPECT_EQ(r["error"]["code"], "invalid_argument") << r;
+    EXPECT_NE(r["error"]["message"].get<std::string>().find(bad), std::string::npos) << r;
+    usleep(20000);
+    const json st = c.Cmd("status")["result"];
+    EXPECT_EQ(st["controller"]["path"], kController);
+    EXPECT_EQ(st["state"], "idle");
+    EXPECT_GT(st["cycle"].get<std::uint64_t>(), before);  // the loop runs on
+  }
+  EXPECT_NE(c.Call({{"cmd", "load_controller"}, {"path", fast}})["error"]["message"]
+                .get<std::string>()
+                .find("sample_time_s"),
+            std::string::npos);
+  // The old controller still drives: arming works and reaches running.
+  ASSERT_EQ(c.Cmd("arm")["ok"], true);
+  EXPECT_TRUE(WaitState(c, "running"));
+  ASSERT_EQ(c.Cmd("disarm")["ok"], true);
+  EXPECT_TRUE(WaitState(c, "idle"));
+  // A valid file (a copy with another name and a fixed ρ) is taken over.
+  const std::string fixed = dir + "/fixed.toml";
+  {
+    ControllerFile f = LoadControllerFile(kController);
+    f.controller.adaptive_rho = false;
+    SaveControllerFile(f, fixed);
+  }
+  const json ok = c.Call({{"cmd", "load_controller"}, {"path", fixed}});
+  ASSERT_EQ(ok["ok"], true) << ok;
+  EXPECT_EQ(ok["result"]["name"], "fixed_weight");
+  EXPECT_EQ(c.Cmd("status")["result"]["controller"]["path"], fixed);
+  EXPECT_EQ(d.Stop(), kDaemonOk);
+  const std::string ev = d.events();
+  EXPECT_NE(ev.find("load_controller failed, the old controller keeps running"), std::string::npos);
+  (void)text;
+}
+
+TEST(DeviceDaemon, StartAndStopLogWriteACompleteFile) {
+  const std::string dir = TempDir("log");
+  InProcess d(SimConfig(dir));
+  Client c(d.cfg().control.socket);
+  ASSERT_TRUE(c.ok());
+  EXPECT_EQ(c.Cmd("stop_log")["error"]["code"], "rejected");
+  EXPECT_EQ(c.Call({{"cmd", "start_log"}, {"format", "xml"}})["error"]["code"], "invalid_argument");
+  EXPECT_EQ(c.Call({{"cmd", "start_log"}, {"path", dir + "/no/such/dir/x.h5"}})["error"]["code"],
+            "invalid_argument");
+  const json s = c.Call({{"cmd", "start_log"}, {"path", dir + "/a.csv"}});
+  ASSERT_EQ(s["ok"], true) << s;
+  EXPECT_EQ(s["result"]["path"], dir + "/a.csv");
+  EXPECT_EQ(c.Cmd("start_log")["error"]["code"], "rejected");  // one at a time
+  ASSERT_EQ(c.Cmd("arm")["ok"], true);
+  usleep(300000);
+  const json st = c.Cmd("status")["result"]["logging"];
+  EXPECT_EQ(st["active"], true);
+  EXPECT_EQ(st["path"], dir + "/a.csv");
+  const json stop = c.Cmd("stop_log");
+  ASSERT_EQ(stop["ok"], true);
+  const std::uint64_t records = stop["result"]["records"];
+  EXPECT_GT(records, 50u);
+  EXPECT_EQ(stop["result"]["overflows"], 0);
+  // Complete when the reply came: metadata lines, header, `records` rows.
+  std::ifstream in(dir + "/a.csv");
+  std::string line;
+  std::uint64_t rows = 0;
+  bool header = false, has_events = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("# events = ", 0) == 0)
+      has_events = line.find("arm -> armed") != std::string::npos;
+    if (line.rfind("#", 0) == 0) continue;
+    if (!header) {
+      header = true;
+      EXPECT_EQ(line.rfind("time,deformation,", 0), 0u);
+      continue;
+    }
+    ++rows;
+  }
+  EXPECT_EQ(rows, records);
+  EXPECT_TRUE(has_events);
+  // Default path: <log_dir>/activeseat-<UTC>.h5.
+  const json s2 = c.Cmd("start_log");
+  ASSERT_EQ(s2["ok"], true);
+  const std::string p = s2["result"]["path"];
+  EXPECT_TRUE(std::regex_match(p, std::regex(dir + "/activeseat-\\d{8}T\\d{6}Z\\.h5"))) << p;
+  EXPECT_EQ(c.Cmd("stop_log")["ok"], true);
+  EXPECT_EQ(d.Stop(), kDaemonOk);
+}
+
+TEST(DeviceDaemon, TheShutdownCommandRampsDownAndExits) {
+  const std::string dir = TempDir("shutdown");
+  InProcess d(SimConfig(dir, "[supervisor]\nramp_s = 0.2\n"));
+  Client c(d.cfg().control.socket);
+  ASSERT_TRUE(c.ok());
+  ASSERT_EQ(c.Cmd("arm")["ok"], true);
+  EXPECT_TRUE(WaitState(c, "running"));
+  const json r = c.Cmd("shutdown");
+  EXPECT_EQ(r["ok"], true);
+  EXPECT_EQ(d.Stop(), kDaemonOk);
+  EXPECT_NE(::access(d.cfg().control.socket.c_str(), F_OK), 0);  // socket removed
+}
+
+TEST(DeviceDaemon, TheControllerSwapAllocatesNothingOnTheRtSide) {
+  auto make = [] {
+    return std::make_unique<AdaptiveWeightedController>(LoadControllerFile(kController).controller);
+  };
+  ControllerSlot slot(make());
+  SensorSignals s;
+  s.driver_acceleration_m_per_s2 = 0.3;
+  s.seat_displacement_m = 0.001;
+  std::atomic<bool> stop{false};
+  long allocs = -1;
+  std::atomic<std::uint64_t> steps{0};
+  std::thread rt([&] {
+    test_support::AllocationCounter count;
+    while (!stop.load()) {
+      s.time_s += 0.002;
+      slot.Step(s);
+      ++steps;
+    }
+    allocs = count.count();
+  });
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE(slot.Install(make(), 5.0));
+  stop.store(true);
+  rt.join();
+  EXPECT_EQ(slot.swaps(), 5u);
+  EXPECT_EQ(allocs, 0);
+  EXPECT_GT(steps.load(), 0u);
+  EXPECT_THROW(
+      {
+        auto f = LoadControllerFile(kController).controller;
+        f.sample_time_s = 0.001;
+        f.rate_filter_hz = 100;
+        slot.Install(std::make_unique<AdaptiveWeightedController>(f), 1.0);
+      },
+      ConfigError);
+}
+
+// ---- Real processes ---------------------------------------------------------------------------
+
+// A child process with its stderr read line by line.
+class Process {
+ public:
+  Process(const std::string& exe, const std::vector<std::string>& args) {
+    int fds[2];
+    if (pipe(fds) != 0) return;
+    pid_ = fork();
+    if (pid_ == 0) {
+      dup2(fds[1], 2);
+      close(fds[0]);
+      close(fds[1]);
+      std::vector<std::string> copy = args;
+      std::string e = exe;
+      std::vector<char*> argv{e.data()};
+      for (std::string& a : copy) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(e.c_str(), argv.data());
+      _exit(127);
+    }
+    close(fds[1]);
+    fd_ = fds[0];
+  }
+  ~Process() {
+    if (pid_ > 0 && !reaped_) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+    if (fd_ >= 0) close(fd_);
+  }
+  pid_t pid() const { return pid_; }
+  // The first line (from the start) containing `what`; "" on EOF or 60 s without it.
+  std::string WaitFor(const std::string& what) {
+    for (std::size_t i = scanned_; i < lines_.size(); ++i)
+      if (lines_[i].find(what) != std::string::npos) {
+        scanned_ = i + 1;
+        return lines_[i];
+      }
+    scanned_ = lines_.size();
+    for (;;) {
+      pollfd p{fd_, POLLIN, 0};
+      if (poll(&p, 1, 60000) <= 0) return "";
+      char buf[4096];
+      const ssize_t n = ::read(fd_, buf, sizeof buf);
+      if (n <= 0) return "";
+      partial_.append(buf, static_cast<std::size_t>(n));
+      std::size_t nl;
+      std::string found;
+      while ((nl = partial_.find('\n')) != std::string::npos) {
+        lines_.push_back(partial_.substr(0, nl));
+        partial_.erase(0, nl + 1);
+        if (found.empty() && lines_.back().find(what) != std::string::npos) {
+          found = lines_.back();
+          scanned_ = lines_.size();
+        }
+      }
+      if (!found.empty()) return found;
+      scanned_ = lines_.size();
+    }
+  }
+  // Reads everything until EOF.
+  std::string All() {
+    WaitFor("\x01never\x01");
+    std::string s;
+    for (const auto& l : lines_) s += l + "\n";
+    return s;
+  }
+  int Wait() {
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    reaped_ = true;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+
+ private:
+  pid_t pid_ = -1;
+  int fd_ = -1;
+  bool reaped_ = false;
+  std::size_t scanned_ = 0;
+  std::string partial_;
+  std::vector<std::string> lines_;
+};
+
+int RigPort(Process& rig) {
+  const std::string line = rig.WaitFor("listening on");
+  std::smatch m;
+  if (std::regex_search(line, m, std::regex(":(\\d+) \\(clock"))) return std::stoi(m[1]);
+  return -1;
+}
+
+std::string UdpConfig(const std::string& dir, int port, const std::string& extra = "",
+                      const std::string& rt_extra = "") {
+  return "backend = \"udp\"\ncontroller_file = \"" + kController +
+         "\"\n[udp]\nbox_port = " + std::to_string(port) + "\n[rt]\npriority = 0\n" + rt_extra +
+         "[log]\ndir = \"" + dir + "\"\nautostart = true\nflush_interval_s = 0.2\n" + extra;
+}
+
+struct Columns {
+  json meta;
+  std::map<std::string, std::vector<double>> col;
+};
+
+Columns ReadH5(const std::string& path) {
+  Columns c;
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) return c;
+  const hid_t a = H5Aopen(f, "metadata", H5P_DEFAULT);
+  const hid_t t = H5Aget_type(a);
+  std::string s(H5Tget_size(t), '\0');
+  H5Aread(a, t, s.data());
+  H5Tclose(t);
+  H5Aclose(a);
+  c.meta = json::parse(s.substr(0, s.find('\0')));
+  for (const char* n : {"cycle", "sequence", "deformation", "supervisor_state", "faults", "command",
+                        "drive_enable", "latched_faults"}) {
+    const hid_t d = H5Dopen2(f, (std::string("/signals/") + n).c_str(), H5P_DEFAULT);
+    const hid_t sp = H5Dget_space(d);
+    hsize_t dims[1] = {0};
+    H5Sget_simple_extent_dims(sp, dims, nullptr);
+    std::vector<double> v(dims[0]);
+    if (dims[0]) H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    c.col[n] = v;
+    H5Sclose(sp);
+    H5Dclose(d);
+  }
+  H5Fclose(f);
+  return c;
+}
+
+std::string OnlyLog(const std::string& dir) {
+  std::string found;
+  std::FILE* p = ::popen(("ls " + dir + "/*.h5 2>/dev/null").c_str(), "r");
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) found = std::string(buf).substr(0, std::strlen(buf) - 1);
+  ::pclose(p);
+  return found;
+}
+
+TEST(DeviceDaemonProcess, ClosedLoopTenSecondsAgainstTheVirtualRig) {
+  constexpr int kCycles = 5000;  // 10 s at 500 Hz
+  const std::string dir = TempDir("closed");
+  // Lock-step (host clock): each command advances the rig one period and is answered by one
+  // sample, so the sequence has no gap however the shared machine schedules the processes (the
+  // read timeout is long enough never to send a second command for one sample).
+  Process rig(ACTIVESEAT_VIRTUAL_RIG, {"--clock", "host", "--sine-hz", "2", "--sine-amp-m", "0.006",
+                                       "--watchdog-frames", "1000"});
+  const int port = RigPort(rig);
+  ASSERT_GT(port, 0);
+  const std::string cfg = dir + "/rig.toml";
+  WriteFile(cfg, UdpConfig(dir, port, "", "paced_read_timeout_s = 0.2\n"));
+  Process d(ACTIVESEATD, {"--config", cfg, "--cycles", std::to_string(kCycles)});
+  ASSERT_NE(d.WaitFor("running:"), "");
+  Client c(dir + "/activeseatd.sock");
+  ASSERT_TRUE(c.ok());
+  const json arm = c.Cmd("arm");
+  ASSERT_EQ(arm["ok"], true) << arm;
+  EXPECT_EQ(d.Wait(), 0);
+  const std::string path = OnlyLog(dir);
+  ASSERT_NE(path, "");
+  const Columns col = ReadH5(path);
+  EXPECT_EQ(col.meta["complete"], true);
+  EXPECT_EQ(col.meta["log_overflows"], 0);
+  const auto& cycle = col.col.at("cycle");
+  ASSERT_EQ(cycle.size(), static_cast<std::size_t>(kCycles));  // every cycle
+  for (int i = 0; i < kCycles; ++i) ASSERT_EQ(cycle[i], i);
+  // No gap in the sample sequence: one new sample per cycle.
+  const auto& seq = col.col.at("sequence");
+  for (int i = 1; i < kCycles; ++i) ASSERT_EQ(seq[i], seq[i - 1] + 1) << "cycle " << i;
+  // Stable: it ran (drive enabled, no fault latched) and the stroke stayed inside the soft limit.
+  const auto& state = col.col.at("supervisor_state");
+  const auto& latched = col.col.at("latched_faults");
+  const auto& x = col.col.at("deformation");
+  int running = 0;
+  double xmax = 0.0;
+  for (int i = 0; i < kCycles; ++i) {
+    running += state[i] == static_cast<int>(SupervisorState::kRunning);
+    ASSERT_EQ(latched[i], 0) << "cycle " << i;
+    xmax = std::max(xmax, std::fabs(x[i]));
+  }
+  EXPECT_GT(running, kCycles / 2);
+  EXPECT_LT(xmax, 0.030);
+  EXPECT_GT(xmax, 1e-4);  // the platform moved the seat
+  std::printf("closed loop: max |x| = %.4g m, %d running cycles\n", xmax, running);
+  // The daemon's exit left the rig safe.
+  EXPECT_NE(rig.WaitFor("drive disabled"), "");
+}
+
+TEST(DeviceDaemonProcess, SigtermRampsDownWritesSafeOutputAndACompleteLog) {
+  const std::string dir = TempDir("sigterm");
+  Process rig(ACTIVESEAT_VIRTUAL_RIG, {"--clock", "box", "--watchdog-frames", "25"});
+  const int port = RigPort(rig);
+  ASSERT_GT(port, 0);
+  const std::string cfg = dir + "/rig.toml";
+  WriteFile(cfg, UdpConfig(dir, port, "[supervisor]\nmax_missed_samples = 5\nramp_s = 0.2\n"));
+  Process d(ACTIVESEATD, {"--config", cfg});
+  ASSERT_NE(d.WaitFor("running:"), "");
+  Client c(dir + "/activeseatd.sock");
+  ASSERT_EQ(c.Cmd("arm")["ok"], true);
+  ASSERT_TRUE(WaitState(c, "running"));
+  ASSERT_NE(rig.WaitFor("drive enabled"), "");
+  kill(d.pid(), SIGTERM);
+  EXPECT_EQ(d.Wait(), 0);
+  const std::string out = d.All();
+  EXPECT_NE(out.find("signal Terminated"), std::string::npos) << out;
+  EXPECT_NE(out.find("safe output written"), std::string::npos) << out;
+  EXPECT_NE(rig.WaitFor("drive disabled"), "");
+  const Columns col = ReadH5(OnlyLog(dir));
+  EXPECT_EQ(col.meta["complete"], true);
+  const auto& cycle = col.col.at("cycle");
+  ASSERT_FALSE(cycle.empty());
+  EXPECT_EQ(col.meta["records"], cycle.size());
+  for (std::size_t i = 0; i < cycle.size(); ++i) ASSERT_EQ(cycle[i], static_cast<double>(i));
+  // The ramp down: disarming, then idle with the drive disabled at the end of the log.
+  const auto& state = col.col.at("supervisor_state");
+  bool disarming = false;
+  for (double s : state)
+    disarming = disarming || s == static_cast<int>(SupervisorState::kDisarming);
+  EXPECT_TRUE(disarming);
+  EXPECT_EQ(state.back(), static_cast<int>(SupervisorState::kIdle));
+  EXPECT_EQ(col.col.at("drive_enable").back(), 0.0);
+  EXPECT_NE(::access((dir + "/activeseatd.sock").c_str(), F_OK), 0);
+}
+
+TEST(DeviceDaemonProcess, SigkillOfTheDaemonDropsTheRigToSafeOutputWithinNFrames) {
+  constexpr int kWatchdog = 20;  // 40 ms: a loaded test machine does not trip it early
+  const std::string dir = TempDir("sigkill");
+  Process rig(ACTIVESEAT_VIRTUAL_RIG,
+              {"--clock", "box", "--watchdog-frames", std::to_string(kWatchdog)});
+  const int port = RigPort(rig);
+  ASSERT_GT(port, 0);
+  const std::string cfg = dir + "/rig.toml";
+  WriteFile(cfg, UdpConfig(dir, port, "[supervisor]\nmax_missed_samples = 5\n"));
+  Process d(ACTIVESEATD, {"--config", cfg});
+  ASSERT_NE(d.WaitFor("running:"), "");
+  Client c(dir + "/activeseatd.sock");
+  ASSERT_EQ(c.Cmd("arm")["ok"], true);
+  ASSERT_TRUE(WaitState(c, "running"));
+  ASSERT_NE(rig.WaitFor("drive enabled"), "");
+  kill(d.pid(), SIGKILL);
+  EXPECT_EQ(d.Wait(), 128 + SIGKILL);
+  const std::string bitten = rig.WaitFor("watchdog bitten");
+  ASSERT_NE(bitten, "");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(
+      bitten, m,
+      std::regex("at tick (\\d+) after (\\d+) missed frames \\(last command at tick (\\d+)\\)")));
+  EXPECT_EQ(std::stol(m[2]), kWatchdog);
+  EXPECT_LE(std::stol(m[1]) - std::stol(m[3]), kWatchdog);
+  EXPECT_NE(bitten.find("drive disabled"), std::string::npos);
+  EXPECT_NE(bitten.find("held 0 V"), std::string::npos);
+  // The HDF5 file of a killed daemon is readable up to its last flush.
+  const Columns col = ReadH5(OnlyLog(dir));
+  EXPECT_EQ(col.meta["complete"], false);
+}
+
+TEST(DeviceDaemonProcess, ConfigErrorsExitWithStatus2AndTheKey) {
+  const std::string dir = TempDir("cfgerr");
+  const std::string cfg = dir + "/bad.toml";
+  WriteFile(cfg, SimConfig(dir, "[supervisor]\nstroke_soft_limit_m = -0.01\n"));
+  Process d(ACTIVESEATD, {"--config", cfg});
+  EXPECT_EQ(d.Wait(), 2);
+  const std::string out = d.All();
+  EXPECT_NE(out.find(cfg + ": supervisor.stroke_soft_limit_m = -0.01"), std::string::npos) << out;
+  Process e(ACTIVESEATD, {"--config", dir + "/missing.toml"});
+  EXPECT_EQ(e.Wait(), 2);
+  Process f(ACTIVESEATD, {"--cycles", "x"});
+  EXPECT_EQ(f.Wait(), 2);
+}
+
+TEST(DeviceDaemonProcess, ASecondDaemonOnTheSameSocketIsRefused) {
+  const std::string dir = TempDir("twice");
+  const std::string cfg = dir + "/sim.toml";
+  WriteFile(cfg, SimConfig(dir));
+  Process a(ACTIVESEATD, {"--config", cfg});
+  ASSERT_NE(a.WaitFor("running:"), "");
+  Process b(ACTIVESEATD, {"--config", cfg});
+  EXPECT_EQ(b.Wait(), 1);
+  EXPECT_NE(b.All().find("another daemon is listening"), std::string::npos);
+  Client c(dir + "/activeseatd.sock");  // the first one still answers
+  EXPECT_EQ(c.Cmd("status")["ok"], true);
+  EXPECT_EQ(c.Cmd("shutdown")["ok"], true);
+  EXPECT_EQ(a.Wait(), 0);
+}
+
+}  // namespace
+}  // namespace activeseat

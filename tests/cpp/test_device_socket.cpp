@@ -1,0 +1,371 @@
+// The control socket (device/control_server.hpp) with real AF_UNIX connections: framing, the
+// SO_PEERCRED rule, malformed requests rejected without reaching the handler, oversized lines, the
+// stale-socket rule, and a bounded fuzz run against the real daemon that must not crash it.
+#include <gtest/gtest.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <memory>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "common/config_error.hpp"
+#include "device/control_server.hpp"
+#include "device/daemon.hpp"
+
+namespace activeseat {
+namespace {
+
+using json = nlohmann::json;
+
+std::string SocketPath(const std::string& name) {
+  return "/tmp/as_sock_" + std::to_string(::getpid()) + "_" + name;
+}
+
+// A client connection: send text, read reply lines.
+class Conn {
+ public:
+  explicit Conn(const std::string& path) {
+    fd_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    sockaddr_un a{};
+    a.sun_family = AF_UNIX;
+    std::snprintf(a.sun_path, sizeof a.sun_path, "%s", path.c_str());
+    connected_ = ::connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+  }
+  ~Conn() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  bool connected() const { return connected_; }
+  void Send(const std::string& s) {
+    std::size_t off = 0;
+    while (off < s.size()) {
+      const ssize_t n = ::send(fd_, s.data() + off, s.size() - off, MSG_NOSIGNAL);
+      if (n <= 0) return;
+      off += static_cast<std::size_t>(n);
+    }
+  }
+  // The next line ("" on EOF or 10 s without one); *eof set on EOF.
+  std::string Line(bool* eof = nullptr) {
+    if (eof) *eof = false;
+    for (;;) {
+      const auto nl = buf_.find('\n');
+      if (nl != std::string::npos) {
+        std::string l = buf_.substr(0, nl);
+        buf_.erase(0, nl + 1);
+        return l;
+      }
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, 10000) <= 0) return "";
+      char b[4096];
+      const ssize_t n = ::recv(fd_, b, sizeof b, 0);
+      if (n <= 0) {
+        if (eof) *eof = true;
+        return "";
+      }
+      buf_.append(b, static_cast<std::size_t>(n));
+    }
+  }
+  json Request(const json& j) {
+    Send(j.dump() + "\n");
+    return json::parse(Line());
+  }
+
+ private:
+  int fd_ = -1;
+  bool connected_ = false;
+  std::string buf_;
+};
+
+// Records the commands that reached it.
+class FakeHandler : public ControlHandler {
+ public:
+  json Handle(const std::string& cmd, const json& req, const PeerCredentials& peer) override {
+    calls.push_back(cmd);
+    last_uid = peer.uid;
+    if (cmd == "echo") return {{"args", req}};
+    if (cmd == "fail") throw ControlError("invalid_argument", "x = 3 (bad)");
+    if (cmd == "boom") throw std::runtime_error("unexpected");
+    throw ControlError("unknown_command", "cmd = \"" + cmd + "\"");
+  }
+  std::vector<std::string> calls;
+  uid_t last_uid = 12345;
+};
+
+ControlSettings Settings(const std::string& name) {
+  ControlSettings s;
+  s.socket = SocketPath(name);
+  return s;
+}
+
+TEST(DeviceSocket, RequestsAreAnsweredInOrderWithTheIdEchoed) {
+  FakeHandler h;
+  ControlServer server(Settings("order"), h);
+  server.Start();
+  struct stat st {};
+  ASSERT_EQ(::stat(server.path().c_str(), &st), 0);
+  EXPECT_TRUE(S_ISSOCK(st.st_mode));
+  EXPECT_EQ(st.st_mode & 0777, 0660u);
+  Conn c(server.path());
+  ASSERT_TRUE(c.connected());
+  // Two requests in one write, a third split across writes.
+  c.Send(R"({"id": 1, "cmd": "echo", "a": [1, 2]})"
+         "\n"
+         R"({"id": "two", "cmd": "fail"})"
+         "\n");
+  c.Send(R"({"cmd": "bo)");
+  c.Send("om\"}\n");
+  const json r1 = json::parse(c.Line());
+  const json r2 = json::parse(c.Line());
+  const json r3 = json::parse(c.Line());
+  EXPECT_EQ(r1["id"], 1);
+  EXPECT_EQ(r1["ok"], true);
+  EXPECT_EQ(r1["result"]["args"]["a"], json({1, 2}));
+  EXPECT_EQ(r2["id"], "two");
+  EXPECT_EQ(r2["ok"], false);
+  EXPECT_EQ(r2["error"]["code"], "invalid_argument");
+  EXPECT_EQ(r2["error"]["message"], "x = 3 (bad)");
+  EXPECT_TRUE(r3["id"].is_null());
+  EXPECT_EQ(r3["error"]["code"], "internal");
+  EXPECT_EQ(h.calls, (std::vector<std::string>{"echo", "fail", "boom"}));
+  EXPECT_EQ(h.last_uid, ::getuid());
+  // A second client at the same time.
+  Conn d(server.path());
+  EXPECT_EQ(d.Request({{"id", 7}, {"cmd", "echo"}})["id"], 7);
+  EXPECT_EQ(c.Request({{"id", 8}, {"cmd", "echo"}})["id"], 8);
+  server.Stop();
+  EXPECT_NE(::access(server.path().c_str(), F_OK), 0);  // removed
+}
+
+TEST(DeviceSocket, MalformedRequestsAreRejectedAndNeverReachTheHandler) {
+  FakeHandler h;
+  ControlServer server(Settings("malformed"), h);
+  server.Start();
+  Conn c(server.path());
+  for (const std::string bad :
+       {"not json", "[1, 2]", "42", "\"cmd\"", "{}", R"({"cmd": 5})", R"({"id": 3, "cmd": null})",
+        R"({"cmd": "echo")", "{\"cmd\":\"\xff\"}"}) {
+    SCOPED_TRACE(bad);
+    c.Send(bad + "\n");
+    const json r = json::parse(c.Line());
+    EXPECT_EQ(r["ok"], false);
+    EXPECT_EQ(r["error"]["code"], "bad_request");
+  }
+  EXPECT_TRUE(h.calls.empty());
+  EXPECT_EQ(c.Request({{"cmd", "echo"}})["ok"], true);  // the connection still works
+  EXPECT_EQ(c.Request({{"cmd", "nope"}})["error"]["code"], "unknown_command");
+}
+
+TEST(DeviceSocket, ALineLongerThan64KiBIsRefusedAndTheConnectionClosed) {
+  FakeHandler h;
+  ControlServer server(Settings("long"), h);
+  server.Start();
+  Conn c(server.path());
+  // Exactly 64 KiB is allowed.
+  std::string ok = R"({"cmd": "echo", "pad": ")";
+  ok += std::string(kMaxRequestLineBytes - ok.size() - 2, 'x') + "\"}";
+  ASSERT_EQ(ok.size(), kMaxRequestLineBytes);
+  c.Send(ok + "\n");
+  EXPECT_EQ(json::parse(c.Line())["ok"], true);
+  c.Send(std::string(kMaxRequestLineBytes + 1, ' ') + "\n");
+  const json r = json::parse(c.Line());
+  EXPECT_EQ(r["error"]["code"], "bad_request");
+  bool eof = false;
+  EXPECT_EQ(c.Line(&eof), "");
+  EXPECT_TRUE(eof);
+  // Without a newline at all.
+  Conn d(server.path());
+  d.Send(std::string(3 * kMaxRequestLineBytes, 'y'));
+  EXPECT_EQ(json::parse(d.Line())["error"]["code"], "bad_request");
+  EXPECT_EQ(h.calls.size(), 1u);
+}
+
+TEST(DeviceSocket, AnUnauthorisedPeerGetsOneErrorLineAndIsClosed) {
+  FakeHandler h;
+  ControlSettings s = Settings("unauth");
+  s.allow_owner = false;  // the test process is the owner (and root in CI containers)
+  s.allow_root = false;
+  s.allowed_uids = {static_cast<std::int64_t>(::getuid()) + 4242};
+  s.allowed_gids = {static_cast<std::int64_t>(::getgid()) + 4242};
+  ControlServer server(s, h);
+  server.Start();
+  Conn c(server.path());
+  ASSERT_TRUE(c.connected());
+  c.Send(R"({"cmd": "echo"})"
+         "\n");
+  const json r = json::parse(c.Line());
+  EXPECT_EQ(r["ok"], false);
+  EXPECT_EQ(r["error"]["code"], "unauthorized");
+  bool eof = false;
+  EXPECT_EQ(c.Line(&eof), "");
+  EXPECT_TRUE(eof);
+  EXPECT_TRUE(h.calls.empty());
+  EXPECT_EQ(server.unauthorized(), 1u);
+}
+
+TEST(DeviceSocket, ThePeerRuleAllowsListedUidsAndGids) {
+  ControlSettings s;
+  s.allow_owner = false;
+  s.allow_root = false;
+  PeerCredentials p{1, 1000, 100};
+  EXPECT_FALSE(PeerAllowed(s, 0, p));
+  s.allowed_uids = {1000};
+  EXPECT_TRUE(PeerAllowed(s, 0, p));
+  s.allowed_uids = {};
+  s.allowed_gids = {100};
+  EXPECT_TRUE(PeerAllowed(s, 0, p));
+  s.allowed_gids = {};
+  s.allow_owner = true;
+  EXPECT_TRUE(PeerAllowed(s, 1000, p));
+  EXPECT_FALSE(PeerAllowed(s, 1001, p));
+  s.allow_root = true;
+  EXPECT_TRUE(PeerAllowed(s, 1001, PeerCredentials{1, 0, 0}));
+  s.allow_root = false;
+  EXPECT_FALSE(PeerAllowed(s, 1001, PeerCredentials{1, 0, 0}));
+  // Listed uid with owner and root rules off, through a real connection.
+  FakeHandler h;
+  ControlSettings t = Settings("listed");
+  t.allow_owner = false;
+  t.allow_root = false;
+  t.allowed_uids = {static_cast<std::int64_t>(::getuid())};
+  ControlServer server(t, h);
+  server.Start();
+  Conn c(server.path());
+  EXPECT_EQ(c.Request({{"cmd", "echo"}})["ok"], true);
+}
+
+TEST(DeviceSocket, AStaleSocketIsReplacedButALiveOneIsRefused) {
+  FakeHandler h;
+  const ControlSettings s = Settings("stale");
+  {  // A stale socket file: bound, then its owner is gone.
+    ::unlink(s.socket.c_str());
+    const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
+    sockaddr_un a{};
+    a.sun_family = AF_UNIX;
+    std::snprintf(a.sun_path, sizeof a.sun_path, "%s", s.socket.c_str());
+    ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+    ::close(fd);
+    ASSERT_EQ(::access(s.socket.c_str(), F_OK), 0);
+  }
+  ControlServer first(s, h);
+  first.Start();  // removes the stale file
+  Conn c(first.path());
+  EXPECT_EQ(c.Request({{"cmd", "echo"}})["ok"], true);
+  ControlServer second(s, h);
+  try {
+    second.Start();
+    ADD_FAILURE() << "a second server started on a live socket";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "control.socket");
+    EXPECT_NE(std::string(e.what()).find("another daemon"), std::string::npos);
+  }
+  EXPECT_EQ(c.Request({{"cmd", "echo"}})["ok"], true);  // the first one is untouched
+  // A regular file at the path is never removed.
+  const std::string f = SocketPath("regular");
+  std::FILE* fp = std::fopen(f.c_str(), "w");
+  std::fclose(fp);
+  ControlSettings r;
+  r.socket = f;
+  ControlServer third(r, h);
+  EXPECT_THROW(third.Start(), ConfigError);
+  EXPECT_EQ(::access(f.c_str(), F_OK), 0);
+  std::remove(f.c_str());
+}
+
+// The real daemon (sim backend, in-process, real time) under random and mutated requests.
+TEST(DeviceSocket, FuzzedRequestsDoNotCrashOrStopTheDaemon) {
+  const std::string dir = "/tmp/as_fuzz_" + std::to_string(::getpid());
+  ::mkdir(dir.c_str(), 0755);
+  const std::string toml =
+      "backend = \"sim\"\ncontroller_file = \"" + std::string(ACTIVESEAT_DATA_DIR) +
+      "/controllers/default.toml\"\n[rt]\npriority = 0\n[log]\ndir = \"" + dir + "\"\n";
+  const DaemonConfig cfg = ParseDaemonConfig(toml, "fuzz.toml", dir);
+  DaemonOptions opt;
+  opt.prepare_realtime = false;
+  std::FILE* events = std::tmpfile();
+  opt.events = events;
+  Daemon d(cfg, opt);
+  int rc = -1;
+  std::thread t([&] { rc = d.Run(-1); });
+  auto conn = std::make_unique<Conn>(cfg.control.socket);
+  for (int i = 0; i < 500 && !conn->connected(); ++i) {
+    usleep(10000);
+    conn = std::make_unique<Conn>(cfg.control.socket);
+  }
+  ASSERT_TRUE(conn->connected());
+  Conn& c = *conn;
+  const std::uint64_t cycle0 = c.Request({{"cmd", "status"}})["result"]["cycle"];
+  std::mt19937 rng(12345);
+  // Mutations of valid requests (shutdown and start_log are left out: they act on the machine).
+  const std::vector<std::string> seeds = {
+      R"({"id": 1, "cmd": "status"})",
+      R"({"id": 2, "cmd": "stats"})",
+      R"({"id": 3, "cmd": "arm"})",
+      R"({"id": 4, "cmd": "disarm"})",
+      R"({"id": 5, "cmd": "reset"})",
+      R"({"id": 6, "cmd": "stop_log"})",
+      R"({"cmd": "load_controller", "path": "/nonexistent/c.toml"})",
+      R"({"cmd": "start_excitation", "excitation": "sine:2:1.5", "duration_s": 3})",
+      R"({"cmd": "stop_excitation"})"};
+  const std::string alphabet = "{}[]\":,0123456789.-+eE truefalsnul\\\n\x01\xc3\xa9";
+  int replies = 0;
+  for (int i = 0; i < 1500; ++i) {
+    std::string s;
+    if (i % 3 == 0) {  // random bytes
+      const int n = static_cast<int>(rng() % 80);
+      for (int k = 0; k < n; ++k) s += static_cast<char>(rng() % 256);
+    } else {  // mutated seed
+      s = seeds[rng() % seeds.size()];
+      const int m = 1 + static_cast<int>(rng() % 4);
+      for (int k = 0; k < m && !s.empty(); ++k) {
+        const std::size_t pos = rng() % s.size();
+        switch (rng() % 3) {
+          case 0:
+            s[pos] = alphabet[rng() % alphabet.size()];
+            break;
+          case 1:
+            s.erase(pos, 1);
+            break;
+          default:
+            s.insert(pos, 1, alphabet[rng() % alphabet.size()]);
+        }
+      }
+    }
+    // One line per request: drop embedded newlines (they would make several requests).
+    std::string line;
+    for (char ch : s)
+      if (ch != '\n') line += ch;
+    if (line.find("shutdown") != std::string::npos || line.find("start_log") != std::string::npos)
+      continue;
+    c.Send(line + "\n");
+    const std::string reply = c.Line();
+    ASSERT_FALSE(reply.empty()) << "no reply to: " << line;
+    const json r = json::parse(reply, nullptr, false);
+    ASSERT_FALSE(r.is_discarded()) << reply;
+    ASSERT_TRUE(r.contains("ok"));
+    if (!r["ok"].get<bool>()) {
+      const std::string code = r["error"]["code"];
+      EXPECT_TRUE(code == "bad_request" || code == "unknown_command" ||
+                  code == "invalid_argument" || code == "rejected")
+          << reply;
+    }
+    ++replies;
+  }
+  EXPECT_GT(replies, 1000);
+  // Still alive: the loop advances and the socket answers.
+  usleep(50000);
+  const json st = c.Request({{"cmd", "status"}});
+  EXPECT_EQ(st["ok"], true);
+  EXPECT_GT(st["result"]["cycle"].get<std::uint64_t>(), cycle0);
+  d.RequestShutdown();
+  t.join();
+  EXPECT_EQ(rc, kDaemonOk);
+  std::fclose(events);
+}
+
+}  // namespace
+}  // namespace activeseat

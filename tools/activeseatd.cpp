@@ -1,0 +1,86 @@
+// activeseatd: the rig daemon (cpp/device/daemon.hpp, docs/rig.md).
+#include <signal.h>
+#include <sys/signalfd.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <string>
+
+#include "common/config_error.hpp"
+#include "device/daemon.hpp"
+#include "device/daemon_config.hpp"
+
+namespace {
+
+const char* kUsage =
+    "usage: activeseatd --config FILE [--allow-non-rt] [--cycles N]\n"
+    "  --config FILE    daemon configuration (TOML; see docs/rig.md and data/rig/*.toml)\n"
+    "  --allow-non-rt   drive real hardware even without SCHED_FIFO and locked memory\n"
+    "  --cycles N       stop after N loop cycles (default: run until SIGTERM/SIGINT/shutdown)\n"
+    "Exit status: 0 clean shutdown, 1 backend/socket failure, 2 configuration error,\n"
+    "3 refused to drive real hardware without real-time scheduling.\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string config_path;
+  activeseat::DaemonOptions opt;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    if (a == "--allow-non-rt") {
+      opt.allow_non_rt = true;
+      continue;
+    }
+    if ((a == "--config" || a == "--cycles") && i + 1 < argc) {
+      const std::string v = argv[++i];
+      if (a == "--config") {
+        config_path = v;
+      } else {
+        char* end = nullptr;
+        const long long n = std::strtoll(v.c_str(), &end, 10);
+        if (end == v.c_str() || *end != '\0' || n < 1) {
+          std::fprintf(stderr, "activeseatd: error: --cycles = \"%s\" (must be an integer >= 1)\n",
+                       v.c_str());
+          return 2;
+        }
+        opt.cycles = n;
+      }
+      continue;
+    }
+    std::fprintf(stderr, "activeseatd: error: %s: unknown option or missing value\n%s", a.c_str(),
+                 kUsage);
+    return 2;
+  }
+  if (config_path.empty()) {
+    std::fprintf(stderr, "activeseatd: error: --config FILE is required\n%s", kUsage);
+    return 2;
+  }
+  // SIGTERM and SIGINT are taken by a signalfd; block them before any thread starts.
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);
+  const int sfd = signalfd(-1, &set, SFD_CLOEXEC);
+  try {
+    const activeseat::DaemonConfig cfg = activeseat::LoadDaemonConfig(config_path);
+    activeseat::Daemon daemon(cfg, opt);
+    const int rc = daemon.Run(sfd);
+    return rc;
+  } catch (const activeseat::ConfigError& e) {
+    std::fprintf(stderr, "activeseatd: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "activeseatd: error: %s\n", e.what());
+    return 1;
+  }
+}
