@@ -61,6 +61,37 @@ COLUMN_UNITS: dict[str, str] = {
     "driver_acceleration": "m/s²",
     "command": "V",
     "actuator_force": "N",
+    # Telemetry of the rig daemon activeseatd (cpp/device/telemetry_writer.hpp; docs/rig.md):
+    # loop bookkeeping (integer counters, timestamps in ns, enum codes as numbers) and the
+    # controller's internal signals.
+    "cycle": "1",
+    "sequence": "1",
+    "t_scheduled_ns": "ns",
+    "t_wake_ns": "ns",
+    "t_host_ns": "ns",
+    "t_device_ns": "ns",
+    "latency_ns": "ns",
+    "exec_ns": "ns",
+    "missed_cycles": "1",
+    "read_status": "1",
+    "write_status": "1",
+    "sample_status": "1",
+    "last_command_seq": "1",
+    "drive_enable": "1",
+    "dac_counts": "1",
+    "supervisor_state": "1",
+    "faults": "1",
+    "latched_faults": "1",
+    "ramp_gain": "1",
+    "controller_command": "V",
+    "controller_status": "1",
+    "rho": "1",
+    "controller_deformation_rate": "m/s",
+    "controller_acceleration": "m/s²",
+    "controller_x3": "m/s²",
+    "controller_x4": "m",
+    "controller_command_unsaturated": "V",
+    "controller_enable_gain": "1",
 }
 
 #: Required columns per schema, and the groups of which at least one column is required.

@@ -1,0 +1,159 @@
+"""activeseatd as a real process against activeseat-virtual-rig (udp backend on 127.0.0.1): the
+telemetry it writes loads with activeseat.io.load_log (HDF5 and CSV), has every cycle, and the
+logged signals round-trip into activeseat.identify.fit_plant. The closed-loop, SIGTERM and SIGKILL
+cases at the C++ level are in tests/cpp/test_device_daemon.cpp."""
+
+from __future__ import annotations
+
+import importlib.resources
+import json
+import re
+import socket
+import subprocess
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from activeseat import excitation as ex
+from activeseat import identify, io
+from activeseat.params import load_params
+
+ROOT = Path(__file__).resolve().parents[2]
+CONTROLLER = ROOT / "data" / "controllers" / "default.toml"
+BIN = importlib.resources.files("activeseat") / "bin"
+SINE_HZ, SINE_AMP_M = 1.5, 0.008
+
+
+def _binary(name: str) -> Path:
+    path = Path(str(BIN / name))
+    if not path.is_file():
+        pytest.skip(f"{name} is not built")
+    return path
+
+
+def _call(sock_path: Path, request: dict, timeout_s: float = 20.0) -> dict:
+    deadline = time.monotonic() + timeout_s
+    while True:
+        try:
+            with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as s:
+                s.settimeout(timeout_s)
+                s.connect(str(sock_path))
+                s.sendall((json.dumps(request) + "\n").encode())
+                buf = b""
+                while not buf.endswith(b"\n"):
+                    chunk = s.recv(65536)
+                    if not chunk:
+                        break
+                    buf += chunk
+                return json.loads(buf)
+        except (FileNotFoundError, ConnectionRefusedError):
+            if time.monotonic() > deadline:
+                raise
+            time.sleep(0.01)
+
+
+def _run(tmp_path: Path, cycles: int, log_format: str) -> Path:
+    """One daemon run of `cycles` cycles, armed, lock-step with the virtual rig; returns the log."""
+    rig = subprocess.Popen(
+        [
+            str(_binary("activeseat-virtual-rig")),
+            "--clock", "host",
+            "--watchdog-frames", "1000",
+            "--sine-hz", str(SINE_HZ),
+            "--sine-amp-m", str(SINE_AMP_M),
+        ],
+        stderr=subprocess.PIPE,
+        text=True,
+    )  # fmt: skip
+    try:
+        line = rig.stderr.readline()
+        port = int(re.search(r":(\d+) \(clock", line).group(1))
+        cfg = tmp_path / "rig.toml"
+        cfg.write_text(
+            f'backend = "udp"\ncontroller_file = "{CONTROLLER}"\n'
+            f"[udp]\nbox_port = {port}\n"
+            "[rt]\npriority = 0\npaced_read_timeout_s = 0.2\n"
+            f'[log]\ndir = "{tmp_path}"\nformat = "{log_format}"\nautostart = true\n'
+        )
+        daemon = subprocess.Popen(
+            [str(_binary("activeseatd")), "--config", str(cfg), "--cycles", str(cycles)],
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        reply = _call(tmp_path / "activeseatd.sock", {"id": 1, "cmd": "arm"})
+        assert reply["ok"], reply
+        assert reply["id"] == 1
+        _, err = daemon.communicate(timeout=120)
+        assert daemon.returncode == 0, err
+    finally:
+        rig.terminate()
+        rig.communicate(timeout=30)
+    suffix = ".csv" if log_format == "csv" else ".h5"
+    logs = sorted(tmp_path.glob(f"activeseat-*{suffix}"))
+    assert len(logs) == 1, logs
+    return logs[0]
+
+
+@pytest.fixture(scope="module")
+def hdf5_log(tmp_path_factory):
+    return _run(tmp_path_factory.mktemp("daemon_h5"), 4000, "hdf5")
+
+
+def test_hdf5_telemetry_loads_with_every_cycle(hdf5_log):
+    log = io.load_log(hdf5_log)
+    assert log.schema == "plant"
+    meta = log.metadata
+    assert meta["format_version"] == 1
+    assert meta["sample_rate_hz"] == 500.0
+    assert meta["complete"] is True
+    assert meta["log_overflows"] == 0
+    assert meta["records"] == 4000
+    assert meta["controller_file"] == CONTROLLER.read_text()
+    assert 'backend = "udp"' in meta["config"]
+    assert any("arm -> armed" in e for e in meta["events"])
+    data = log.data
+    assert list(data.columns) == meta["columns"]
+    np.testing.assert_array_equal(data["cycle"], np.arange(4000))
+    np.testing.assert_array_equal(np.diff(data["sequence"]), 1)  # lock-step: no gap
+    np.testing.assert_allclose(np.diff(data["time"]), 0.002, rtol=1e-9)
+    # The columns are the physical signals: x = x_s − x_b, the command is 0 V when disabled.
+    np.testing.assert_allclose(
+        data["deformation"], data["seat_displacement"] - data["platform_displacement"], atol=1e-15
+    )
+    assert (data["command"][data["drive_enable"] == 0] == 0).all()
+    assert (data["drive_enable"] == 1).sum() > 3000
+    assert data.attrs["units"]["seat_acceleration"] == "m/s²"
+
+
+def test_csv_telemetry_loads_like_the_hdf5_one(tmp_path):
+    log = io.load_log(_run(tmp_path, 600, "csv"))
+    assert log.schema == "plant"
+    assert log.metadata["records"] == 600
+    np.testing.assert_array_equal(log.data["cycle"], np.arange(600))
+
+
+def test_logged_data_round_trip_into_fit_plant(hdf5_log):
+    """The rig's platform is the known sine of the virtual rig's command line, so its acceleration
+    is added on the rig's own clock (t_device_ns); the 1-DOF plant fitted to the deformation, driven
+    by that and the logged command, must explain the record. A wrong sign, unit or time base in
+    any logged column would break the fit."""
+    log = io.load_log(hdf5_log)
+    data = log.data.copy()
+    t_rig = data["t_device_ns"].to_numpy() / 1e9
+    sine = ex.sine(
+        SINE_HZ, displacement_amplitude_m=SINE_AMP_M, duration_s=1e9, fade_in_s=1.0
+    )  # the virtual rig's excitation (cpp/device/virtual_rig.cpp, VirtualRigExcitation)
+    x_b, _, a_b = sine.evaluate(t_rig)
+    # The platform sensor saw that motion (to the ADC's resolution, 1.5 µm).
+    np.testing.assert_allclose(data["platform_displacement"], x_b, atol=5e-6)
+    data["platform_acceleration"] = a_b
+    keep = ["time", "deformation", "platform_acceleration", "command"]
+    plant_log = io.make_log(data[keep], {"schema": "plant", "sample_rate_hz": 500.0})
+    truth = load_params(ROOT / "data" / "params" / "paper_nominal.toml")
+    m = truth.driver_seat.m_s_kg + truth.driver_seat.m_d_kg
+    result = identify.fit_plant(plant_log, initial={"m_kg": m}, progress=False)
+    assert result.ok, result.message
+    print("fit_plant on the daemon log:", {k: result.stats[k] for k in ("fit_r2", "fit_nrmse")})
+    assert result.stats["fit_r2"] > 0.9, result.stats
