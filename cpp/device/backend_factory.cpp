@@ -17,7 +17,9 @@ BackendBundle MakeBackend(const DaemonConfig& c) {
       motion.sine_hz = c.sim_sine_hz;
       motion.sine_amplitude_m = c.sim_sine_amplitude_m;
       motion.duration_s = INFINITY;
-      b.excitation = VirtualRigExcitation(motion);
+      auto mix = std::make_unique<PlatformMix>(VirtualRigExcitation(motion));
+      b.platform = mix.get();
+      b.excitation = std::move(mix);
       b.backend = std::make_unique<SimBackend>(c.sim, *b.excitation);
       break;
     }

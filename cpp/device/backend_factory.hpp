@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "device/daemon_config.hpp"
+#include "device/excitation_spec.hpp"
 #include "device/io_backend.hpp"
 #include "plant/excitation.hpp"
 
@@ -13,6 +14,9 @@ namespace activeseat {
 /// A backend and what it needs to outlive it (the sim backend's platform motion).
 struct BackendBundle {
   std::unique_ptr<Excitation> excitation;  ///< null unless the backend simulates the platform
+  /// The switchable platform motion (the same object as `excitation`) of a backend on which
+  /// start_excitation works; null otherwise.
+  PlatformMix* platform = nullptr;
   std::unique_ptr<IoBackend> backend;
 };
 

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -227,24 +228,64 @@ json Daemon::Handle(const std::string& cmd, const json& req, const PeerCredentia
   if (cmd == "load_controller") return LoadController(req, peer);
   if (cmd == "start_log") return StartLog(req, &peer);
   if (cmd == "stop_log") return StopLog(&peer);
-  if (cmd == "start_excitation") {
-    if (!req.contains("excitation") || !req["excitation"].is_string())
-      throw ControlError("bad_request", "\"excitation\" is missing or not a string");
-    if (req.contains("duration_s") && !req["duration_s"].is_number())
-      throw ControlError("bad_request", "\"duration_s\" is not a number");
-    throw ControlError("rejected", std::string("backend ") + BackendKindName(cfg_.backend) +
-                                       ": this daemon cannot switch the platform excitation "
-                                       "(the sim backend runs [sim] sine_hz/sine_amplitude_m, "
-                                       "the virtual rig its --sine-hz/--sine-amp-m)");
-  }
-  if (cmd == "stop_excitation")
-    throw ControlError("rejected", "no excitation was started through the socket");
+  if (cmd == "start_excitation") return StartExcitation(req, peer);
+  if (cmd == "stop_excitation") return StopExcitation(peer);
   if (cmd == "shutdown") {
     Event("shutdown requested", &peer);
     RequestShutdown();
     return json::object();
   }
   throw ControlError("unknown_command", "cmd = \"" + cmd + "\" (unknown command)");
+}
+
+double Daemon::PlantTime() const noexcept {
+  return static_cast<double>(loop_->published_cycles()) * cfg_.rt.period_s;
+}
+
+json Daemon::StartExcitation(const json& req, const PeerCredentials& peer) {
+  if (!req.contains("excitation") || !req["excitation"].is_string())
+    throw ControlError("bad_request", "\"excitation\" is missing or not a string");
+  double duration = NAN;
+  if (req.contains("duration_s")) {
+    if (!req["duration_s"].is_number())
+      throw ControlError("bad_request", "\"duration_s\" is not a number");
+    duration = req["duration_s"].get<double>();
+  }
+  const std::string spec = req["excitation"].get<std::string>();
+  if (!backend_.platform)
+    throw ControlError("rejected", std::string("start_excitation: the ") +
+                                       BackendKindName(cfg_.backend) +
+                                       " backend cannot move the platform (sim backend only)");
+  const double now = PlantTime();
+  const std::string running = backend_.platform->active_name(now);
+  if (!running.empty())
+    throw ControlError("rejected", "excitation \"" + running + "\" is running; stop it first");
+  std::unique_ptr<Excitation> e;
+  try {
+    e = MakeExcitationFromSpec(spec, duration);
+  } catch (const ConfigError& err) {
+    throw ControlError("invalid_argument", err.what());
+  }
+  // Switched in 25 cycles ahead of the plant's clock: at a sample boundary the RT thread has not
+  // integrated past yet.
+  const double t0 = now + 25 * cfg_.rt.period_s;
+  backend_.platform->Start(std::move(e), spec, t0, std::isnan(duration) ? INFINITY : duration, 0.5);
+  Event("start_excitation " + spec, &peer);
+  return {{"name", spec}};
+}
+
+json Daemon::StopExcitation(const PeerCredentials& peer) {
+  if (!backend_.platform)
+    throw ControlError("rejected", std::string("stop_excitation: the ") +
+                                       BackendKindName(cfg_.backend) +
+                                       " backend cannot move the platform (sim backend only)");
+  const double now = PlantTime();
+  const std::string running = backend_.platform->active_name(now);
+  if (!running.empty()) {
+    backend_.platform->Stop(now + 25 * cfg_.rt.period_s);
+    Event("stop_excitation " + running + " (0.5 s fade-out)", &peer);
+  }
+  return json::object();
 }
 
 json Daemon::Status() {
@@ -263,7 +304,8 @@ json Daemon::Status() {
                    {"path", f.path.empty() ? json(nullptr) : json(f.path)},
                    {"records", f.records},
                    {"overflows", f.overflows}};
-  st["excitation"] = {{"active", false}, {"name", nullptr}};
+  const std::string exc = backend_.platform ? backend_.platform->active_name(PlantTime()) : "";
+  st["excitation"] = {{"active", !exc.empty()}, {"name", exc.empty() ? json(nullptr) : json(exc)}};
   st["uptime_s"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   st["version"] = ACTIVESEAT_VERSION;

@@ -67,6 +67,9 @@ class Daemon final : public ControlHandler {
   nlohmann::json LoadController(const nlohmann::json& req, const PeerCredentials& peer);
   nlohmann::json StartLog(const nlohmann::json& req, const PeerCredentials* peer);
   nlohmann::json StopLog(const PeerCredentials* peer);
+  nlohmann::json StartExcitation(const nlohmann::json& req, const PeerCredentials& peer);
+  nlohmann::json StopExcitation(const PeerCredentials& peer);
+  double PlantTime() const noexcept;
   std::string LogMetadata() const;
   void Shutdown();
 

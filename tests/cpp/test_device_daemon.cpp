@@ -491,7 +491,7 @@ Columns ReadH5(const std::string& path) {
   H5Aclose(a);
   c.meta = json::parse(s.substr(0, s.find('\0')));
   for (const char* n : {"cycle", "sequence", "deformation", "supervisor_state", "faults", "command",
-                        "drive_enable", "latched_faults"}) {
+                        "drive_enable", "latched_faults", "platform_displacement"}) {
     const hid_t d = H5Dopen2(f, (std::string("/signals/") + n).c_str(), H5P_DEFAULT);
     const hid_t sp = H5Dget_space(d);
     hsize_t dims[1] = {0};
@@ -577,6 +577,8 @@ TEST(DeviceDaemonProcess, SigtermRampsDownWritesSafeOutputAndACompleteLog) {
   ASSERT_EQ(c.Cmd("arm")["ok"], true);
   ASSERT_TRUE(WaitState(c, "running"));
   ASSERT_NE(rig.WaitFor("drive enabled"), "");
+  const json exc = c.Call({{"cmd", "start_excitation"}, {"excitation", "sine:2:1.5"}});
+  EXPECT_EQ(exc["error"]["code"], "rejected") << exc;  // the udp backend has no platform channel
   kill(d.pid(), SIGTERM);
   EXPECT_EQ(d.Wait(), 0);
   const std::string out = d.All();
@@ -659,6 +661,47 @@ TEST(DeviceDaemonProcess, ASecondDaemonOnTheSameSocketIsRefused) {
   EXPECT_EQ(c.Cmd("status")["ok"], true);
   EXPECT_EQ(c.Cmd("shutdown")["ok"], true);
   EXPECT_EQ(a.Wait(), 0);
+}
+
+TEST(DeviceDaemon, StartExcitationMovesTheSimulatedPlatformAndStopFadesItOut) {
+  const std::string dir = TempDir("exc");
+  // Platform at rest ([sim] sine_amplitude_m = 0) until the socket starts a sine.
+  std::string toml = SimConfig(dir);
+  toml.replace(toml.find("sine_amplitude_m = 0.004"), 24, "sine_amplitude_m = 0.0");
+  InProcess d(toml);
+  Client c(d.cfg().control.socket);
+  ASSERT_TRUE(c.ok());
+  ASSERT_EQ(c.Call({{"cmd", "start_log"}, {"path", dir + "/exc.h5"}})["ok"], true);
+  EXPECT_EQ(c.Cmd("status")["result"]["excitation"]["active"], false);
+  const json bad = c.Call({{"cmd", "start_excitation"}, {"excitation", "sine:2"}});
+  EXPECT_EQ(bad["error"]["code"], "invalid_argument");
+  EXPECT_NE(bad["error"]["message"].get<std::string>().find("sine:2"), std::string::npos);
+  EXPECT_EQ(c.Call({{"cmd", "start_excitation"}})["error"]["code"], "bad_request");
+  const json r =
+      c.Call({{"cmd", "start_excitation"}, {"excitation", "sine:2:1.5"}, {"duration_s", 20.0}});
+  ASSERT_EQ(r["ok"], true) << r;
+  EXPECT_EQ(r["result"]["name"], "sine:2:1.5");
+  const json st = c.Cmd("status")["result"]["excitation"];
+  EXPECT_EQ(st["active"], true);
+  EXPECT_EQ(st["name"], "sine:2:1.5");
+  EXPECT_EQ(c.Call({{"cmd", "start_excitation"}, {"excitation", "EM3"}})["error"]["code"],
+            "rejected");  // one at a time
+  usleep(2000000);        // past the 1 s fade-in
+  EXPECT_EQ(c.Cmd("stop_excitation")["ok"], true);
+  usleep(1000000);  // the 0.5 s fade-out
+  EXPECT_EQ(c.Cmd("status")["result"]["excitation"]["active"], false);
+  ASSERT_EQ(c.Cmd("stop_log")["ok"], true);
+  EXPECT_EQ(d.Stop(), kDaemonOk);
+  const Columns col = ReadH5(dir + "/exc.h5");
+  const auto& xb = col.col.at("platform_displacement");
+  ASSERT_GT(xb.size(), 1000u);
+  // X = A/ω² of the requested 1.5 m/s² at 2 Hz; the ADC resolves 20 V/65536 · 0.025 m/V.
+  const double X = 1.5 / std::pow(2 * M_PI * 2.0, 2), lsb = 20.0 / 65536 * 0.025;
+  double peak = 0.0;
+  for (double v : xb) peak = std::max(peak, std::fabs(v));
+  EXPECT_NEAR(peak, X, 2 * lsb);
+  EXPECT_LE(std::fabs(xb.front()), lsb);  // at rest before
+  EXPECT_LE(std::fabs(xb.back()), lsb);   // and after the fade-out
 }
 
 }  // namespace
