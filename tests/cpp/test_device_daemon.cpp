@@ -564,6 +564,44 @@ TEST(DeviceDaemonProcess, ClosedLoopTenSecondsAgainstTheVirtualRig) {
   EXPECT_NE(rig.WaitFor("drive disabled"), "");
 }
 
+TEST(DeviceDaemonProcess, RealTimeTenSecondsOnTheBoxClock) {
+  // The rig owns the 500 Hz clock (as a real box): 10 s of wall-clock time. Every cycle is
+  // logged; on a shared machine some samples may arrive late (counted, within the stale budget),
+  // so the sequence is checked for order and its gaps are reported, not asserted away.
+  constexpr int kCycles = 5000;
+  const std::string dir = TempDir("boxclock");
+  Process rig(ACTIVESEAT_VIRTUAL_RIG, {"--clock", "box", "--sine-hz", "2", "--sine-amp-m", "0.006",
+                                       "--watchdog-frames", "25"});
+  const int port = RigPort(rig);
+  ASSERT_GT(port, 0);
+  const std::string cfg = dir + "/rig.toml";
+  WriteFile(cfg, UdpConfig(dir, port, "[supervisor]\nmax_missed_samples = 10\n"));
+  Process d(ACTIVESEATD, {"--config", cfg, "--cycles", std::to_string(kCycles)});
+  ASSERT_NE(d.WaitFor("running:"), "");
+  Client c(dir + "/activeseatd.sock");
+  ASSERT_EQ(c.Cmd("arm")["ok"], true);
+  EXPECT_EQ(d.Wait(), 0);
+  const Columns col = ReadH5(OnlyLog(dir));
+  EXPECT_EQ(col.meta["log_overflows"], 0);
+  const auto& cycle = col.col.at("cycle");
+  ASSERT_EQ(cycle.size(), static_cast<std::size_t>(kCycles));
+  for (int i = 0; i < kCycles; ++i) ASSERT_EQ(cycle[i], i);
+  const auto& seq = col.col.at("sequence");
+  long gaps = 0, repeats = 0;
+  for (int i = 1; i < kCycles; ++i) {
+    ASSERT_GE(seq[i], seq[i - 1]) << "cycle " << i;  // never backwards
+    gaps += seq[i] - seq[i - 1] > 1;
+    repeats += seq[i] == seq[i - 1];
+  }
+  const auto& latched = col.col.at("latched_faults");
+  for (int i = 0; i < kCycles; ++i) ASSERT_EQ(latched[i], 0) << "cycle " << i;
+  double xmax = 0.0;
+  for (double x : col.col.at("deformation")) xmax = std::max(xmax, std::fabs(x));
+  EXPECT_LT(xmax, 0.030);
+  std::printf("box clock, 10 s: %ld sequence gaps, %ld stale cycles in %d; max |x| = %.4g m\n",
+              gaps, repeats, kCycles, xmax);
+}
+
 TEST(DeviceDaemonProcess, SigtermRampsDownWritesSafeOutputAndACompleteLog) {
   const std::string dir = TempDir("sigterm");
   Process rig(ACTIVESEAT_VIRTUAL_RIG, {"--clock", "box", "--watchdog-frames", "25"});
