@@ -157,3 +157,52 @@ def test_logged_data_round_trip_into_fit_plant(hdf5_log):
     assert result.ok, result.message
     print("fit_plant on the daemon log:", {k: result.stats[k] for k in ("fit_r2", "fit_nrmse")})
     assert result.stats["fit_r2"] > 0.9, result.stats
+
+
+def test_rig_client_drives_the_real_daemon(tmp_path):
+    """activeseat.rig.RigClient (written against the contract) with the real activeseatd on the
+    sim backend: the commands, the error classes of refusals and a complete log at stop_log."""
+    from activeseat import rig
+
+    sock = tmp_path / "d.sock"
+    cfg = tmp_path / "sim.toml"
+    cfg.write_text(
+        f'backend = "sim"\ncontroller_file = "{CONTROLLER}"\n'
+        "[sim]\nsine_amplitude_m = 0.0\n[rt]\npriority = 0\n"
+        f'[log]\ndir = "{tmp_path}"\n[control]\nsocket = "{sock}"\n'
+    )
+    # (Started here rather than with rig.start_daemon, whose RigProcess leaves its stderr pipe
+    # open, which pytest reports as an unraisable ResourceWarning.)
+    proc = subprocess.Popen(
+        [str(_binary("activeseatd")), "--config", str(cfg)], stderr=subprocess.PIPE, text=True
+    )
+    _call(sock, {"cmd": "status"})  # waits for the socket
+    with rig.RigClient(sock) as client:
+        st = client.status()
+        assert st["state"] == "idle" and st["backend"] == "sim" and st["pid"] == proc.pid
+        with pytest.raises(rig.RigError) as refused:
+            client.reset()
+        assert refused.value.code == "rejected"
+        with pytest.raises(rig.RigRequestError) as bad:
+            client.start_excitation("sine:2")
+        assert bad.value.code == "invalid_argument"
+        path = client.start_log(tmp_path / "run.h5")["path"]
+        assert client.arm()["state"] == "armed"
+        client.wait_for("running")
+        assert client.start_excitation("sine:2:1.0", duration_s=5.0)["name"] == "sine:2:1.0"
+        assert client.status()["excitation"]["active"] is True
+        time.sleep(1.5)
+        client.stop_excitation()
+        client.disarm()
+        client.wait_for("idle")
+        stopped = client.stop_log()
+        assert stopped["path"] == path and stopped["overflows"] == 0
+        log = io.load_log(path)
+        assert len(log.data) == stopped["records"]
+        # The started sine's displacement amplitude A/ω², to the ADC's resolution.
+        peak = log.data["platform_displacement"].abs().max()
+        assert peak == pytest.approx(1.0 / (2 * np.pi * 2.0) ** 2, abs=2e-5)
+        client.shutdown()
+    _, err = proc.communicate(timeout=30)
+    assert proc.returncode == 0, err
+    assert "start_excitation sine:2:1.0" in err  # the event log
