@@ -23,9 +23,11 @@ BackendBundle MakeBackend(const DaemonConfig& c) {
       b.backend = std::make_unique<SimBackend>(c.sim, *b.excitation);
       break;
     }
-    case BackendKind::kUdp:
-      b.backend = std::make_unique<UdpBackend>(c.udp);
-      break;
+    case BackendKind::kUdp: {
+      auto udp = std::make_unique<UdpBackend>(c.udp);
+      b.udp = udp.get();
+      b.backend = std::move(udp);
+    } break;
     default:
       // The comedi and replay backends are constructed here once they are built in.
       throw ConfigError("backend", std::string("= \"") + BackendKindName(c.backend) +

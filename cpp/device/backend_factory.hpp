@@ -7,6 +7,7 @@
 #include "device/daemon_config.hpp"
 #include "device/excitation_spec.hpp"
 #include "device/io_backend.hpp"
+#include "device/udp_backend.hpp"
 #include "plant/excitation.hpp"
 
 namespace activeseat {
@@ -17,6 +18,9 @@ struct BackendBundle {
   /// The switchable platform motion (the same object as `excitation`) of a backend on which
   /// start_excitation works; null otherwise.
   PlatformMix* platform = nullptr;
+  /// The udp backend (the same object as `backend`), whose box may accept excitation frames;
+  /// null for other kinds.
+  UdpBackend* udp = nullptr;
   std::unique_ptr<IoBackend> backend;
 };
 

@@ -183,6 +183,7 @@ int Daemon::Run(int signal_fd) {
     }
     if (shutdown_requested_.load() || loop_done_.load()) break;
   }
+  shutdown_requested_.store(true);  // commands that change state are refused from now on
   Shutdown();
   return kDaemonOk;
 }
@@ -222,6 +223,9 @@ void Daemon::Shutdown() {
 json Daemon::Handle(const std::string& cmd, const json& req, const PeerCredentials& peer) {
   if (cmd == "status") return Status();
   if (cmd == "stats") return Stats();
+  if (shutdown_requested_.load() &&
+      (cmd == "load_controller" || cmd == "start_log" || cmd == "start_excitation"))
+    throw ControlError("rejected", cmd + ": the daemon is shutting down");
   if (cmd == "arm") return PostRequest(SupervisorRequest::kArm, "arm", peer);
   if (cmd == "disarm") return PostRequest(SupervisorRequest::kDisarm, "disarm", peer);
   if (cmd == "reset") return PostRequest(SupervisorRequest::kReset, "reset", peer);
@@ -242,6 +246,30 @@ double Daemon::PlantTime() const noexcept {
   return static_cast<double>(loop_->published_cycles()) * cfg_.rt.period_s;
 }
 
+std::string Daemon::ActiveExcitation() {
+  if (backend_.platform) return backend_.platform->active_name(PlantTime());
+  std::lock_guard<std::mutex> lk(mu_);
+  if (!box_excitation_.empty() && std::chrono::steady_clock::now() < box_excitation_end_)
+    return box_excitation_;
+  return "";
+}
+
+// Sends an excitation request to the udp box and waits for its reply: the reply's status, or -1
+// if the box did not answer within 1 s (a box without excitation frames, i.e. not the virtual
+// rig).
+std::int32_t Daemon::BoxExcitationRequest(bool start, const std::string& spec, double duration_s) {
+  const std::uint32_t seq = backend_.udp->SendExcitation(start, spec, duration_s);
+  if (seq == 0) return -1;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+  while (std::chrono::steady_clock::now() < deadline) {
+    std::uint32_t echo = 0;
+    std::int32_t status = 0;
+    if (backend_.udp->excitation_reply(&echo, &status) && echo == seq) return status;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return -1;
+}
+
 json Daemon::StartExcitation(const json& req, const PeerCredentials& peer) {
   if (!req.contains("excitation") || !req["excitation"].is_string())
     throw ControlError("bad_request", "\"excitation\" is missing or not a string");
@@ -252,12 +280,11 @@ json Daemon::StartExcitation(const json& req, const PeerCredentials& peer) {
     duration = req["duration_s"].get<double>();
   }
   const std::string spec = req["excitation"].get<std::string>();
-  if (!backend_.platform)
+  if (!backend_.platform && !backend_.udp)
     throw ControlError("rejected", std::string("start_excitation: the ") +
                                        BackendKindName(cfg_.backend) +
-                                       " backend cannot move the platform (sim backend only)");
-  const double now = PlantTime();
-  const std::string running = backend_.platform->active_name(now);
+                                       " backend cannot move the platform");
+  const std::string running = ActiveExcitation();
   if (!running.empty())
     throw ControlError("rejected", "excitation \"" + running + "\" is running; stop it first");
   std::unique_ptr<Excitation> e;
@@ -266,25 +293,52 @@ json Daemon::StartExcitation(const json& req, const PeerCredentials& peer) {
   } catch (const ConfigError& err) {
     throw ControlError("invalid_argument", err.what());
   }
-  // Switched in 25 cycles ahead of the plant's clock: at a sample boundary the RT thread has not
-  // integrated past yet.
-  const double t0 = now + 25 * cfg_.rt.period_s;
-  backend_.platform->Start(std::move(e), spec, t0, std::isnan(duration) ? INFINITY : duration, 0.5);
+  const double cut = std::isnan(duration) ? INFINITY : duration;
+  if (backend_.platform) {
+    // Switched in 25 cycles ahead of the plant's clock: at a sample boundary the RT thread has
+    // not integrated past yet.
+    const double t0 = PlantTime() + 25 * cfg_.rt.period_s;
+    backend_.platform->Start(std::move(e), spec, t0, cut, 0.5);
+  } else {
+    if (spec.size() + 1 > kExcitationSpecBytes)
+      throw ControlError("invalid_argument", "excitation = \"" + spec + "\" (longer than " +
+                                                 std::to_string(kExcitationSpecBytes - 1) +
+                                                 " bytes)");
+    const std::int32_t st = BoxExcitationRequest(true, spec, duration);
+    if (st < 0)
+      throw ControlError("rejected",
+                         "start_excitation: the udp box did not answer the excitation request "
+                         "(only activeseat-virtual-rig implements it)");
+    if (st == 1)
+      throw ControlError("invalid_argument", "excitation = \"" + spec + "\" (refused by the box)");
+    if (st != 0) throw ControlError("rejected", "start_excitation: the box runs an excitation");
+    std::lock_guard<std::mutex> lk(mu_);
+    box_excitation_ = spec;
+    box_excitation_end_ = std::chrono::steady_clock::now() +
+                          std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                              std::chrono::duration<double>(std::min(cut + 0.5, e->duration_s())));
+  }
   Event("start_excitation " + spec, &peer);
   return {{"name", spec}};
 }
 
 json Daemon::StopExcitation(const PeerCredentials& peer) {
-  if (!backend_.platform)
+  if (!backend_.platform && !backend_.udp)
     throw ControlError("rejected", std::string("stop_excitation: the ") +
                                        BackendKindName(cfg_.backend) +
-                                       " backend cannot move the platform (sim backend only)");
-  const double now = PlantTime();
-  const std::string running = backend_.platform->active_name(now);
-  if (!running.empty()) {
-    backend_.platform->Stop(now + 25 * cfg_.rt.period_s);
-    Event("stop_excitation " + running + " (0.5 s fade-out)", &peer);
+                                       " backend cannot move the platform");
+  const std::string running = ActiveExcitation();
+  if (running.empty()) return json::object();
+  if (backend_.platform) {
+    backend_.platform->Stop(PlantTime() + 25 * cfg_.rt.period_s);
+  } else {
+    if (BoxExcitationRequest(false, running, NAN) != 0)
+      throw ControlError("internal", "stop_excitation: the udp box did not answer");
+    std::lock_guard<std::mutex> lk(mu_);
+    box_excitation_end_ = std::min(
+        box_excitation_end_, std::chrono::steady_clock::now() + std::chrono::milliseconds(550));
   }
+  Event("stop_excitation " + running + " (0.5 s fade-out)", &peer);
   return json::object();
 }
 
@@ -304,7 +358,7 @@ json Daemon::Status() {
                    {"path", f.path.empty() ? json(nullptr) : json(f.path)},
                    {"records", f.records},
                    {"overflows", f.overflows}};
-  const std::string exc = backend_.platform ? backend_.platform->active_name(PlantTime()) : "";
+  const std::string exc = ActiveExcitation();
   st["excitation"] = {{"active", !exc.empty()}, {"name", exc.empty() ? json(nullptr) : json(exc)}};
   st["uptime_s"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
@@ -408,7 +462,7 @@ json Daemon::LoadController(const json& req, const PeerCredentials& peer) {
 std::string Daemon::LogMetadata() const {
   json m;
   {
-    std::lock_guard<std::mutex> lk(const_cast<std::mutex&>(mu_));
+    std::lock_guard<std::mutex> lk(mu_);
     m["controller_path"] = controller_path_;
     m["controller_name"] = controller_name_;
     m["controller_file"] = controller_text_;

@@ -88,10 +88,15 @@ class Daemon final : public ControlHandler {
   int wake_fd_ = -1;  // eventfd: shutdown requested or the loop finished
   std::atomic<bool> loop_done_{false};
   std::atomic<bool> shutdown_requested_{false};
-  std::mutex mu_;  // controller path/name/text
+  mutable std::mutex mu_;  // controller path/name/text
   std::string controller_path_;
   std::string controller_name_;
   std::string controller_text_;
+  // The excitation of a udp box (the box runs it; the daemon keeps its name and end time).
+  std::string box_excitation_;
+  std::chrono::steady_clock::time_point box_excitation_end_;
+  std::string ActiveExcitation();
+  std::int32_t BoxExcitationRequest(bool start, const std::string& spec, double duration_s);
 };
 
 /// Names of the FaultBit bits set in `faults` (e.g. "estop", "stroke").

@@ -137,6 +137,15 @@ bool UdpBackend::Drain(SampleFrame* newest, bool* have) noexcept {
       ++stats_.receive_errors;
       return false;
     }
+    if (static_cast<std::size_t>(n) == kExcitationReplySize) {
+      ExcitationReplyFrame r;
+      if (DecodeExcitationReply(buf, kExcitationReplySize, &r) == FrameStatus::kOk) {
+        exc_reply_.store(
+            (static_cast<std::uint64_t>(r.echo_seq) << 32) | static_cast<std::uint32_t>(r.status),
+            std::memory_order_release);
+        continue;
+      }
+    }
     SampleFrame f;
     if (DecodeSample(buf, static_cast<std::size_t>(n), &f) != FrameStatus::kOk) {
       ++stats_.bad_frames;
@@ -154,6 +163,30 @@ bool UdpBackend::Drain(SampleFrame* newest, bool* have) noexcept {
     *newest = f;
     *have = true;
   }
+}
+
+std::uint32_t UdpBackend::SendExcitation(bool start, const std::string& spec, double duration_s) {
+  if (fd_ < 0 || spec.size() + 1 > kExcitationSpecBytes) return 0;
+  ExcitationFrame f;
+  f.seq = exc_seq_.fetch_add(1) + 1;
+  f.flags = start ? kExcitationStart : kExcitationStop;
+  f.t_ns = MonotonicNs();
+  f.duration_ns = duration_s > 0.0 ? static_cast<std::int64_t>(duration_s * 1e9) : 0;
+  for (std::size_t i = 0; i < spec.size(); ++i) f.spec[i] = spec[i];
+  std::array<std::uint8_t, kExcitationFrameSize> buf;
+  EncodeExcitation(f, buf);
+  ssize_t n = ::send(fd_, buf.data(), buf.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
+  if (n < 0 && errno == ECONNREFUSED)
+    n = ::send(fd_, buf.data(), buf.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
+  return n == static_cast<ssize_t>(buf.size()) ? f.seq : 0;
+}
+
+bool UdpBackend::excitation_reply(std::uint32_t* echo_seq, std::int32_t* status) const noexcept {
+  const std::uint64_t v = exc_reply_.load(std::memory_order_acquire);
+  if (v == 0) return false;
+  *echo_seq = static_cast<std::uint32_t>(v >> 32);
+  *status = static_cast<std::int32_t>(static_cast<std::uint32_t>(v));
+  return true;
 }
 
 ReadStatus UdpBackend::read(SensorSample& s, std::int64_t timeout_ns) noexcept {

@@ -1,6 +1,7 @@
 // The `udp` backend: the frame protocol of udp_frame.hpp to an I/O box over a UDP socket.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 
@@ -63,6 +64,15 @@ class UdpBackend final : public IoBackend {
   /// The local UDP port after configure (useful with local_port = 0).
   int local_port() const noexcept { return bound_port_; }
 
+  /// Sends an excitation request frame (udp_frame.hpp; simulator boxes only) to start `spec`
+  /// (duration_s <= 0 or NaN: its default length) or, with start = false, to stop the running
+  /// one. Not RT: any thread, its own sequence numbers (from 1). Returns the request's seq, 0 if
+  /// it could not be sent (or the spec is longer than 71 bytes).
+  std::uint32_t SendExcitation(bool start, const std::string& spec, double duration_s);
+  /// The newest excitation reply that read() received: true and its echo_seq and status, or
+  /// false if none yet. Any thread.
+  bool excitation_reply(std::uint32_t* echo_seq, std::int32_t* status) const noexcept;
+
  protected:
   BackendResult OnConfigure() override;
   BackendResult OnActivate() override;
@@ -81,6 +91,8 @@ class UdpBackend final : public IoBackend {
   bool have_delivered_ = false;
   std::uint32_t last_delivered_ = 0;
   UdpBackendStats stats_;
+  std::atomic<std::uint32_t> exc_seq_{0};
+  std::atomic<std::uint64_t> exc_reply_{0};  // echo_seq << 32 | status; 0 = none
 };
 
 }  // namespace activeseat

@@ -109,6 +109,50 @@ FrameStatus DecodeSample(const std::uint8_t* p, std::size_t n, SampleFrame* out)
   return s;
 }
 
+void EncodeExcitation(const ExcitationFrame& f,
+                      std::array<std::uint8_t, kExcitationFrameSize>& out) noexcept {
+  std::uint8_t* p = out.data();
+  PutHeader(p, FrameType::kExcitation, f.seq, f.flags, f.t_ns);
+  Put64(p + 24, static_cast<std::uint64_t>(f.duration_ns));
+  for (std::size_t i = 0; i < kExcitationSpecBytes; ++i)
+    p[32 + i] = i + 1 < kExcitationSpecBytes ? static_cast<std::uint8_t>(f.spec[i]) : 0;
+  Put32(p + 104, Crc32(p, 104));
+}
+
+void EncodeExcitationReply(const ExcitationReplyFrame& f,
+                           std::array<std::uint8_t, kExcitationReplySize>& out) noexcept {
+  std::uint8_t* p = out.data();
+  PutHeader(p, FrameType::kExcitationReply, f.seq, f.flags, f.t_ns);
+  Put32(p + 24, f.echo_seq);
+  Put32(p + 28, static_cast<std::uint32_t>(f.status));
+  Put32(p + 32, Crc32(p, 32));
+}
+
+FrameStatus DecodeExcitation(const std::uint8_t* p, std::size_t n, ExcitationFrame* out) noexcept {
+  const FrameStatus s = CheckHeader(p, n, kExcitationFrameSize, FrameType::kExcitation);
+  if (s != FrameStatus::kOk) return s;
+  out->seq = Get32(p + 8);
+  out->flags = Get32(p + 12);
+  out->t_ns = static_cast<std::int64_t>(Get64(p + 16));
+  out->duration_ns = static_cast<std::int64_t>(Get64(p + 24));
+  for (std::size_t i = 0; i < kExcitationSpecBytes; ++i)
+    out->spec[i] = static_cast<char>(p[32 + i]);
+  out->spec[kExcitationSpecBytes - 1] = '\0';
+  return s;
+}
+
+FrameStatus DecodeExcitationReply(const std::uint8_t* p, std::size_t n,
+                                  ExcitationReplyFrame* out) noexcept {
+  const FrameStatus s = CheckHeader(p, n, kExcitationReplySize, FrameType::kExcitationReply);
+  if (s != FrameStatus::kOk) return s;
+  out->seq = Get32(p + 8);
+  out->flags = Get32(p + 12);
+  out->t_ns = static_cast<std::int64_t>(Get64(p + 16));
+  out->echo_seq = Get32(p + 24);
+  out->status = static_cast<std::int32_t>(Get32(p + 28));
+  return s;
+}
+
 const char* FrameStatusName(FrameStatus s) noexcept {
   switch (s) {
     case FrameStatus::kOk:

@@ -22,6 +22,16 @@
 //
 // Command frames are 36 bytes, sample frames 52. A receiver discards any datagram of the wrong
 // size, CRC, magic, version or type, and counts it.
+//
+// Optional excitation frames, for simulator boxes only (activeseat-virtual-rig implements them; a
+// real box discards them by size and never answers, which the host reads as "not supported"):
+//     excitation request (type 3, host → box, 108 bytes): flags bit 0 start, bit 1 stop;
+//                         24 i64 duration_ns (<= 0: the excitation's default length)
+//                         32 char spec[72], the excitation string of docs/rig.md, NUL-padded
+//     excitation reply (type 4, box → host, 36 bytes):
+//                         24 u32 echo_seq (seq of the request answered)
+//                         28 i32 status (0 accepted, 1 invalid excitation string, 2 busy: one is
+//                                running)
 #pragma once
 
 #include <array>
@@ -34,8 +44,40 @@ inline constexpr std::uint32_t kFrameMagic = 0x47525341u;  // "ASRG" on the wire
 inline constexpr std::uint16_t kFrameVersion = 1;
 inline constexpr std::size_t kCommandFrameSize = 36;
 inline constexpr std::size_t kSampleFrameSize = 52;
+inline constexpr std::size_t kExcitationFrameSize = 108;
+inline constexpr std::size_t kExcitationReplySize = 36;
+inline constexpr std::size_t kExcitationSpecBytes = 72;  ///< spec field, NUL padding included
 
-enum class FrameType : std::uint16_t { kCommand = 1, kSample = 2 };
+enum class FrameType : std::uint16_t {
+  kCommand = 1,
+  kSample = 2,
+  kExcitation = 3,
+  kExcitationReply = 4
+};
+
+/// Excitation request flags.
+enum ExcitationFlag : std::uint32_t {
+  kExcitationStart = 1u << 0,
+  kExcitationStop = 1u << 1,
+};
+
+/// Host → simulator box: start or stop a platform excitation.
+struct ExcitationFrame {
+  std::uint32_t seq = 0;
+  std::uint32_t flags = 0;  ///< ExcitationFlag bits
+  std::int64_t t_ns = 0;
+  std::int64_t duration_ns = 0;                   ///< <= 0: the excitation's default length
+  std::array<char, kExcitationSpecBytes> spec{};  ///< NUL-terminated (at most 71 characters)
+};
+
+/// Simulator box → host: the answer to an ExcitationFrame.
+struct ExcitationReplyFrame {
+  std::uint32_t seq = 0;
+  std::uint32_t flags = 0;
+  std::int64_t t_ns = 0;
+  std::uint32_t echo_seq = 0;
+  std::int32_t status = 0;  ///< 0 accepted, 1 invalid string, 2 busy
+};
 
 /// Command flags.
 enum CommandFlag : std::uint32_t {
@@ -83,6 +125,16 @@ void EncodeSample(const SampleFrame& f, std::array<std::uint8_t, kSampleFrameSiz
 /// Decodes a datagram of `n` bytes; `out` is written only for kOk. RT-safe.
 FrameStatus DecodeCommand(const std::uint8_t* data, std::size_t n, CommandFrame* out) noexcept;
 FrameStatus DecodeSample(const std::uint8_t* data, std::size_t n, SampleFrame* out) noexcept;
+
+/// Excitation frames (RT-safe). DecodeExcitation guarantees a NUL-terminated spec.
+void EncodeExcitation(const ExcitationFrame& f,
+                      std::array<std::uint8_t, kExcitationFrameSize>& out) noexcept;
+void EncodeExcitationReply(const ExcitationReplyFrame& f,
+                           std::array<std::uint8_t, kExcitationReplySize>& out) noexcept;
+FrameStatus DecodeExcitation(const std::uint8_t* data, std::size_t n,
+                             ExcitationFrame* out) noexcept;
+FrameStatus DecodeExcitationReply(const std::uint8_t* data, std::size_t n,
+                                  ExcitationReplyFrame* out) noexcept;
 
 /// Short name of a status ("ok", "wrong_size", "bad_crc", ...).
 const char* FrameStatusName(FrameStatus s) noexcept;

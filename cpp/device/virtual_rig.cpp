@@ -53,7 +53,9 @@ std::unique_ptr<Excitation> VirtualRigExcitation(const VirtualRigConfig& c) {
 VirtualRig::VirtualRig(const VirtualRigConfig& config, std::FILE* events)
     : cfg_(config), events_(events) {
   Validate(cfg_);
-  excitation_ = VirtualRigExcitation(cfg_);
+  auto mix = std::make_unique<PlatformMix>(VirtualRigExcitation(cfg_));
+  mix_ = mix.get();
+  excitation_ = std::move(mix);
   sim_ = std::make_unique<SimBackend>(cfg_.sim, *excitation_);
   if (!sim_->Configure().ok() || !sim_->Activate().ok())
     throw ConfigError("sim", "the simulated plant could not be configured");
@@ -90,6 +92,10 @@ bool VirtualRig::Receive(bool* got, std::uint32_t* flags, std::int32_t* counts) 
     const ssize_t n =
         ::recvfrom(fd_, buf, sizeof buf, MSG_DONTWAIT, reinterpret_cast<sockaddr*>(&from), &len);
     if (n < 0) return errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR;
+    if (static_cast<std::size_t>(n) == kExcitationFrameSize) {
+      HandleExcitation(buf, &from);
+      continue;
+    }
     CommandFrame f;
     if (DecodeCommand(buf, static_cast<std::size_t>(n), &f) != FrameStatus::kOk) {
       ++stats_.bad_frames;
@@ -116,6 +122,44 @@ bool VirtualRig::Receive(bool* got, std::uint32_t* flags, std::int32_t* counts) 
       have_peer_ = true;
     }
   }
+}
+
+void VirtualRig::HandleExcitation(const std::uint8_t* buf, const void* from) {
+  ExcitationFrame f;
+  if (DecodeExcitation(buf, kExcitationFrameSize, &f) != FrameStatus::kOk) {
+    ++stats_.bad_frames;
+    return;
+  }
+  const double T = 1.0 / cfg_.rate_hz;
+  const double t_next = static_cast<double>(stats_.ticks + 2) * T;  // ahead of the plant
+  const std::string spec(f.spec.data());
+  ExcitationReplyFrame r;
+  r.echo_seq = f.seq;
+  if (f.flags & kExcitationStop) {
+    const std::string running = mix_->active_name(t_next);
+    mix_->Stop(t_next);
+    if (!running.empty())
+      std::fprintf(events_, "virtual-rig: excitation %s stopped at tick %llu (0.5 s fade-out)\n",
+                   running.c_str(), static_cast<unsigned long long>(stats_.ticks));
+  } else if (!mix_->active_name(t_next).empty()) {
+    r.status = 2;
+  } else {
+    const double duration = f.duration_ns > 0 ? static_cast<double>(f.duration_ns) * 1e-9 : NAN;
+    try {
+      mix_->Start(MakeExcitationFromSpec(spec, duration), spec, t_next,
+                  std::isnan(duration) ? INFINITY : duration, 0.5);
+      std::fprintf(events_, "virtual-rig: excitation %s started at tick %llu\n", spec.c_str(),
+                   static_cast<unsigned long long>(stats_.ticks));
+    } catch (const ConfigError& e) {
+      r.status = 1;
+      std::fprintf(events_, "virtual-rig: excitation refused: %s\n", e.what());
+    }
+  }
+  std::fflush(events_);
+  std::array<std::uint8_t, kExcitationReplySize> out;
+  EncodeExcitationReply(r, out);
+  ::sendto(fd_, out.data(), out.size(), MSG_DONTWAIT | MSG_NOSIGNAL,
+           static_cast<const sockaddr*>(from), sizeof(sockaddr_in));
 }
 
 void VirtualRig::Apply(bool got, std::uint32_t flags, std::int32_t counts) {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "device/calibration.hpp"
+#include "device/excitation_spec.hpp"
 #include "device/sim_backend.hpp"
 #include "plant/excitation.hpp"
 
@@ -69,7 +70,9 @@ struct VirtualRigStats {
 };
 
 /// The virtual rig: a UDP socket speaking udp_frame.hpp, a SimBackend for the seat and platform,
-/// and the box watchdog. Events are printed as single lines on `events` (stderr in the
+/// and the box watchdog. It also answers excitation request frames: the excitation string is
+/// added to the platform sine (PlatformMix, switched in two ticks ahead of the plant's clock,
+/// faded out over 0.5 s on a stop). Events are printed as single lines on `events` (stderr in the
 /// executable), e.g.
 ///   virtual-rig: listening on 127.0.0.1:40123
 ///   virtual-rig: drive enabled at tick 512
@@ -89,13 +92,16 @@ class VirtualRig {
 
  private:
   bool Receive(bool* got, std::uint32_t* flags, std::int32_t* counts);
+  // An excitation request (udp_frame.hpp): start/stop on the platform, answered to `from`.
+  void HandleExcitation(const std::uint8_t* buf, const void* from);
   void Apply(bool got, std::uint32_t flags, std::int32_t counts);
   void SendSample(const SensorSample& s);
   void SendFrame(const SensorSample& s);
 
   VirtualRigConfig cfg_;
   std::FILE* events_;
-  std::unique_ptr<Excitation> excitation_;
+  std::unique_ptr<Excitation> excitation_;  // a PlatformMix over VirtualRigExcitation
+  PlatformMix* mix_ = nullptr;
   std::unique_ptr<SimBackend> sim_;
   int fd_ = -1;
   int port_ = 0;

@@ -615,8 +615,6 @@ TEST(DeviceDaemonProcess, SigtermRampsDownWritesSafeOutputAndACompleteLog) {
   ASSERT_EQ(c.Cmd("arm")["ok"], true);
   ASSERT_TRUE(WaitState(c, "running"));
   ASSERT_NE(rig.WaitFor("drive enabled"), "");
-  const json exc = c.Call({{"cmd", "start_excitation"}, {"excitation", "sine:2:1.5"}});
-  EXPECT_EQ(exc["error"]["code"], "rejected") << exc;  // the udp backend has no platform channel
   kill(d.pid(), SIGTERM);
   EXPECT_EQ(d.Wait(), 0);
   const std::string out = d.All();
@@ -740,6 +738,48 @@ TEST(DeviceDaemon, StartExcitationMovesTheSimulatedPlatformAndStopFadesItOut) {
   EXPECT_NEAR(peak, X, 2 * lsb);
   EXPECT_LE(std::fabs(xb.front()), lsb);  // at rest before
   EXPECT_LE(std::fabs(xb.back()), lsb);   // and after the fade-out
+}
+
+TEST(DeviceDaemonProcess, StartExcitationOnTheUdpBackendMovesTheVirtualRigsPlatform) {
+  const std::string dir = TempDir("udpexc");
+  Process rig(ACTIVESEAT_VIRTUAL_RIG,
+              {"--clock", "box", "--sine-amp-m", "0", "--watchdog-frames", "25"});
+  const int port = RigPort(rig);
+  ASSERT_GT(port, 0);
+  const std::string cfg = dir + "/rig.toml";
+  WriteFile(cfg, UdpConfig(dir, port, "[supervisor]\nmax_missed_samples = 10\n"));
+  Process d(ACTIVESEATD, {"--config", cfg});
+  ASSERT_NE(d.WaitFor("running:"), "");
+  Client c(dir + "/activeseatd.sock");
+  ASSERT_TRUE(c.ok());
+  EXPECT_EQ(c.Call({{"cmd", "start_excitation"},
+                    {"excitation", "sine:2:" + std::string(80, '1')}})["error"]["code"],
+            "invalid_argument");  // does not fit in the frame
+  EXPECT_EQ(c.Call({{"cmd", "start_excitation"}, {"excitation", "EM12"}})["error"]["code"],
+            "invalid_argument");
+  const json r =
+      c.Call({{"cmd", "start_excitation"}, {"excitation", "sine:2:1.5"}, {"duration_s", 30.0}});
+  ASSERT_EQ(r["ok"], true) << r;
+  EXPECT_NE(rig.WaitFor("excitation sine:2:1.5 started"), "");
+  EXPECT_EQ(c.Cmd("status")["result"]["excitation"]["name"], "sine:2:1.5");
+  EXPECT_EQ(c.Call({{"cmd", "start_excitation"}, {"excitation", "EM3"}})["error"]["code"],
+            "rejected");
+  usleep(1800000);  // past the 1 s fade-in
+  ASSERT_EQ(c.Cmd("stop_excitation")["ok"], true);
+  EXPECT_NE(rig.WaitFor("excitation sine:2:1.5 stopped"), "");
+  usleep(1000000);  // the 0.5 s fade-out
+  EXPECT_EQ(c.Cmd("status")["result"]["excitation"]["active"], false);
+  ASSERT_EQ(c.Cmd("shutdown")["ok"], true);
+  EXPECT_EQ(d.Wait(), 0);
+  const Columns col = ReadH5(OnlyLog(dir));
+  const auto& xb = col.col.at("platform_displacement");
+  ASSERT_GT(xb.size(), 1000u);
+  const double X = 1.5 / std::pow(2 * M_PI * 2.0, 2), lsb = 20.0 / 65536 * 0.025;
+  double peak = 0.0;
+  for (double v : xb) peak = std::max(peak, std::fabs(v));
+  EXPECT_NEAR(peak, X, 3 * lsb);
+  EXPECT_LE(std::fabs(xb.front()), lsb);
+  EXPECT_LE(std::fabs(xb.back()), lsb);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include "common/config_error.hpp"
 #include "device/excitation_spec.hpp"
+#include "device/udp_frame.hpp"
 #include "plant/sine_excitation.hpp"
 
 namespace activeseat {
@@ -112,6 +113,54 @@ TEST(DeviceExcitationSpec, PlatformMixSwitchesInAndFadesOutSmoothly) {
   EXPECT_EQ(mix.active_name(21.0), "second");
   EXPECT_EQ(mix.active_name(22.6), "");
   EXPECT_NE(mix.name().find("second"), std::string::npos);
+}
+
+TEST(DeviceExcitationSpec, ExcitationFramesRoundTripAndRejectCorruption) {
+  ExcitationFrame f;
+  f.seq = 7;
+  f.flags = kExcitationStart;
+  f.t_ns = -123456789012345LL;
+  f.duration_ns = 2500000000LL;
+  const std::string spec(kExcitationSpecBytes - 1, 'x');  // the longest that fits
+  for (std::size_t i = 0; i < spec.size(); ++i) f.spec[i] = spec[i];
+  std::array<std::uint8_t, kExcitationFrameSize> buf;
+  EncodeExcitation(f, buf);
+  // Layout of udp_frame.hpp: magic "ASRG", version 1, type 3, little-endian fields, CRC-32 last.
+  EXPECT_EQ(std::string(reinterpret_cast<const char*>(buf.data()), 4), "ASRG");
+  EXPECT_EQ(buf[4], 1);
+  EXPECT_EQ(buf[6], 3);
+  EXPECT_EQ(buf[24], 0x00);  // 2.5e9 = 0x9502F900
+  EXPECT_EQ(buf[25], 0xF9);
+  EXPECT_EQ(buf[26], 0x02);
+  EXPECT_EQ(buf[27], 0x95);
+  EXPECT_EQ(buf[32], 'x');
+  EXPECT_EQ(buf[32 + kExcitationSpecBytes - 1], 0);
+  ExcitationFrame g;
+  ASSERT_EQ(DecodeExcitation(buf.data(), buf.size(), &g), FrameStatus::kOk);
+  EXPECT_EQ(g.seq, 7u);
+  EXPECT_EQ(g.flags, static_cast<std::uint32_t>(kExcitationStart));
+  EXPECT_EQ(g.t_ns, f.t_ns);
+  EXPECT_EQ(g.duration_ns, f.duration_ns);
+  EXPECT_EQ(std::string(g.spec.data()), spec);
+  buf[40] ^= 1;
+  EXPECT_EQ(DecodeExcitation(buf.data(), buf.size(), &g), FrameStatus::kBadCrc);
+  EXPECT_EQ(DecodeExcitation(buf.data(), buf.size() - 1, &g), FrameStatus::kWrongSize);
+  ExcitationReplyFrame r;
+  r.seq = 3;
+  r.echo_seq = 7;
+  r.status = 2;
+  std::array<std::uint8_t, kExcitationReplySize> rb;
+  EncodeExcitationReply(r, rb);
+  ExcitationReplyFrame q;
+  ASSERT_EQ(DecodeExcitationReply(rb.data(), rb.size(), &q), FrameStatus::kOk);
+  EXPECT_EQ(q.echo_seq, 7u);
+  EXPECT_EQ(q.status, 2);
+  // A reply is not a command frame (same size: the type tells them apart).
+  CommandFrame cmd;
+  EXPECT_EQ(DecodeCommand(rb.data(), rb.size(), &cmd), FrameStatus::kBadType);
+  EXPECT_EQ(Crc32(rb.data(), 32),
+            static_cast<std::uint32_t>(rb[32] | rb[33] << 8 | rb[34] << 16 |
+                                       static_cast<std::uint32_t>(rb[35]) << 24));
 }
 
 }  // namespace
