@@ -67,6 +67,8 @@ class Table {
  public:
   Table(const toml::table* t, std::string path) : t_(t), path_(std::move(path)) {}
   bool present() const { return t_ != nullptr; }
+  /// The TOML table itself (null if absent), for the backends' own table parsers.
+  const toml::table* raw() const { return t_; }
   std::string Key(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
 
   const toml::node* Node(const std::string& key) {
@@ -415,7 +417,9 @@ DaemonConfig ParseDaemonConfig(const std::string& text, const std::string& origi
     Table replay = t.Sub("replay");
     ParseSim(sim, d, base_dir);
     ParseUdp(udp, d);
-    // Extension points for the comedi and replay backends (their parse functions go here).
+    // Extension points for the comedi and replay backends: their table parsers take
+    // `*comedi.raw()` / `*replay.raw()` (they check their own keys) and the factory constructs
+    // them (backend_factory.cpp).
     if (d.backend == BackendKind::kComedi || comedi.present())
       throw ConfigError("backend", "= \"comedi\" (the comedi backend is not part of this build)");
     if (d.backend == BackendKind::kReplay || replay.present())
