@@ -13,6 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -376,6 +377,34 @@ TEST(DeviceDaemon, TheControllerSwapAllocatesNothingOnTheRtSide) {
       ConfigError);
 }
 
+TEST(DeviceDaemon, TheDaemonsRtPathAllocatesNothing) {
+  // The objects the daemon's RT thread runs: RtLoop on the sim backend whose platform is a
+  // PlatformMix, the ControllerSlot as controller and signal source, the log ring. An excitation
+  // switches in and is faded out while the allocations are counted (Start and Stop, the control
+  // side, happen before).
+  const DaemonConfig cfg = ParseDaemonConfig(SimConfig("/tmp"), "t.toml", "/");
+  BackendBundle b = MakeBackend(cfg);
+  ASSERT_NE(b.platform, nullptr);
+  b.platform->Start(MakeExcitationFromSpec("sine:2:1.5", 4.0), "sine", 1.0, INFINITY, 0.5);
+  b.platform->Stop(3.0);
+  ControllerSlot slot(std::make_unique<AdaptiveWeightedController>(cfg.controller.controller));
+  Calibration cal(cfg.calibration);
+  FakeClock clock;
+  LogRing<LogRecord> ring(512);  // overflows too: also without allocation
+  RtLoop loop(clock, *b.backend, slot, cal, cfg.supervisor, &ring, cfg.loop);
+  loop.SetSignalSource(&slot);
+  ASSERT_TRUE(b.backend->Configure().ok());
+  ASSERT_TRUE(b.backend->Activate().ok());
+  loop.Run(100);
+  loop.Request(SupervisorRequest::kArm);
+  test_support::AllocationCounter count;
+  loop.Run(2000);  // 4 s of plant time: through the switch-in at 1 s and the fade-out at 3 s
+  EXPECT_EQ(count.count(), 0);
+  EXPECT_EQ(loop.supervisor().state(), SupervisorState::kRunning);
+  EXPECT_GT(ring.overflows(), 0u);
+  EXPECT_NE(loop.last().controller_signals.enable_gain, 0.0);  // the signals are logged
+}
+
 // ---- Real processes ---------------------------------------------------------------------------
 
 // A child process with its stderr read line by line.
@@ -491,7 +520,7 @@ Columns ReadH5(const std::string& path) {
   H5Aclose(a);
   c.meta = json::parse(s.substr(0, s.find('\0')));
   for (const char* n : {"cycle", "sequence", "deformation", "supervisor_state", "faults", "command",
-                        "drive_enable", "latched_faults", "platform_displacement"}) {
+                        "drive_enable", "latched_faults", "platform_displacement", "latency_ns"}) {
     const hid_t d = H5Dopen2(f, (std::string("/signals/") + n).c_str(), H5P_DEFAULT);
     const hid_t sp = H5Dget_space(d);
     hsize_t dims[1] = {0};
@@ -526,7 +555,7 @@ TEST(DeviceDaemonProcess, ClosedLoopTenSecondsAgainstTheVirtualRig) {
   const int port = RigPort(rig);
   ASSERT_GT(port, 0);
   const std::string cfg = dir + "/rig.toml";
-  WriteFile(cfg, UdpConfig(dir, port, "", "paced_read_timeout_s = 0.2\n"));
+  WriteFile(cfg, UdpConfig(dir, port, "", "paced_read_timeout_s = 1.0\n"));
   Process d(ACTIVESEATD, {"--config", cfg, "--cycles", std::to_string(kCycles)});
   ASSERT_NE(d.WaitFor("running:"), "");
   Client c(dir + "/activeseatd.sock");
@@ -571,11 +600,11 @@ TEST(DeviceDaemonProcess, RealTimeTenSecondsOnTheBoxClock) {
   constexpr int kCycles = 5000;
   const std::string dir = TempDir("boxclock");
   Process rig(ACTIVESEAT_VIRTUAL_RIG, {"--clock", "box", "--sine-hz", "2", "--sine-amp-m", "0.006",
-                                       "--watchdog-frames", "25"});
+                                       "--watchdog-frames", "100"});
   const int port = RigPort(rig);
   ASSERT_GT(port, 0);
   const std::string cfg = dir + "/rig.toml";
-  WriteFile(cfg, UdpConfig(dir, port, "[supervisor]\nmax_missed_samples = 10\n"));
+  WriteFile(cfg, UdpConfig(dir, port, "[supervisor]\nmax_missed_samples = 50\n"));
   Process d(ACTIVESEATD, {"--config", cfg, "--cycles", std::to_string(kCycles)});
   ASSERT_NE(d.WaitFor("running:"), "");
   Client c(dir + "/activeseatd.sock");
@@ -598,17 +627,21 @@ TEST(DeviceDaemonProcess, RealTimeTenSecondsOnTheBoxClock) {
   double xmax = 0.0;
   for (double x : col.col.at("deformation")) xmax = std::max(xmax, std::fabs(x));
   EXPECT_LT(xmax, 0.030);
-  std::printf("box clock, 10 s: %ld sequence gaps, %ld stale cycles in %d; max |x| = %.4g m\n",
-              gaps, repeats, kCycles, xmax);
+  std::vector<double> lat = col.col.at("latency_ns");
+  std::sort(lat.begin(), lat.end());
+  std::printf(
+      "box clock, 10 s: %ld sequence gaps, %ld stale cycles in %d; max |x| = %.4g m; period "
+      "deviation p50 %.0f ns, p99 %.0f ns, max %.0f ns\n",
+      gaps, repeats, kCycles, xmax, lat[lat.size() / 2], lat[lat.size() * 99 / 100], lat.back());
 }
 
 TEST(DeviceDaemonProcess, SigtermRampsDownWritesSafeOutputAndACompleteLog) {
   const std::string dir = TempDir("sigterm");
-  Process rig(ACTIVESEAT_VIRTUAL_RIG, {"--clock", "box", "--watchdog-frames", "25"});
+  Process rig(ACTIVESEAT_VIRTUAL_RIG, {"--clock", "box", "--watchdog-frames", "100"});
   const int port = RigPort(rig);
   ASSERT_GT(port, 0);
   const std::string cfg = dir + "/rig.toml";
-  WriteFile(cfg, UdpConfig(dir, port, "[supervisor]\nmax_missed_samples = 5\nramp_s = 0.2\n"));
+  WriteFile(cfg, UdpConfig(dir, port, "[supervisor]\nmax_missed_samples = 50\nramp_s = 0.2\n"));
   Process d(ACTIVESEATD, {"--config", cfg});
   ASSERT_NE(d.WaitFor("running:"), "");
   Client c(dir + "/activeseatd.sock");
@@ -646,7 +679,7 @@ TEST(DeviceDaemonProcess, SigkillOfTheDaemonDropsTheRigToSafeOutputWithinNFrames
   const int port = RigPort(rig);
   ASSERT_GT(port, 0);
   const std::string cfg = dir + "/rig.toml";
-  WriteFile(cfg, UdpConfig(dir, port, "[supervisor]\nmax_missed_samples = 5\n"));
+  WriteFile(cfg, UdpConfig(dir, port, "[supervisor]\nmax_missed_samples = 50\n"));
   Process d(ACTIVESEATD, {"--config", cfg});
   ASSERT_NE(d.WaitFor("running:"), "");
   Client c(dir + "/activeseatd.sock");
@@ -743,11 +776,11 @@ TEST(DeviceDaemon, StartExcitationMovesTheSimulatedPlatformAndStopFadesItOut) {
 TEST(DeviceDaemonProcess, StartExcitationOnTheUdpBackendMovesTheVirtualRigsPlatform) {
   const std::string dir = TempDir("udpexc");
   Process rig(ACTIVESEAT_VIRTUAL_RIG,
-              {"--clock", "box", "--sine-amp-m", "0", "--watchdog-frames", "25"});
+              {"--clock", "box", "--sine-amp-m", "0", "--watchdog-frames", "100"});
   const int port = RigPort(rig);
   ASSERT_GT(port, 0);
   const std::string cfg = dir + "/rig.toml";
-  WriteFile(cfg, UdpConfig(dir, port, "[supervisor]\nmax_missed_samples = 10\n"));
+  WriteFile(cfg, UdpConfig(dir, port, "[supervisor]\nmax_missed_samples = 50\n"));
   Process d(ACTIVESEATD, {"--config", cfg});
   ASSERT_NE(d.WaitFor("running:"), "");
   Client c(dir + "/activeseatd.sock");

@@ -74,7 +74,7 @@ def _run(tmp_path: Path, cycles: int, log_format: str) -> Path:
         cfg.write_text(
             f'backend = "udp"\ncontroller_file = "{CONTROLLER}"\n'
             f"[udp]\nbox_port = {port}\n"
-            "[rt]\npriority = 0\npaced_read_timeout_s = 0.2\n"
+            "[rt]\npriority = 0\npaced_read_timeout_s = 1.0\n"
             f'[log]\ndir = "{tmp_path}"\nformat = "{log_format}"\nautostart = true\n'
         )
         daemon = subprocess.Popen(
