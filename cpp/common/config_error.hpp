@@ -15,13 +15,32 @@ class ConfigError : public std::invalid_argument {
  public:
   ConfigError(const std::string& field, const std::string& message)
       : std::invalid_argument(field + (message.rfind("=", 0) == 0 ? " " : ": ") + message),
-        field_(field) {}
+        field_(field),
+        message_(message) {}
   /// The dotted name of the offending field.
   const std::string& field() const noexcept { return field_; }
+  /// The text after the field (what() is the field, a separator and this).
+  const std::string& message() const noexcept { return message_; }
+  /// The same error with `prefix` put before the field (e.g. "calibration." or "file.toml: ").
+  ConfigError Prefixed(const std::string& prefix) const {
+    return ConfigError(prefix + field_, message_);
+  }
 
  private:
   std::string field_;
+  std::string message_;
 };
+
+/// Runs `f`; a ConfigError from it is re-thrown with `prefix` before its field, its message
+/// kept. For nesting validators of sub-structs: Prefixed("supervisor.", [&] { Validate(s); }).
+template <class F>
+void Prefixed(const std::string& prefix, F&& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    throw e.Prefixed(prefix);
+  }
+}
 
 /// Formats a double for error messages (shortest round-trip-ish form, "nan", "inf").
 std::string FormatValue(double value);

@@ -3,6 +3,10 @@
 #include <cmath>
 
 #include "common/config_error.hpp"
+#ifdef ACTIVESEAT_HAVE_COMEDI
+#include "device/comedi_backend.hpp"
+#endif
+#include "device/replay_backend.hpp"
 #include "device/sim_backend.hpp"
 #include "device/udp_backend.hpp"
 #include "device/virtual_rig.hpp"
@@ -28,10 +32,18 @@ BackendBundle MakeBackend(const DaemonConfig& c) {
       b.udp = udp.get();
       b.backend = std::move(udp);
     } break;
-    default:
-      // The comedi and replay backends are constructed here once they are built in.
-      throw ConfigError("backend", std::string("= \"") + BackendKindName(c.backend) +
-                                       "\" (not part of this build)");
+    case BackendKind::kReplay: {
+      auto replay = std::make_unique<ReplayBackend>(c.replay);
+      replay->Load();  // a bad log is a ConfigError now, not a failed configure later
+      b.backend = std::move(replay);
+    } break;
+    case BackendKind::kComedi:
+#ifdef ACTIVESEAT_HAVE_COMEDI
+      b.backend = std::make_unique<ComediBackend>(c.comedi);
+      break;
+#else
+      throw ConfigError("backend", "= \"comedi\" (this build has no comedi backend)");
+#endif
   }
   return b;
 }

@@ -39,7 +39,7 @@ void BackendTableReader::CheckKnown(std::initializer_list<const char*> known) co
     if (!ok)
       throw ConfigError(
           prefix_.empty() ? std::string(k.str()) : prefix_ + "." + std::string(k.str()),
-          "unknown key (allowed: " + list + ")");
+          "= " + NodeText(v) + " (unknown key; allowed: " + list + ")");
   }
 }
 

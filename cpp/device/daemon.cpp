@@ -249,7 +249,7 @@ double Daemon::PlantTime() const noexcept {
 std::string Daemon::ActiveExcitation() {
   if (backend_.platform) return backend_.platform->active_name(PlantTime());
   std::lock_guard<std::mutex> lk(mu_);
-  if (!box_excitation_.empty() && std::chrono::steady_clock::now() < box_excitation_end_)
+  if (!box_excitation_.empty() && PlantTime() < box_excitation_end_s_)
     return box_excitation_;
   return "";
 }
@@ -314,9 +314,7 @@ json Daemon::StartExcitation(const json& req, const PeerCredentials& peer) {
     if (st != 0) throw ControlError("rejected", "start_excitation: the box runs an excitation");
     std::lock_guard<std::mutex> lk(mu_);
     box_excitation_ = spec;
-    box_excitation_end_ = std::chrono::steady_clock::now() +
-                          std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                              std::chrono::duration<double>(std::min(cut + 0.5, e->duration_s())));
+    box_excitation_end_s_ = PlantTime() + std::min(cut + 0.5, e->duration_s());
   }
   Event("start_excitation " + spec, &peer);
   return {{"name", spec}};
@@ -335,8 +333,7 @@ json Daemon::StopExcitation(const PeerCredentials& peer) {
     if (BoxExcitationRequest(false, running, NAN) != 0)
       throw ControlError("internal", "stop_excitation: the udp box did not answer");
     std::lock_guard<std::mutex> lk(mu_);
-    box_excitation_end_ = std::min(
-        box_excitation_end_, std::chrono::steady_clock::now() + std::chrono::milliseconds(550));
+    box_excitation_end_s_ = std::min(box_excitation_end_s_, PlantTime() + 0.55);
   }
   Event("stop_excitation " + running + " (0.5 s fade-out)", &peer);
   return json::object();

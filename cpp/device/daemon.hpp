@@ -94,7 +94,9 @@ class Daemon final : public ControlHandler {
   std::string controller_text_;
   // The excitation of a udp box (the box runs it; the daemon keeps its name and end time).
   std::string box_excitation_;
-  std::chrono::steady_clock::time_point box_excitation_end_;
+  /// End of the box's excitation in loop time [s] (PlantTime: the box is paced by its frames, so
+  /// loop cycles count the box's time also when it runs faster or slower than the wall clock).
+  double box_excitation_end_s_ = 0.0;
   std::string ActiveExcitation();
   std::int32_t BoxExcitationRequest(bool start, const std::string& spec, double duration_s);
 };

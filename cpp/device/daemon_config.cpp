@@ -49,19 +49,6 @@ std::string Describe(const toml::node& n) {
   return os.str();
 }
 
-// Runs `f`; a ConfigError from it is re-thrown with `prefix` before its field.
-template <class F>
-void Prefixed(const std::string& prefix, F&& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    std::string msg = std::string(e.what()).substr(e.field().size());
-    if (msg.rfind(": ", 0) == 0) msg = msg.substr(2);
-    if (msg.rfind(" ", 0) == 0) msg = msg.substr(1);
-    throw ConfigError(prefix + e.field(), msg);
-  }
-}
-
 // One TOML table with the keys read from it tracked, so that Finish() can refuse unknown keys.
 class Table {
  public:
@@ -417,19 +404,36 @@ DaemonConfig ParseDaemonConfig(const std::string& text, const std::string& origi
     Table replay = t.Sub("replay");
     ParseSim(sim, d, base_dir);
     ParseUdp(udp, d);
-    // Extension points for the comedi and replay backends: their table parsers take
-    // `*comedi.raw()` / `*replay.raw()` (they check their own keys) and the factory constructs
-    // them (backend_factory.cpp).
-    if (d.backend == BackendKind::kComedi || comedi.present())
-      throw ConfigError("backend", "= \"comedi\" (the comedi backend is not part of this build)");
-    if (d.backend == BackendKind::kReplay || replay.present())
-      throw ConfigError("backend", "= \"replay\" (the replay backend is not part of this build)");
+    // The comedi and replay tables are read by their backends' own parsers (which check their
+    // keys); a table that is present is validated even when another backend is selected.
+    if (comedi.present()) {
+      d.comedi = ParseComediBackendConfig(*comedi.raw(), "comedi");
+      d.comedi.calibration = d.calibration;
+    } else if (d.backend == BackendKind::kComedi) {
+      throw ConfigError("comedi",
+                        "missing (the [comedi] table is required for backend = "
+                        "\"comedi\")");
+    }
+#ifndef ACTIVESEAT_HAVE_COMEDI
+    if (d.backend == BackendKind::kComedi)
+      throw ConfigError("backend",
+                        "= \"comedi\" (this build has no comedi backend: comedilib was not found)");
+#endif
+    if (replay.present()) {
+      d.replay = ParseReplayBackendConfig(*replay.raw(), "replay");
+      d.replay.file = Resolve(base_dir, d.replay.file);
+      d.replay.calibration = d.calibration;
+      // The log is replayed one row per cycle: unless given, its period must be the loop's, so
+      // that a log of another rate is refused at start instead of replayed at the wrong speed.
+      if (std::isnan(d.replay.sample_time_s)) d.replay.sample_time_s = d.rt.period_s;
+    } else if (d.backend == BackendKind::kReplay) {
+      throw ConfigError("replay",
+                        "missing (the [replay] table is required for backend = "
+                        "\"replay\")");
+    }
     t.Finish();
   } catch (const ConfigError& e) {
-    std::string msg = std::string(e.what()).substr(e.field().size());
-    if (msg.rfind(": ", 0) == 0) msg = msg.substr(2);
-    if (msg.rfind(" ", 0) == 0) msg = msg.substr(1);
-    throw ConfigError(origin + ": " + e.field(), msg);
+    throw e.Prefixed(origin + ": ");
   }
   return d;
 }

@@ -22,8 +22,16 @@
 //                                      1 s fade-in, as activeseat-virtual-rig
 //   [udp]                              UdpBackendConfig (required for backend = "udp")
 //   box_address = "127.0.0.1"; box_port = 40000 (required); local_address; local_port
-//   [comedi], [replay]                 parsed by their backends' parse functions (the factory's
-//                                      extension points); not part of this build yet
+//   [comedi]                           ComediBackendConfig (device/daq_channel_map.hpp; required
+//                                      for backend = "comedi"; that backend is built only when
+//                                      comedilib is found): device, use_card_calibration,
+//                                      [comedi.inputs.<channel>], [comedi.output],
+//                                      [comedi.drive_enable], [comedi.estop]
+//   [replay]                           ReplayBackendConfig (device/replay_backend.hpp; required
+//                                      for backend = "replay"): file (relative to this file),
+//                                      loop, start_offset_s, sample_time_s, sequence_column,
+//                                      [replay.columns]
+//   Both take the [calibration] tables below.
 //
 //   [calibration.platform_displacement], [calibration.seat_displacement],
 //   [calibration.seat_acceleration], [calibration.driver_acceleration]   (optional each)
@@ -68,6 +76,8 @@
 #include <vector>
 
 #include "device/calibration.hpp"
+#include "device/daq_channel_map.hpp"
+#include "device/replay_backend.hpp"
 #include "device/rt_loop.hpp"
 #include "device/sim_backend.hpp"
 #include "device/supervisor.hpp"
@@ -127,6 +137,8 @@ struct DaemonConfig {
   double sim_sine_hz = 2.0;         ///< [sim] platform sine frequency [Hz]
   double sim_sine_amplitude_m = 0;  ///< [sim] platform sine amplitude [m]
   UdpBackendConfig udp;             ///< [udp] (safe_dac_counts from the calibration)
+  ComediBackendConfig comedi;       ///< [comedi] (calibration below)
+  ReplayBackendConfig replay;       ///< [replay] (file resolved; calibration below)
   CalibrationConfig calibration;
   SupervisorConfig supervisor;  ///< sample_time_s = rt.period_s
   RtSettings rt;

@@ -98,14 +98,7 @@ void Validate(const ComediBackendConfig& config) {
   ValidateAnalog("output.", config.output);
   ValidateDigital("drive_enable.", config.drive_enable);
   ValidateDigital("estop.", config.estop);
-  try {
-    Validate(config.calibration);
-  } catch (const ConfigError& e) {
-    std::string msg = std::string(e.what()).substr(e.field().size());
-    if (msg.rfind(": ", 0) == 0) msg = msg.substr(2);
-    if (msg.rfind(" ", 0) == 0) msg = msg.substr(1);
-    throw ConfigError("calibration." + e.field(), msg);
-  }
+  Prefixed("calibration.", [&] { Validate(config.calibration); });
 }
 
 ComediBackendConfig ParseComediBackendConfig(const toml::table& table, std::string_view prefix) {
@@ -130,10 +123,7 @@ ComediBackendConfig ParseComediBackendConfig(const toml::table& table, std::stri
   try {
     Validate(c);
   } catch (const ConfigError& e) {  // name the key with the table's prefix
-    std::string msg = std::string(e.what()).substr(e.field().size());
-    if (msg.rfind(": ", 0) == 0) msg = msg.substr(2);
-    if (msg.rfind(" ", 0) == 0) msg = msg.substr(1);
-    throw ConfigError(r.Name(e.field().c_str()), msg);
+    throw ConfigError(r.Name(e.field().c_str()), e.message());
   }
   return c;
 }

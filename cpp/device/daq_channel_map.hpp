@@ -38,7 +38,7 @@ struct DaqDigitalLine {
   bool active_high = true;  ///< the asserted level is 1 (true) or 0 (false)
 };
 
-/// Settings of ComediBackend (TOML table `[backend.comedi]`, see ParseComediBackendConfig).
+/// Settings of ComediBackend (TOML table `[comedi]`, see ParseComediBackendConfig).
 /// Defaults: /dev/comedi0; the four sensor channels on AI channels 0–3 of the first AI
 /// subdevice, range 0 (on NI M-series cards ±10 V), ground-referenced; the drive command on AO
 /// channel 0 of the first AO subdevice, range 0; no drive-enable or e-stop line.
@@ -57,7 +57,7 @@ struct ComediBackendConfig {
   /// when false, the linear map of the range table (comedi_to_phys / comedi_from_phys).
   bool use_card_calibration = true;
   /// The rig's calibration (the daemon's `[calibration]` table, not parsed from
-  /// `[backend.comedi]`): input volts become SensorSample::raw_counts through
+  /// `[comedi]`): input volts become SensorSample::raw_counts through
   /// Calibration::VoltsToCounts, and Command::dac_counts become output volts through
   /// dac_volts_per_count, so the RT loop's Calibration sees the same counts as with any backend.
   CalibrationConfig calibration;
@@ -69,13 +69,13 @@ struct ComediBackendConfig {
 /// "calibration.channels[1].si_per_volt").
 void Validate(const ComediBackendConfig& config);
 
-/// Parses the TOML table of the comedi backend (`[backend.comedi]`); `prefix` (e.g.
-/// "backend.comedi") is prepended to the field names of the errors. Keys: device (string),
+/// Parses the TOML table of the comedi backend (`[comedi]`); `prefix` (e.g.
+/// "comedi") is prepended to the field names of the errors. Keys: device (string),
 /// use_card_calibration (bool), sub-tables inputs.<channel name> and output {used (inputs
 /// only), subdevice, channel, range, reference = "ground"|"common"|"diff"|"other"}, and
 /// drive_enable / estop {subdevice, channel, active_high} (a present table means used = true).
 /// Absent keys keep the defaults; unknown keys, wrong types and invalid values throw ConfigError
-/// naming the key (e.g. "backend.comedi.inputs.seat_displacement.range"). The result's
+/// naming the key (e.g. "comedi.inputs.seat_displacement.range"). The result's
 /// calibration is the default: the caller sets it from the rig's calibration.
 ComediBackendConfig ParseComediBackendConfig(const toml::table& table, std::string_view prefix);
 

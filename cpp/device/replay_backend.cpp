@@ -11,15 +11,6 @@
 
 namespace activeseat {
 
-namespace {
-std::string StripField(const ConfigError& e) {
-  std::string msg = std::string(e.what()).substr(e.field().size());
-  if (msg.rfind(": ", 0) == 0) msg = msg.substr(2);
-  if (msg.rfind(" ", 0) == 0) msg = msg.substr(1);
-  return msg;
-}
-}  // namespace
-
 std::array<std::string, kNumSensorChannels> ReplayBackendConfig::DefaultColumns() {
   std::array<std::string, kNumSensorChannels> c;
   for (int i = 0; i < kNumSensorChannels; ++i) c[i] = SensorChannelName(i);
@@ -30,11 +21,7 @@ void Validate(const ReplayBackendConfig& c) {
   if (c.file.empty()) throw ConfigError("file", "is empty (must name a .csv, .h5 or .hdf5 log)");
   RequireNonNegative("start_offset_s", c.start_offset_s);
   if (!std::isnan(c.sample_time_s)) RequirePositive("sample_time_s", c.sample_time_s);
-  try {
-    Validate(c.calibration);
-  } catch (const ConfigError& e) {
-    throw ConfigError("calibration." + e.field(), StripField(e));
-  }
+  Prefixed("calibration.", [&] { Validate(c.calibration); });
 }
 
 ReplayBackendConfig ParseReplayBackendConfig(const toml::table& table, std::string_view prefix) {
@@ -56,7 +43,7 @@ ReplayBackendConfig ParseReplayBackendConfig(const toml::table& table, std::stri
   try {
     Validate(c);
   } catch (const ConfigError& e) {
-    throw ConfigError(r.Name(e.field().c_str()), StripField(e));
+    throw ConfigError(r.Name(e.field().c_str()), e.message());
   }
   return c;
 }

@@ -19,7 +19,7 @@ class table;  // toml++ 3.x (Debian 12: 3.3, Debian 13: 3.4); checked in the .cp
 
 namespace activeseat {
 
-/// Settings of ReplayBackend (TOML table `[backend.replay]`, see ParseReplayBackendConfig).
+/// Settings of ReplayBackend (TOML table `[replay]`, see ParseReplayBackendConfig).
 struct ReplayBackendConfig {
   /// The log file: ".csv", ".h5" or ".hdf5" in the layouts of python/activeseat/io.py, non-empty.
   std::string file;
@@ -43,7 +43,7 @@ struct ReplayBackendConfig {
   /// them) is replayed as a read without a new sample. Default "sequence" (activeseatd's name).
   std::string sequence_column = "sequence";
   /// The rig's calibration (the daemon's `[calibration]` table, not parsed from
-  /// `[backend.replay]`): logged SI values become SensorSample::raw_counts through
+  /// `[replay]`): logged SI values become SensorSample::raw_counts through
   /// Calibration::ToCounts, as in the sim backend.
   CalibrationConfig calibration;
 
@@ -54,12 +54,12 @@ struct ReplayBackendConfig {
 /// configure).
 void Validate(const ReplayBackendConfig& config);
 
-/// Parses the TOML table of the replay backend (`[backend.replay]`); `prefix` (e.g.
-/// "backend.replay") is prepended to the field names of the errors. Keys: file (string), loop
+/// Parses the TOML table of the replay backend (`[replay]`); `prefix` (e.g.
+/// "replay") is prepended to the field names of the errors. Keys: file (string), loop
 /// (bool), start_offset_s and sample_time_s (numbers), sequence_column (string) and a sub-table
 /// columns {platform_displacement, seat_displacement, seat_acceleration, driver_acceleration:
 /// strings}. Absent keys keep the defaults; unknown keys, wrong types and invalid values throw
-/// ConfigError naming the key (e.g. "backend.replay.start_offset_s"). The result's calibration is
+/// ConfigError naming the key (e.g. "replay.start_offset_s"). The result's calibration is
 /// the default: the caller sets it from the rig's calibration.
 ReplayBackendConfig ParseReplayBackendConfig(const toml::table& table, std::string_view prefix);
 

@@ -8,14 +8,7 @@
 namespace activeseat {
 
 void Validate(const SimBackendConfig& c) {
-  try {
-    Validate(c.plant);
-  } catch (const ConfigError& e) {  // re-thrown with the field prefixed, message kept
-    std::string msg = std::string(e.what()).substr(e.field().size());
-    if (msg.rfind(": ", 0) == 0) msg = msg.substr(2);
-    if (msg.rfind(" ", 0) == 0) msg = msg.substr(1);
-    throw ConfigError("plant." + e.field(), msg);
-  }
+  Prefixed("plant.", [&] { Validate(c.plant); });
   RequirePositive("sample_time_s", c.sample_time_s);
   if (!std::isnan(c.delay_s)) {
     RequireNonNegative("delay_s", c.delay_s);

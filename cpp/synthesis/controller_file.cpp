@@ -512,22 +512,6 @@ void CheckUnknownKeys(const toml::table& t, const std::string& path, const std::
 // ---- Validation
 // -----------------------------------------------------------------------------------
 
-// Runs `f`; a ConfigError from it is re-thrown with its field prefixed by `prefix`.
-template <class F>
-void Prefixed(const std::string& prefix, F&& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    std::string msg = std::string(e.what()).substr(e.field().size());
-    if (msg.rfind(": ", 0) == 0) {
-      msg = msg.substr(2);
-    } else if (msg.rfind(" ", 0) == 0) {
-      msg = msg.substr(1);
-    }
-    throw ConfigError(prefix + e.field(), msg);
-  }
-}
-
 void RequireName(const std::string& field, const std::string& value,
                  const std::vector<std::string>& allowed) {
   for (const auto& a : allowed)

@@ -318,12 +318,17 @@ class RigProcess:
                 self._proc.kill()
                 self._proc.wait()
         self._reader.join(timeout=2.0)
+        if self._proc.stderr is not None:
+            self._proc.stderr.close()
         return self._proc.returncode
 
     def kill(self) -> None:
         """SIGKILL (no clean-up: for watchdog tests)."""
         self._proc.kill()
         self._proc.wait()
+        self._reader.join(timeout=2.0)
+        if self._proc.stderr is not None:
+            self._proc.stderr.close()
 
     def __enter__(self) -> RigProcess:
         return self

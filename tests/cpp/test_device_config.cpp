@@ -2,11 +2,14 @@
 // a ConfigError naming the dotted key and the value; defaults come from the documented sources.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "common/config_error.hpp"
+#include "device/backend_factory.hpp"
 #include "device/daemon_config.hpp"
 #include "synthesis/controller_file.hpp"
 
@@ -128,10 +131,17 @@ TEST(DeviceConfig, EveryInvalidKeyAndValueIsNamed) {
        "paper_nominal.toml"},
       {"format_version = 2\n", "format_version", "2"},
       {"colour = \"red\"\n", "colour", "red"},
-      {"!backend = \"comedi\"\ncontroller_file = \"controllers/default.toml\"\n", "backend",
-       "comedi"},
-      {"!backend = \"replay\"\ncontroller_file = \"controllers/default.toml\"\n", "backend",
-       "replay"},
+      {"!backend = \"comedi\"\ncontroller_file = \"controllers/default.toml\"\n", "comedi",
+       "missing"},
+      {"!backend = \"replay\"\ncontroller_file = \"controllers/default.toml\"\n", "replay",
+       "missing"},
+      // [replay] and [comedi]: their own parsers, under the table's name.
+      {"[replay]\nloop = true\n", "replay.file", "missing"},
+      {"[replay]\nfile = \"x.h5\"\nloop = 1\n", "replay.loop", "1"},
+      {"[replay]\nfile = \"x.h5\"\nspeed = 2\n", "replay.speed", "2"},
+      {"[replay]\nfile = \"x.h5\"\nstart_offset_s = -1\n", "replay.start_offset_s", "-1"},
+      {"[comedi]\ndevice = \"\"\n", "comedi.device", "\"\""},
+      {"[comedi]\nboard = 1\n", "comedi.board", "1"},
       {"!backend = \"udp\"\ncontroller_file = \"controllers/default.toml\"\n", "udp", "missing"},
       {"this is not toml\n", "toml", "line"},
       {"rt = 5\n", "rt", "5"},
@@ -215,6 +225,69 @@ TEST(DeviceConfig, EveryInvalidKeyAndValueIsNamed) {
     EXPECT_NE(msg.find(c.key), std::string::npos) << msg;
     EXPECT_NE(msg.find(c.value), std::string::npos) << msg;
   }
+}
+
+// A 500 Hz log in the io.py CSV layout with the four sensor channels, written as plain text.
+std::string WriteReplayLog(const std::string& name, double dt_s) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream out(path);
+  out << "# schema = \"plant\"\n# format_version = 1\n"
+      << "time,platform_displacement,seat_displacement,seat_acceleration,driver_acceleration\n";
+  for (int i = 0; i < 50; ++i)
+    out << i * dt_s << "," << 1e-4 * i << "," << 2e-4 * i << ",0.5,-0.5\n";
+  return path;
+}
+
+TEST(DeviceConfig, ReplayBackendIsBuiltFromItsTable) {
+  const std::string log = WriteReplayLog("replay_500hz.csv", 0.002);
+  const DaemonConfig c = Parse(
+      "backend = \"replay\"\ncontroller_file = "
+      "\"controllers/default.toml\"\n[replay]\nfile = \"" +
+      log + "\"\nloop = true\n");
+  EXPECT_EQ(c.backend, BackendKind::kReplay);
+  EXPECT_EQ(c.replay.file, log);
+  EXPECT_TRUE(c.replay.loop);
+  EXPECT_EQ(c.replay.sample_time_s, c.rt.period_s);  // the loop's period unless given
+  EXPECT_FALSE(DrivesRealHardware(c));
+  BackendBundle b = MakeBackend(c);
+  ASSERT_NE(b.backend, nullptr);
+  EXPECT_EQ(b.backend->name(), "replay");
+  EXPECT_EQ(b.backend->Configure().status, BackendStatus::kOk);
+  b.backend->Shutdown();
+}
+
+TEST(DeviceConfig, ReplayLogOfAnotherRateOrMissingIsRefusedAtStart) {
+  const std::string log = WriteReplayLog("replay_1khz.csv", 0.001);
+  const std::string head =
+      "backend = \"replay\"\ncontroller_file = \"controllers/default.toml\"\n[replay]\nfile = ";
+  try {
+    MakeBackend(Parse(head + "\"" + log + "\"\n"));
+    FAIL() << "a 1 kHz log was accepted by a 500 Hz loop";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(log), std::string::npos) << e.what();
+  }
+  try {
+    MakeBackend(Parse(head + "\"no_such_log.csv\"\n"));
+    FAIL() << "a missing log was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_log.csv"), std::string::npos) << e.what();
+  }
+}
+
+TEST(DeviceConfig, ComediBackendIsRealHardwareAndNamesAMissingDevice) {
+  const DaemonConfig c = Parse(
+      "backend = \"comedi\"\ncontroller_file = \"controllers/default.toml\"\n"
+      "[comedi]\ndevice = \"/nonexistent/comedi7\"\n");
+  EXPECT_EQ(c.backend, BackendKind::kComedi);
+  EXPECT_EQ(c.comedi.device, "/nonexistent/comedi7");
+  EXPECT_TRUE(DrivesRealHardware(c));
+#ifdef ACTIVESEAT_HAVE_COMEDI
+  BackendBundle b = MakeBackend(c);
+  ASSERT_NE(b.backend, nullptr);
+  const BackendResult r = b.backend->Configure();
+  EXPECT_NE(r.status, BackendStatus::kOk);
+  EXPECT_NE(r.message.find("/nonexistent/comedi7"), std::string::npos) << r.message;
+#endif
 }
 
 TEST(DeviceConfig, TheShippedExamplesLoad) {

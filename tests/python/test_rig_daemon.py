@@ -5,7 +5,6 @@ cases at the C++ level are in tests/cpp/test_device_daemon.cpp."""
 
 from __future__ import annotations
 
-import importlib.resources
 import json
 import re
 import socket
@@ -19,18 +18,15 @@ import pytest
 from activeseat import excitation as ex
 from activeseat import identify, io
 from activeseat.params import load_params
+from activeseat.rig import find_executable
 
 ROOT = Path(__file__).resolve().parents[2]
 CONTROLLER = ROOT / "data" / "controllers" / "default.toml"
-BIN = importlib.resources.files("activeseat") / "bin"
 SINE_HZ, SINE_AMP_M = 1.5, 0.008
 
 
 def _binary(name: str) -> Path:
-    path = Path(str(BIN / name))
-    if not path.is_file():
-        pytest.skip(f"{name} is not built")
-    return path
+    return find_executable(name)  # FileNotFoundError (a failure, not a skip) if not built
 
 
 def _call(sock_path: Path, request: dict, timeout_s: float = 20.0) -> dict:
