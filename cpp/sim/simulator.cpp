@@ -112,12 +112,33 @@ class PendingCommands {
   std::size_t head_ = 0, size_ = 0;
 };
 
-}  // namespace
+// Stores every sample into SimulationResult::time and ::signals (preallocated rows).
+class MatrixSink final : public SampleSink {
+ public:
+  explicit MatrixSink(SimulationResult* r) : r_(r) {}
+  void Record(double t_s, const double* values) noexcept override {
+    if (row_ >= static_cast<long>(r_->time.size())) return;
+    r_->time[row_] = t_s;
+    for (int i = 0; i < kNumSimulationSignals; ++i) r_->signals(row_, i) = values[i];
+    ++row_;
+  }
+  long rows() const noexcept { return row_; }
 
-SimulationResult Simulate(const SeatPlant& plant, const Excitation& excitation,
-                          Controller& controller, const SimulationOptions& options) {
+ private:
+  SimulationResult* r_;
+  long row_ = 0;
+};
+
+// The simulation loop; every recorded sample goes to `sink`.
+void Run(const SeatPlant& plant, const Excitation& excitation, Controller& controller,
+         const SimulationOptions& options, double t_end, long n_samples, SimulationResult& r,
+         SampleSink& sink);
+
+// Validates the options against the controller and excitation; sets the end time and the number
+// of samples.
+void CheckAndCount(const Excitation& excitation, const Controller& controller,
+                   const SimulationOptions& options, double* t_end_s, long* n_samples_out) {
   Validate(options);
-  const auto wall0 = std::chrono::steady_clock::now();
   const double Ts = options.sample_time_s;
   // Same tolerance as the controllers' own per-sample check (1e-9 of their T_s), so a run that
   // passes here never has its commands zeroed by a rate mismatch.
@@ -133,14 +154,61 @@ SimulationResult Simulate(const SeatPlant& plant, const Excitation& excitation,
   const long n_samples = static_cast<long>(std::llround(t_end / Ts));
   if (n_samples < 1)
     throw ConfigError("t_end_s", "= " + FormatValue(t_end) + " (shorter than one sample period)");
+  *t_end_s = t_end;
+  *n_samples_out = n_samples;
+}
 
+SimulationResult Header(const Excitation& excitation, const Controller& controller,
+                        const SimulationOptions& options) {
   SimulationResult r;
   r.integrator = options.integrator == IntegratorKind::kCvode ? "cvode" : "rk4";
   r.controller = controller.name();
   r.excitation = excitation.name();
+  return r;
+}
+
+}  // namespace
+
+SimulationResult Simulate(const SeatPlant& plant, const Excitation& excitation,
+                          Controller& controller, const SimulationOptions& options) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  double t_end = 0.0;
+  long n_samples = 0;
+  CheckAndCount(excitation, controller, options, &t_end, &n_samples);
+  SimulationResult r = Header(excitation, controller, options);
   const long n_rows = n_samples / options.record_every + 1;
   r.time.assign(n_rows, NAN);
   r.signals.setConstant(n_rows, kNumSimulationSignals, NAN);
+  MatrixSink sink(&r);
+  Run(plant, excitation, controller, options, t_end, n_samples, r, sink);
+  if (sink.rows() < n_rows) {
+    r.time.resize(sink.rows());
+    r.signals.conservativeResize(sink.rows(), Eigen::NoChange);
+  }
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return r;
+}
+
+SimulationResult Simulate(const SeatPlant& plant, const Excitation& excitation,
+                          Controller& controller, const SimulationOptions& options,
+                          SampleSink* sink) {
+  if (sink == nullptr) throw ConfigError("sink", "is null (give a SampleSink)");
+  const auto wall0 = std::chrono::steady_clock::now();
+  double t_end = 0.0;
+  long n_samples = 0;
+  CheckAndCount(excitation, controller, options, &t_end, &n_samples);
+  SimulationResult r = Header(excitation, controller, options);
+  Run(plant, excitation, controller, options, t_end, n_samples, r, *sink);
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return r;
+}
+
+namespace {
+
+void Run(const SeatPlant& plant, const Excitation& excitation, Controller& controller,
+         const SimulationOptions& options, double t_end, long n_samples, SimulationResult& r,
+         SampleSink& sink) {
+  const double Ts = options.sample_time_s;
 
   DelaySource delays(options.delay, plant.params().actuator.tau_bar_s);
   const double tau_hi = delays.max_delay();
@@ -161,7 +229,6 @@ SimulationResult Simulate(const SeatPlant& plant, const Excitation& excitation,
   const double L = plant.params().scissor.arm_length_m;
   const double h0 = plant.params().scissor.h0_m;
   double u_active = 0.0;
-  long row = 0;
   r.status = SimulationStatus::kOk;
   r.message = "ok";
   const double eps_t = 1e-12 * std::max(1.0, t_end);
@@ -200,30 +267,27 @@ SimulationResult Simulate(const SeatPlant& plant, const Excitation& excitation,
       if (!std::isfinite(cmd.command_V)) cmd.command_V = 0.0;
     }
     if (k % options.record_every == 0 || k == n_samples) {
-      if (row < n_rows) {
-        r.time[row] = t_k;
-        auto rw = r.signals.row(row);
-        rw[kSigPlatformDisplacement] = pm.displacement_m;
-        rw[kSigPlatformVelocity] = pm.velocity_m_per_s;
-        rw[kSigPlatformAcceleration] = pm.acceleration_m_per_s2;
-        rw[kSigSeatDisplacement] = pm.displacement_m + s[kDeformation];
-        rw[kSigSeatAcceleration] = out.seat_acceleration_m_per_s2;
-        rw[kSigDriverAcceleration] = out.driver_acceleration_m_per_s2;
-        rw[kSigDeformation] = s[kDeformation];
-        rw[kSigDeformationRate] = ds[kDeformation];
-        rw[kSigCushionDeflection] = s[kCushion];
-        rw[kSigActuatorForce] = out.actuator_force_N;
-        rw[kSigCommand] = cmd.command_V;
-        rw[kSigDelayedCommand] = u_active;
-        rw[kSigHysteresisState] = s[kHysteresis];
-        rw[kSigFrictionForce] = out.friction_force_N;
-        rw[kSigDampingForce] = out.damping_force_N;
-        rw[kSigEndStopForce] = out.end_stop_force_N;
-        rw[kSigElasticForce] = out.elastic_force_N;
-        rw[kSigRho] = cmd.rho;
-        rw[kSigFrictionMode] = static_cast<double>(static_cast<int>(integ->mode()));
-        ++row;
-      }
+      double rw[kNumSimulationSignals];
+      rw[kSigPlatformDisplacement] = pm.displacement_m;
+      rw[kSigPlatformVelocity] = pm.velocity_m_per_s;
+      rw[kSigPlatformAcceleration] = pm.acceleration_m_per_s2;
+      rw[kSigSeatDisplacement] = pm.displacement_m + s[kDeformation];
+      rw[kSigSeatAcceleration] = out.seat_acceleration_m_per_s2;
+      rw[kSigDriverAcceleration] = out.driver_acceleration_m_per_s2;
+      rw[kSigDeformation] = s[kDeformation];
+      rw[kSigDeformationRate] = ds[kDeformation];
+      rw[kSigCushionDeflection] = s[kCushion];
+      rw[kSigActuatorForce] = out.actuator_force_N;
+      rw[kSigCommand] = cmd.command_V;
+      rw[kSigDelayedCommand] = u_active;
+      rw[kSigHysteresisState] = s[kHysteresis];
+      rw[kSigFrictionForce] = out.friction_force_N;
+      rw[kSigDampingForce] = out.damping_force_N;
+      rw[kSigEndStopForce] = out.end_stop_force_N;
+      rw[kSigElasticForce] = out.elastic_force_N;
+      rw[kSigRho] = cmd.rho;
+      rw[kSigFrictionMode] = static_cast<double>(static_cast<int>(integ->mode()));
+      sink.Record(t_k, rw);
     }
     r.simulated_time_s = t_k;
     if (k == n_samples) break;
@@ -260,17 +324,13 @@ SimulationResult Simulate(const SeatPlant& plant, const Excitation& excitation,
       break;
     }
   }
-  if (row < n_rows) {
-    r.time.resize(row);
-    r.signals.conservativeResize(row, Eigen::NoChange);
-  }
   const IntegratorStats& st = integ->stats();
   r.num_steps = st.steps;
   r.num_rhs_evals = st.rhs_evals;
   r.num_mode_switches = st.mode_switches;
   r.num_reinits = st.reinits;
-  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  return r;
 }
+
+}  // namespace
 
 }  // namespace activeseat

@@ -4,6 +4,7 @@
 #include "plant/excitation.hpp"
 #include "plant/seat_plant.hpp"
 #include "runtime/controller.hpp"
+#include "sim/sample_sink.hpp"
 #include "sim/simulation_options.hpp"
 #include "sim/simulation_result.hpp"
 
@@ -25,5 +26,12 @@ void Validate(const SimulationOptions& options);
 /// signals recorded up to that point. All working memory is allocated before the loop.
 SimulationResult Simulate(const SeatPlant& plant, const Excitation& excitation,
                           Controller& controller, const SimulationOptions& options = {});
+
+/// The same simulation, with every recorded sample handed to `sink` (not null) instead of being
+/// stored: the result's `time` and `signals` stay empty, its status, message, timings and
+/// statistics are filled as above. The samples are bit-for-bit those Simulate() would record.
+SimulationResult Simulate(const SeatPlant& plant, const Excitation& excitation,
+                          Controller& controller, const SimulationOptions& options,
+                          SampleSink* sink);
 
 }  // namespace activeseat

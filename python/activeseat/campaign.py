@@ -61,6 +61,8 @@ _NON_NEGATIVE = ("delay_s", "f_c_N", "displacement_noise_m", "acceleration_noise
 EU_ACTION_VALUE_M_PER_S2 = 0.5
 #: Rest after the excitation over which the response must die out ("stable").
 REST_S = 5.0
+#: RK4 steps per sample in campaign runs (study.substeps); the simulator's default.
+DEFAULT_SUBSTEPS = 8
 
 
 class StudyError(ValueError):
@@ -80,6 +82,10 @@ class Study:
     seed: int = 1
     duration_s: float = 60.0
     batch_size: int = 8
+    #: RK4 steps per 2 ms sample (1–1000). The default 8 agrees with the CVODE reference to
+    #: round-off in the campaign metrics; fewer steps are faster and less accurate (BENCHMARKS.md,
+    #: "Campaigns": measured SEAT and max |x| errors against CVODE per setting).
+    substeps: int = DEFAULT_SUBSTEPS
     axes: dict[str, Any] = field(default_factory=dict)
     targets: dict[str, float] = field(
         default_factory=lambda: {"seat": 0.5, "a8_m_per_s2": EU_ACTION_VALUE_M_PER_S2}
@@ -94,6 +100,7 @@ class Study:
             "seed": self.seed,
             "duration_s": self.duration_s,
             "batch_size": self.batch_size,
+            "substeps": self.substeps,
             "axes": self.axes,
             "targets": self.targets,
         }
@@ -147,6 +154,9 @@ def validate_study(study: Study, origin: str = "study") -> None:
         v = getattr(study, name)
         if not isinstance(v, int) or isinstance(v, bool) or v < 1:
             bad(f"study.{name}", f"{v!r} (must be an integer >= 1)")
+    v = study.substeps
+    if not isinstance(v, int) or isinstance(v, bool) or not 1 <= v <= 1000:
+        bad("study.substeps", f"{v!r} (must be an integer in [1, 1000])")
     if not isinstance(study.seed, int) or study.seed < 0:
         bad("study.seed", f"{study.seed!r} (must be an integer >= 0)")
     if not isinstance(study.duration_s, int | float) or not (0 < study.duration_s <= 3600):
@@ -328,13 +338,22 @@ def make_controller(name: str, plant: PlantParams | None = None) -> Callable[[],
     return lambda: _core.AdaptiveWeightedController(cfg)
 
 
-def simulate_run(study: dict, run: dict) -> dict:
-    """One run: build the plant, excitation and controller, simulate the record and rest, and
-    measure. Returns a flat dict (the run's axis values and its metrics)."""
-    from activeseat import reproduce
+#: How a run is simulated and measured: "cpp" streams the metrics in the C++ batch runner
+#: (cpp/sim/batch_runner.hpp, the default), "python" records every signal and measures with the
+#: metrics module (the reference the C++ path is tested against).
+ENGINES = ("cpp", "python")
+
+
+@lru_cache(maxsize=16)
+def _base_params(name: str) -> PlantParams:
+    return load_params(name)
+
+
+def _setup(study: dict, run: dict):
+    """The plant, excitation, controller factory, options and limits of ``run``."""
     from activeseat.sim import SimulationOptions
 
-    base = load_params(study["plant"])
+    base = _base_params(study["plant"])
     plant = scaled_plant(
         base,
         m_d_kg=run.get("m_d_kg"),
@@ -354,6 +373,7 @@ def simulate_run(study: dict, run: dict) -> dict:
     exc = make_excitation(run.get("excitation", "EM3"), study["duration_s"], seed)
     ctrl = make_controller(run.get("controller", "passive"), plant)
     opts = SimulationOptions()
+    opts.substeps = int(study.get("substeps", DEFAULT_SUBSTEPS))
     if "delay_s" in run:
         opts.delay.tau_s = run["delay_s"]
     opts.sensor_noise = _core.SensorNoise(
@@ -366,6 +386,20 @@ def simulate_run(study: dict, run: dict) -> dict:
         "x_max_m": plant.end_stop.x_max_m,
         "u_max_V": _u_max(run.get("controller", "passive")),
     }
+    return plant, exc, ctrl, opts, limits
+
+
+def simulate_run(study: dict, run: dict, engine: str = "cpp") -> dict:
+    """One run: build the plant, excitation and controller, simulate the record and rest, and
+    measure. Returns a flat dict (the run's axis values and its metrics). ``engine`` is one of
+    ENGINES; both give the same numbers to round-off (tests/python/test_campaign_batch.py)."""
+    if engine == "cpp":
+        return run_batch(study, [run], engine="cpp")[0]
+    if engine != "python":
+        raise ValueError(f"engine = '{engine}' (must be one of {', '.join(ENGINES)})")
+    from activeseat import reproduce
+
+    plant, exc, ctrl, opts, limits = _setup(study, run)
     case = reproduce.Case(run.get("controller", "passive"), plant, ctrl)
     t0 = time.perf_counter()
     r = reproduce.random_run(case, exc, exc.duration_s + REST_S, limits, opts)
@@ -397,9 +431,55 @@ def _u_max(controller: str) -> float:
     return math.inf if controller == "passive" else _controller_file(controller).controller.u_max_V
 
 
-def run_batch(study: dict, runs: list[dict]) -> list[dict]:
-    """Simulate ``runs`` one after the other (one task of an executor)."""
-    return [simulate_run(study, r) for r in runs]
+def _batch_run(study: dict, run: dict):
+    from activeseat import reproduce
+
+    plant, exc, ctrl, opts, limits = _setup(study, run)
+    opts.t_end_s = exc.duration_s + REST_S
+    return _core.BatchRun(
+        plant=plant,
+        excitation=exc,
+        controller=ctrl() if ctrl is not None else None,
+        options=opts,
+        record_s=exc.duration_s,
+        u_max_V=limits["u_max_V"],
+        settle_window_s=2.0,
+        settle_ratio=reproduce.SETTLE_RATIO,
+    )
+
+
+def _row(run: dict, m) -> dict:
+    ok = m.status == _core.SimulationStatus.ok
+    row = {**run, "ok": ok, "message": "" if ok else f"{m.status.name}: {m.message}"}
+    if ok:
+        row.update(
+            a_w_platform_m_per_s2=m.a_w_platform_m_per_s2,
+            a_w_seat_m_per_s2=m.a_w_seat_m_per_s2,
+            seat=m.seat,
+            vdv_seat_m_per_s175=m.vdv_seat_m_per_s175,
+            a8_m_per_s2=m.a_w_seat_m_per_s2,  # A(8) for an 8 h exposure at this a_w
+            peak_force_N=m.max_abs_actuator_force_N,
+            rms_force_N=m.force_rms_N,
+            max_abs_x_m=m.max_abs_deformation_m,
+            end_stop_hits=int(m.end_stop_hits),
+            end_stop_time_percent=m.end_stop_time_percent,
+            saturation_time_percent=m.saturation_time_percent,
+            stable=bool(m.settles),
+        )
+    row["wall_s"] = m.wall_time_s
+    return row
+
+
+def run_batch(study: dict, runs: list[dict], engine: str = "cpp") -> list[dict]:
+    """Simulate ``runs`` (one task of an executor). With ``engine="cpp"`` (default) the whole
+    batch runs in C++ with the GIL released and the metrics streamed while each run simulates;
+    ``"python"`` runs :func:`simulate_run` with the Python reference path one run at a time."""
+    if engine == "python":
+        return [simulate_run(study, r, engine="python") for r in runs]
+    if engine != "cpp":
+        raise ValueError(f"engine = '{engine}' (must be one of {', '.join(ENGINES)})")
+    batch = [_batch_run(study, r) for r in runs]
+    return [_row(r, m) for r, m in zip(runs, _core.run_batch(batch), strict=True)]
 
 
 # ---- executors ----------------------------------------------------------------------------------

@@ -14,6 +14,7 @@ void DefinePosterior(py::module_& m);
 void DefineDesign(py::module_& m);
 void DefineIdent(py::module_& m);
 void DefineControllerFile(py::module_& m);
+void DefineBatch(py::module_& m);
 }  // namespace activeseat::bindings
 
 PYBIND11_MODULE(_core, m) {
@@ -29,4 +30,5 @@ PYBIND11_MODULE(_core, m) {
   activeseat::bindings::DefineDesign(m);  // after Posterior (DesignSpec)
   activeseat::bindings::DefineIdent(m);
   activeseat::bindings::DefineControllerFile(m);  // last: binds design types not bound before
+  activeseat::bindings::DefineBatch(m);           // after Plant, Excitation, Sim, Runtime
 }
