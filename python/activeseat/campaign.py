@@ -54,6 +54,9 @@ CATEGORICAL_AXES = {
     "platform_acceleration column, truncated to duration_s)",
     "controller": '"passive", "default" (data/controllers/default.toml), "skyhook", or a '
     "controller file path",
+    "plant": 'a shipped parameter set ("paper_nominal", "paper_perturbed", "passive_seat": the '
+    "conventional seat with its damper and no actuator) or a params TOML path; replaces "
+    "study.plant, and the numeric plant axes scale it",
 }
 SAMPLINGS = ("grid", "lhs", "random")
 _NON_NEGATIVE = ("delay_s", "f_c_N", "displacement_noise_m", "acceleration_noise_m_per_s2")
@@ -219,6 +222,8 @@ def _check_value(axis: str, v: Any, where: str) -> None:
     try:
         if axis == "excitation":
             make_excitation(v, 1.0, 1)
+        elif axis == "plant":
+            _base_params(v)
         else:
             make_controller(v)
     except ValueError as exc:
@@ -353,7 +358,7 @@ def _setup(study: dict, run: dict):
     """The plant, excitation, controller factory, options and limits of ``run``."""
     from activeseat.sim import SimulationOptions
 
-    base = _base_params(study["plant"])
+    base = _base_params(run.get("plant", study["plant"]))
     plant = scaled_plant(
         base,
         m_d_kg=run.get("m_d_kg"),

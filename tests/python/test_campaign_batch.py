@@ -94,3 +94,30 @@ def test_substeps_is_a_validated_study_setting():
         campaign.load_study(spec)
     spec["study"]["substeps"] = 2
     assert campaign.load_study(spec).to_dict()["substeps"] == 2
+
+
+def test_plant_is_a_categorical_axis():
+    spec = {
+        "study": {"name": "plants", "sampling": "grid", "duration_s": 4.0, "seed": 2},
+        "axes": {
+            "plant": ["paper_nominal", "passive_seat"],
+            "m_d_kg": {"min": 60.0, "max": 90.0, "points": 2},
+            "controller": ["passive"],
+            "excitation": ["EM3"],
+        },
+    }
+    df = campaign.run_study(spec, executor="serial", progress=False).results
+    assert sorted(df["plant"].unique()) == ["paper_nominal", "passive_seat"]
+    assert df["ok"].all() and len(df) == 4
+    # Each row is the run of its own plant: the Python reference with that plant set loaded.
+    study = campaign.load_study(spec).to_dict()
+    for _, row in df.iterrows():
+        run = {k: row[k] for k in ("plant", "m_d_kg", "controller", "excitation")}
+        ref = campaign.simulate_run(study, run, engine="python")
+        assert math.isclose(row["seat"], ref["seat"], rel_tol=1e-10)
+        assert math.isclose(row["max_abs_x_m"], ref["max_abs_x_m"], rel_tol=1e-10)
+    seat = df.groupby("plant")["seat"].mean()
+    assert seat["paper_nominal"] != seat["passive_seat"]
+    spec["axes"]["plant"] = ["paper_nominal", "no_such_seat"]
+    with pytest.raises(ValueError, match=r"axes\.plant\[1\]"):
+        campaign.load_study(spec)
