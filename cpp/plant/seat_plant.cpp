@@ -4,6 +4,21 @@
 #include <cmath>
 
 namespace activeseat {
+namespace {
+
+// The end-stop law of SeatPlant::EndStopForce; file-local so that the right-hand side inlines it
+// (a public member function of a -fPIC library is called through the PLT).
+inline double EndStopForceOf(const EndStopParams& es, double x_contact, double x,
+                             double xdot) noexcept {
+  const double depth = std::abs(x) - x_contact;
+  if (depth <= 0.0) return 0.0;
+  const double sgn = x > 0.0 ? 1.0 : -1.0;
+  const double engage = std::min(1.0, depth / es.damping_ramp_m);
+  const double push = es.k_stop_N_per_m * depth + es.c_stop_N_s_per_m * engage * sgn * xdot;
+  return sgn * std::max(0.0, push);
+}
+
+}  // namespace
 
 SeatPlant::SeatPlant(const PlantParams& params) : p_(params), scissor_(params.scissor) {
   Validate(p_);
@@ -26,13 +41,7 @@ double SeatPlant::ElasticForce(double x) const noexcept {
 }
 
 double SeatPlant::EndStopForce(double x, double xdot) const noexcept {
-  const auto& es = p_.end_stop;
-  const double depth = std::abs(x) - x_contact_;
-  if (depth <= 0.0) return 0.0;
-  const double sgn = x > 0.0 ? 1.0 : -1.0;
-  const double engage = std::min(1.0, depth / es.damping_ramp_m);
-  const double push = es.k_stop_N_per_m * depth + es.c_stop_N_s_per_m * engage * sgn * xdot;
-  return sgn * std::max(0.0, push);
+  return EndStopForceOf(p_.end_stop, x_contact_, x, xdot);
 }
 
 double SeatPlant::ForceGain(double x) const noexcept {
@@ -47,8 +56,9 @@ double SeatPlant::ActuatorForce(const PlantState& s, double u_delayed) const noe
   return std::clamp(f, -p_.actuator.F_max_N, p_.actuator.F_max_N);
 }
 
-double SeatPlant::NonFrictionForce(const PlantState& s, double u_delayed,
-                                   PlantOutputs* out) const noexcept {
+// `inline`: private and used only in this file, so the right-hand side can inline it.
+inline double SeatPlant::NonFrictionForce(const PlantState& s, double u_delayed,
+                                          PlantOutputs* out) const noexcept {
   const double x = s[kDeformation];
   const double v = s[kDeformationRate];
   const auto& ds = p_.driver_seat;
@@ -72,7 +82,7 @@ double SeatPlant::NonFrictionForce(const PlantState& s, double u_delayed,
   double f_damp = p_.suspension.c_viscous_N_s_per_m * v;
   if (p_.bouc_wen.enabled)
     f_damp += BoucWenForce(v, s[kHysteresis], p_.bouc_wen.c_h_N_s_per_m, p_.bouc_wen.alpha_N_per_m);
-  const double f_stop = EndStopForce(x, v);
+  const double f_stop = EndStopForceOf(p_.end_stop, x_contact_, x, v);
   double f_act = 0.0;
   if (p_.actuator.enabled) {
     const double u_eff = lowpass_rad_per_s_ > 0.0 ? s[kFilteredCommand] : u_delayed;

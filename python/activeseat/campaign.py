@@ -3,8 +3,12 @@
 A study (a TOML file or a dict, see :class:`Study`) names axes. Categorical axes (a list of
 values: excitations, controllers, or explicit numbers) are crossed; continuous axes
 (``{min, max}``) are sampled on a grid (``points`` per axis), by Latin hypercube or uniformly at
-random, with a seed. Every run is one nonlinear simulation in C++ (``activeseat.simulate``), and
-runs are batched (``batch_size`` per task) so that the scheduler sees few, long tasks. Executors
+random, with a seed. Every run is one nonlinear simulation of the record and a rest, and runs are
+batched (``batch_size`` per task) so that the scheduler sees few, long tasks. A batch runs in C++
+(``_core.run_batch``, cpp/sim/batch_runner.hpp) with the GIL released, and the metrics are
+streamed while each run simulates (no signal is stored); ``engine="python"`` of
+:func:`run_batch` / :func:`simulate_run` is the reference path (``simulate`` and the metrics
+module on the recorded signals), equal to round-off. Executors
 share one interface: a local process pool (default), threads, Dask distributed or Ray (optional
 extras ``activeseat[dask]``, ``activeseat[ray]``).
 
@@ -85,9 +89,11 @@ class Study:
     seed: int = 1
     duration_s: float = 60.0
     batch_size: int = 8
-    #: RK4 steps per 2 ms sample (1–1000). The default 8 agrees with the CVODE reference to
-    #: round-off in the campaign metrics; fewer steps are faster and less accurate (BENCHMARKS.md,
-    #: "Campaigns": measured SEAT and max |x| errors against CVODE per setting).
+    #: RK4 steps per 2 ms sample (1–1000), a speed/accuracy setting of the whole study. Largest
+    #: relative difference from the CVODE reference over EM3 and 6 m/s² random runs (SEAT, a_w,
+    #: VDV, max |x|, peak force; bench/bench_campaign_accuracy.py, BENCHMARKS.md "Campaigns"):
+    #: 8 (default) ≤ 3e-7, 4 ≤ 3e-6, 2 ≤ 2e-5, 1 ≤ 3e-4; end-stop hit counts, saturation time and
+    #: the stability verdict were identical. The run time is about proportional to substeps + 1.
     substeps: int = DEFAULT_SUBSTEPS
     axes: dict[str, Any] = field(default_factory=dict)
     targets: dict[str, float] = field(
