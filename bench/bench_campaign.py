@@ -77,6 +77,7 @@ def main() -> None:
         ("serial, cpp engine", "serial", 1),
         ("local, 1 worker", "local", 1),
         ("local, 2 workers", "local", 2),
+        ("threads, 2 workers", "threads", 2),
     ):
         wall, n = timed(big, ex, w)
         rows[name] = (wall, n)
@@ -93,8 +94,12 @@ def main() -> None:
     )
     if args.full:
         full = study(10_000, args.duration, 50, args.substeps)
-        wall, n = timed(full, "local", 2)
-        print(f"actual: {n} runs x {args.duration:g} s on 2 workers in {wall / 60:.2f} min")
+        for ex in ("local", "threads"):
+            wall, n = timed(full, ex, 2)
+            print(
+                f"actual: {n} runs x {args.duration:g} s on 2 {ex} workers in {wall / 60:.2f} min"
+                f" (load {load()})"
+            )
     if not args.no_cluster:
         # Overhead per run: many short runs, one run per task.
         short = study(64, 2.0, 1, args.substeps)
