@@ -19,7 +19,7 @@ class StreamingStats {
     const double a2 = a * a;
     sum_squares_ += a2;
     sum_fourth_ += a2 * a2;
-    if (!(std::abs(a) <= peak_)) peak_ = std::abs(a);  // also propagates NaN
+    if (std::abs(a) > peak_) peak_ = std::abs(a);
     ++count_;
   }
   std::size_t count() const noexcept { return count_; }
