@@ -148,8 +148,9 @@ void VirtualRig::HandleExcitation(const std::uint8_t* buf, const void* from) {
     try {
       mix_->Start(MakeExcitationFromSpec(spec, duration), spec, t_next,
                   std::isnan(duration) ? INFINITY : duration, 0.5);
-      std::fprintf(events_, "virtual-rig: excitation %s started at tick %llu\n", spec.c_str(),
-                   static_cast<unsigned long long>(stats_.ticks));
+      // The start instant is t_next (rig time; sample `ticks + 2` of the platform).
+      std::fprintf(events_, "virtual-rig: excitation %s starts at t = %.6f s (tick %llu)\n",
+                   spec.c_str(), t_next, static_cast<unsigned long long>(stats_.ticks + 2));
     } catch (const ConfigError& e) {
       r.status = 1;
       std::fprintf(events_, "virtual-rig: excitation refused: %s\n", e.what());

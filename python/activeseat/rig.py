@@ -122,6 +122,9 @@ class RigClient:
             self._sock.sendall(line)
         except (BrokenPipeError, ConnectionResetError) as e:
             raise ConnectionError(f"{self.socket_path}: {e}") from None
+        return self._read_reply()
+
+    def _read_reply(self) -> dict:
         raw = self._readline()
         try:
             reply = json.loads(raw)
@@ -142,6 +145,9 @@ class RigClient:
             if value is not None:
                 payload[key] = value
         reply = self.send_raw(json.dumps(payload).encode())
+        # A reply to an earlier request that timed out arrives late, before this one: drop it.
+        while isinstance(reply.get("id"), int) and 0 < reply["id"] < rid:
+            reply = self._read_reply()
         if reply.get("id") != rid:
             raise RigError(cmd, "internal", f"reply id {reply.get('id')!r} != request id {rid}")
         if reply.get("ok") is True:
@@ -355,12 +361,13 @@ def start_daemon(
     config: str | os.PathLike,
     *args: str,
     socket_path: str | os.PathLike,
-    allow_non_rt: bool = True,
+    allow_non_rt: bool = False,
     timeout_s: float = 15.0,
 ) -> RigProcess:
     """Starts ``activeseatd --config CONFIG [--allow-non-rt] ARGS`` and waits until its control
     socket ``socket_path`` answers ``status``. Raises RuntimeError with the daemon's last stderr
-    lines if it exits first."""
+    lines if it exits first. ``allow_non_rt`` lets the daemon drive real hardware without
+    SCHED_FIFO and locked memory (not needed for the sim backend or a box on loopback)."""
     exe = find_executable("activeseatd")
     argv = [exe, "--config", str(config), *(["--allow-non-rt"] if allow_non_rt else []), *args]
     proc = RigProcess(argv, "activeseatd")

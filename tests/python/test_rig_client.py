@@ -95,6 +95,23 @@ def test_client_times_out_on_a_silent_daemon(tmp_path):
         srv.close()
 
 
+def test_a_late_reply_after_a_timeout_is_dropped(tmp_path):
+    """The daemon answered request 1 after the client gave up; request 2 must get its own reply,
+    not the stale one."""
+    late = b'{"id": 1, "ok": true, "result": {"state": "stale"}}\n'
+    fresh = b'{"id": 2, "ok": true, "result": {"state": "idle"}}\n'
+    srv, t, received = _one_shot_server(tmp_path / "l.sock", [b"", late + fresh])
+    try:
+        with rig.RigClient(tmp_path / "l.sock", timeout_s=0.3) as c:
+            with pytest.raises(TimeoutError):
+                c.status()
+            assert c.status() == {"state": "idle"}
+    finally:
+        t.join(5)
+        srv.close()
+    assert received == [b'{"id": 1, "cmd": "status"}', b'{"id": 2, "cmd": "status"}']
+
+
 def test_start_log_rejects_an_unknown_format_before_sending(tmp_path):
     srv, t, received = _one_shot_server(tmp_path / "f.sock", [])
     try:

@@ -113,7 +113,10 @@ def test_hdf5_telemetry_loads_with_every_cycle(hdf5_log):
     assert list(data.columns) == meta["columns"]
     np.testing.assert_array_equal(data["cycle"], np.arange(4000))
     np.testing.assert_array_equal(np.diff(data["sequence"]), 1)  # lock-step: no gap
-    np.testing.assert_allclose(np.diff(data["time"]), 0.002, rtol=1e-9)
+    # The time column is the loop's sample time; in lock-step it must follow the box's own
+    # clock (t_device_ns, stamped by the virtual rig), an independent time base.
+    t_dev = data["t_device_ns"].to_numpy() / 1e9
+    np.testing.assert_allclose(data["time"] - data["time"][0], t_dev - t_dev[0], atol=1e-9)
     # The columns are the physical signals: x = x_s − x_b, the command is 0 V when disabled.
     np.testing.assert_allclose(
         data["deformation"], data["seat_displacement"] - data["platform_displacement"], atol=1e-15
@@ -167,12 +170,7 @@ def test_rig_client_drives_the_real_daemon(tmp_path):
         "[sim]\nsine_amplitude_m = 0.0\n[rt]\npriority = 0\n"
         f'[log]\ndir = "{tmp_path}"\n[control]\nsocket = "{sock}"\n'
     )
-    # (Started here rather than with rig.start_daemon, whose RigProcess leaves its stderr pipe
-    # open, which pytest reports as an unraisable ResourceWarning.)
-    proc = subprocess.Popen(
-        [str(_binary("activeseatd")), "--config", str(cfg)], stderr=subprocess.PIPE, text=True
-    )
-    _call(sock, {"cmd": "status"})  # waits for the socket
+    proc = rig.start_daemon(cfg, socket_path=sock)  # returns once the socket answers
     with rig.RigClient(sock) as client:
         st = client.status()
         assert st["state"] == "idle" and st["backend"] == "sim" and st["pid"] == proc.pid
@@ -199,6 +197,5 @@ def test_rig_client_drives_the_real_daemon(tmp_path):
         peak = log.data["platform_displacement"].abs().max()
         assert peak == pytest.approx(1.0 / (2 * np.pi * 2.0) ** 2, abs=2e-5)
         client.shutdown()
-    _, err = proc.communicate(timeout=30)
-    assert proc.returncode == 0, err
-    assert "start_excitation sine:2:1.0" in err  # the event log
+    proc.wait_for_event("start_excitation sine:2:1.0")  # the event log on stderr
+    assert proc.stop(timeout_s=30) == 0, "\n".join(proc.events[-10:])
