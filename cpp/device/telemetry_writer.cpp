@@ -1,9 +1,12 @@
 #include "device/telemetry_writer.hpp"
 
+#include <fcntl.h>
 #include <hdf5.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -28,6 +31,8 @@ constexpr std::size_t kChunkRows = 4096;
 
 }  // namespace
 
+void DisableHdf5CleanupAtExit() { H5dont_atexit(); }
+
 std::string UtcNowIso() {
   const auto now = std::chrono::system_clock::now();
   const std::time_t t = std::chrono::system_clock::to_time_t(now);
@@ -44,7 +49,7 @@ std::string UtcNowIso() {
 const std::vector<TelemetryColumn>& TelemetryColumns() {
   using R = LogRecord;
   static const std::vector<TelemetryColumn> cols = {
-      {"time", "s", [](const R& r, double T) { return D(r.cycle) * T; }},
+      {"time", "s", [](const R& r, double T) { return D(r.cycle + r.missed_total) * T; }},
       {"deformation", "m", [](const R& r, double) { return r.sample.stroke_m(); }},
       {"platform_displacement", "m",
        [](const R& r, double) { return r.sample.platform_displacement_m; }},
@@ -109,6 +114,10 @@ struct TelemetryWriter::File {
   json meta;
   std::uint64_t records = 0;
   std::uint64_t overflows_at_open = 0;
+  bool failed = false;        // a write to this file failed: rows after it are dropped, not counted
+  std::string error;          // the first failure
+  std::uint64_t dropped = 0;  // rows not in the file because of the failure
+  std::uint64_t durable = 0;  // rows in the file at the last successful flush
   std::chrono::steady_clock::time_point last_flush;
   // HDF5
   hid_t file = -1;
@@ -120,28 +129,52 @@ struct TelemetryWriter::File {
   std::FILE* part = nullptr;
   std::string part_path;
 
-  ~File() {
-    for (hid_t d : datasets)
-      if (d >= 0) H5Dclose(d);
-    if (group >= 0) H5Gclose(group);
-    if (file >= 0) H5Fclose(file);
-    if (part) std::fclose(part);
+  ~File() { CloseHandles(); }
+  /// Closes every handle; false if closing the HDF5 file or the part file failed (the last
+  /// buffered data did not reach the disk).
+  bool CloseHandles() {
+    bool ok = true;
+    for (hid_t& d : datasets)
+      if (d >= 0) {
+        ok = H5Dclose(d) >= 0 && ok;
+        d = -1;
+      }
+    if (group >= 0) ok = H5Gclose(group) >= 0 && ok;
+    group = -1;
+    if (file >= 0) ok = H5Fclose(file) >= 0 && ok;
+    file = -1;
+    if (part) ok = std::fclose(part) == 0 && ok;
+    part = nullptr;
+    return ok;
   }
 };
 
 namespace {
 
-void WriteStringAttribute(hid_t obj, const char* name, const std::string& value) {
-  if (H5Aexists(obj, name) > 0) H5Adelete(obj, name);
+// Writes (or replaces) a scalar UTF-8 string attribute; false on any failure. A replacement is
+// written under a temporary name first and renamed over the old one only once it is complete,
+// so a failure leaves the old attribute in place.
+bool WriteStringAttribute(hid_t obj, const char* name, const std::string& value) {
+  const bool replace = H5Aexists(obj, name) > 0;
+  const std::string tmp = std::string(name) + ".new";
+  if (H5Aexists(obj, tmp.c_str()) > 0) H5Adelete(obj, tmp.c_str());
+  const char* target = replace ? tmp.c_str() : name;
   const hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, std::max<std::size_t>(1, value.size()));
-  H5Tset_cset(type, H5T_CSET_UTF8);
+  bool ok = type >= 0 && H5Tset_size(type, std::max<std::size_t>(1, value.size())) >= 0 &&
+            H5Tset_cset(type, H5T_CSET_UTF8) >= 0;
   const hid_t space = H5Screate(H5S_SCALAR);
-  const hid_t attr = H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
-  H5Awrite(attr, type, value.c_str());
-  H5Aclose(attr);
-  H5Sclose(space);
-  H5Tclose(type);
+  const hid_t attr =
+      ok && space >= 0 ? H5Acreate2(obj, target, type, space, H5P_DEFAULT, H5P_DEFAULT) : -1;
+  ok = attr >= 0 && H5Awrite(attr, type, value.c_str()) >= 0;
+  if (attr >= 0) ok = H5Aclose(attr) >= 0 && ok;
+  if (space >= 0) H5Sclose(space);
+  if (type >= 0) H5Tclose(type);
+  if (!ok) {
+    if (replace && H5Aexists(obj, tmp.c_str()) > 0) H5Adelete(obj, tmp.c_str());
+    return false;
+  }
+  if (replace) ok = H5Adelete(obj, name) >= 0 && H5Arename(obj, tmp.c_str(), name) >= 0;
+  return ok;
 }
 
 bool FlushHdf5Rows(TelemetryWriter* /*unused*/, std::uint64_t* written,
@@ -152,15 +185,16 @@ bool FlushHdf5Rows(TelemetryWriter* /*unused*/, std::uint64_t* written,
   for (std::size_t c = 0; c < datasets.size(); ++c) {
     const hsize_t size[1] = {static_cast<hsize_t>(*written + k)};
     ok = ok && H5Dset_extent(datasets[c], size) >= 0;
-    const hid_t fspace = H5Dget_space(datasets[c]);
+    const hid_t fspace = ok ? H5Dget_space(datasets[c]) : -1;
     const hsize_t start[1] = {static_cast<hsize_t>(*written)};
     const hsize_t count[1] = {static_cast<hsize_t>(k)};
-    H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
+    ok = ok && fspace >= 0 &&
+         H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr) >= 0;
     const hid_t mspace = H5Screate_simple(1, count, nullptr);
     ok = ok && H5Dwrite(datasets[c], H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT,
                         buffers[c].data()) >= 0;
     H5Sclose(mspace);
-    H5Sclose(fspace);
+    if (fspace >= 0) H5Sclose(fspace);
     buffers[c].clear();
   }
   *written += k;
@@ -214,16 +248,25 @@ void TelemetryWriter::Stop() {
 }
 
 void TelemetryWriter::Loop() {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // per thread: failures are reported, not printed
   std::unique_lock<std::mutex> lk(mu_);
   while (!stop_) {
     DrainLocked();
     if (file_ && std::chrono::steady_clock::now() - file_->last_flush >
                      std::chrono::duration<double>(flush_interval_s_)) {
-      if (file_->format == LogFormat::kHdf5) {
-        FlushHdf5Rows(nullptr, &file_->written, file_->datasets, file_->buffers);
-        H5Fflush(file_->file, H5F_SCOPE_GLOBAL);
-      } else {
-        std::fflush(file_->part);
+      if (!file_->failed) {
+        if (file_->format == LogFormat::kHdf5) {
+          if (!FlushHdf5Rows(nullptr, &file_->written, file_->datasets, file_->buffers))
+            FailLocked("writing rows");
+          else if (H5Fflush(file_->file, H5F_SCOPE_GLOBAL) < 0)
+            FailLocked("flushing the HDF5 file");
+          else
+            file_->durable = file_->records;
+        } else if (std::fflush(file_->part) != 0) {
+          FailLocked(std::string("writing ") + file_->part_path + ": " + std::strerror(errno));
+        } else {
+          file_->durable = file_->records;
+        }
       }
       file_->last_flush = std::chrono::steady_clock::now();
     }
@@ -257,21 +300,31 @@ void TelemetryWriter::DrainLocked() {
           std::min<std::int64_t>(lat / stats_.jitter_bin_ns, kJitterBins - 1))];
       ++fine_hist_[static_cast<std::size_t>(
           std::min<std::int64_t>(lat / 1000, static_cast<std::int64_t>(kFineBins) - 1))];
-      if (file_) {
+      if (file_ && file_->failed) {
+        ++file_->dropped;
+      } else if (file_) {
         if (file_->format == LogFormat::kHdf5) {
           for (std::size_t c = 0; c < cols.size(); ++c)
             file_->buffers[c].push_back(cols[c].value(r, period_s_));
-          if (file_->buffers[0].size() >= kChunkRows)
-            FlushHdf5Rows(nullptr, &file_->written, file_->datasets, file_->buffers);
+          ++file_->records;
+          if (file_->buffers[0].size() >= kChunkRows &&
+              !FlushHdf5Rows(nullptr, &file_->written, file_->datasets, file_->buffers))
+            FailLocked("writing rows");
         } else {
           char buf[64];
+          bool ok = true;
           for (std::size_t c = 0; c < cols.size(); ++c) {
             std::snprintf(buf, sizeof buf, c + 1 < cols.size() ? "%.17g," : "%.17g\n",
                           cols[c].value(r, period_s_));
-            std::fputs(buf, file_->part);
+            ok = std::fputs(buf, file_->part) >= 0 && ok;
+          }
+          if (ok) {
+            ++file_->records;
+          } else {
+            ++file_->dropped;
+            FailLocked(std::string("writing ") + file_->part_path + ": " + std::strerror(errno));
           }
         }
-        ++file_->records;
       }
     }
     latest_ = batch_[n - 1];
@@ -290,6 +343,9 @@ void TelemetryWriter::Open(const std::string& path, LogFormat format,
     extra = json::parse(metadata_json, nullptr, false);
     if (!extra.is_object()) throw ConfigError("metadata", "is not a JSON object");
   }
+  struct stat sb {};
+  if (::lstat(path.c_str(), &sb) == 0)
+    throw ConfigError("path", "= \"" + path + "\" (exists; logs are never overwritten)");
   DrainLocked();  // records before this call do not belong to the file
   auto f = std::make_unique<File>();
   f->format = format;
@@ -314,9 +370,15 @@ void TelemetryWriter::Open(const std::string& path, LogFormat format,
   f->meta = meta;
   if (format == LogFormat::kHdf5) {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-    f->file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    // File format of HDF5 1.8 (readable by every h5py 3.x): attributes larger than 64 KiB go
+    // to dense storage, so the metadata (config, controller file, events) has no size cap.
+    const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18);
+    f->file = H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl);  // never overwrites
+    H5Pclose(fapl);
     if (f->file < 0) throw ConfigError("path", "= \"" + path + "\" (cannot create the HDF5 file)");
     f->group = H5Gcreate2(f->file, "signals", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    if (f->group < 0) throw ConfigError("path", "= \"" + path + "\" (cannot create /signals)");
     const hsize_t dims[1] = {0}, maxdims[1] = {H5S_UNLIMITED}, chunk[1] = {kChunkRows};
     for (const auto& c : cols) {
       const hid_t space = H5Screate_simple(1, dims, maxdims);
@@ -328,16 +390,20 @@ void TelemetryWriter::Open(const std::string& path, LogFormat format,
       H5Sclose(space);
       if (ds < 0)
         throw ConfigError("path", "= \"" + path + "\" (cannot create /signals/" + c.name + ")");
-      WriteStringAttribute(ds, "unit", c.unit);
       f->datasets.push_back(ds);
+      if (!WriteStringAttribute(ds, "unit", c.unit))
+        throw ConfigError("path", "= \"" + path + "\" (cannot write /signals/" + c.name + " unit)");
       f->buffers.emplace_back();
       f->buffers.back().reserve(kChunkRows);
     }
-    WriteStringAttribute(f->file, "metadata", meta.dump());
-    H5Fflush(f->file, H5F_SCOPE_GLOBAL);
+    if (!WriteStringAttribute(f->file, "metadata", meta.dump()) ||
+        H5Fflush(f->file, H5F_SCOPE_GLOBAL) < 0)
+      throw ConfigError("path", "= \"" + path + "\" (cannot write the metadata)");
   } else {
     f->part_path = path + ".part";
-    f->part = std::fopen(f->part_path.c_str(), "w");
+    const int fd = ::open(f->part_path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    f->part = fd >= 0 ? ::fdopen(fd, "w") : nullptr;
+    if (fd >= 0 && !f->part) ::close(fd);
     if (!f->part)
       throw ConfigError("path", "= \"" + path + "\" (cannot create " + f->part_path + ": " +
                                     std::strerror(errno) + ")");
@@ -345,53 +411,113 @@ void TelemetryWriter::Open(const std::string& path, LogFormat format,
   f->last_flush = std::chrono::steady_clock::now();
   events_.clear();
   file_ = std::move(f);
-  last_ = TelemetryFileStatus{true, path, 0, 0};
+  last_ = TelemetryFileStatus{};
+  last_.active = true;
+  last_.path = path;
+}
+
+void TelemetryWriter::FailLocked(const std::string& what) {
+  if (!file_ || file_->failed) return;
+  file_->failed = true;
+  // Rows since the last successful flush may be lost in the library's buffers: only the rows
+  // known to be in the file count as written.
+  file_->dropped += file_->records - file_->durable;
+  file_->records = file_->durable;
+  file_->error = "telemetry: " + what + " of " + file_->path +
+                 " failed; the log is incomplete (rows from now on are dropped)";
+  failed_ = true;
+  if (error_.empty()) error_ = file_->error;
+  std::fprintf(errors_, "activeseatd: error: %s\n", file_->error.c_str());
+  std::fflush(errors_);
+  AddEventLocked(file_->error);
 }
 
 void TelemetryWriter::CloseLocked(TelemetryFileStatus* st) {
   File& f = *file_;
   const std::uint64_t overflows = ring_.overflows() - f.overflows_at_open;
+  if (f.format == LogFormat::kHdf5 && !f.failed) {
+    if (!FlushHdf5Rows(nullptr, &f.written, f.datasets, f.buffers)) FailLocked("writing rows");
+  } else if (f.format == LogFormat::kCsv && !f.failed && std::fflush(f.part) != 0) {
+    FailLocked("writing " + f.part_path + ": " + std::strerror(errno));
+  }
+  // Events of the failure (if any) are in events_ now, before the metadata is written.
   f.meta["records"] = f.records;
   f.meta["log_overflows"] = overflows;
   f.meta["end_utc"] = UtcNowIso();
   f.meta["events"] = events_;
-  f.meta["complete"] = true;
-  bool ok = true;
+  f.meta["complete"] = !f.failed;
+  if (f.failed) {
+    f.meta["write_error"] = f.error;
+    f.meta["rows_dropped"] = f.dropped;
+  }
+  std::string late_error;  // a failure the file itself cannot record
   if (f.format == LogFormat::kHdf5) {
-    ok = FlushHdf5Rows(nullptr, &f.written, f.datasets, f.buffers);
-    WriteStringAttribute(f.file, "metadata", f.meta.dump());
+    if (!WriteStringAttribute(f.file, "metadata", f.meta.dump()))
+      late_error = "writing the metadata attribute";
+    if (!f.CloseHandles() && late_error.empty()) late_error = "closing the HDF5 file";
   } else {
-    std::fclose(f.part);
-    f.part = nullptr;
+    bool ok = f.CloseHandles();
+    if (!ok) late_error = "writing " + f.part_path + ": " + std::strerror(errno);
     const std::string tmp = f.path + ".tmp";
-    std::FILE* out = std::fopen(tmp.c_str(), "w");
-    std::FILE* in = std::fopen(f.part_path.c_str(), "r");
-    if (out && in) {
+    const int fd = ok ? ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644) : -1;
+    std::FILE* out = fd >= 0 ? ::fdopen(fd, "w") : nullptr;
+    if (fd >= 0 && !out) ::close(fd);
+    std::FILE* in = ok ? std::fopen(f.part_path.c_str(), "r") : nullptr;
+    if (ok && (!out || !in)) {
+      ok = false;
+      late_error = "creating " + tmp + ": " + std::strerror(errno);
+    }
+    if (ok) {
       for (auto it = f.meta.begin(); it != f.meta.end(); ++it)
-        std::fprintf(out, "# %s = %s\n", it.key().c_str(), it.value().dump().c_str());
+        ok =
+            std::fprintf(out, "# %s = %s\n", it.key().c_str(), it.value().dump().c_str()) > 0 && ok;
       const auto& cols = TelemetryColumns();
       for (std::size_t c = 0; c < cols.size(); ++c)
-        std::fprintf(out, c + 1 < cols.size() ? "%s," : "%s\n", cols[c].name);
+        ok = std::fprintf(out, c + 1 < cols.size() ? "%s," : "%s\n", cols[c].name) > 0 && ok;
       char buf[65536];
       std::size_t n;
       while ((n = std::fread(buf, 1, sizeof buf, in)) > 0)
         ok = ok && std::fwrite(buf, 1, n, out) == n;
-      ok = ok && std::fflush(out) == 0 && ::fsync(fileno(out)) == 0;
-    } else {
-      ok = false;
+      ok = ok && !std::ferror(in) && std::fflush(out) == 0 && ::fsync(fileno(out)) == 0;
+      if (!ok) late_error = "writing " + tmp + ": " + std::strerror(errno);
     }
     if (in) std::fclose(in);
-    if (out) std::fclose(out);
+    if (out && std::fclose(out) != 0 && ok) {
+      ok = false;
+      late_error = "writing " + tmp + ": " + std::strerror(errno);
+    }
     if (ok) {
-      ok = std::rename(tmp.c_str(), f.path.c_str()) == 0;
-      if (ok) std::remove(f.part_path.c_str());
+      // link, not rename: a file that appeared at the path meanwhile is never replaced.
+      if (::link(tmp.c_str(), f.path.c_str()) == 0) {
+        std::remove(tmp.c_str());
+        std::remove(f.part_path.c_str());
+      } else {
+        late_error = "moving " + tmp + " to the log path: " + std::strerror(errno);
+      }
+    } else if (out) {
+      std::remove(tmp.c_str());  // the rows stay in the part file
     }
   }
-  last_ = TelemetryFileStatus{false, f.path, f.records, overflows};
-  file_.reset();  // closes the HDF5 handles
+  if (!late_error.empty()) {
+    if (!f.failed)
+      FailLocked(late_error);
+    else {
+      f.error += "; then " + late_error + " failed";
+      std::fprintf(errors_, "activeseatd: error: telemetry: %s of %s failed\n", late_error.c_str(),
+                   f.path.c_str());
+      std::fflush(errors_);
+    }
+  }
+  last_ = TelemetryFileStatus{};
+  last_.path = f.path;
+  last_.records = f.records;
+  last_.overflows = overflows;
+  last_.ok = !f.failed;
+  last_.error = f.error;
+  last_.dropped = f.dropped;
+  file_.reset();
   events_.clear();
   *st = last_;
-  if (!ok) AddEventLocked("telemetry: writing " + last_.path + " failed");
 }
 
 TelemetryFileStatus TelemetryWriter::Close() {
@@ -422,6 +548,9 @@ TelemetryFileStatus TelemetryWriter::file_status() const {
   if (file_) {
     st.records = file_->records;
     st.overflows = ring_.overflows() - file_->overflows_at_open;
+    st.ok = !file_->failed;
+    st.error = file_->error;
+    st.dropped = file_->dropped;
   }
   return st;
 }
@@ -446,6 +575,21 @@ TelemetryStats TelemetryWriter::stats() const {
   s.latency_p50_ns = pct(0.5);
   s.latency_p99_ns = pct(0.99);
   return s;
+}
+
+bool TelemetryWriter::log_failed() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return failed_;
+}
+
+std::string TelemetryWriter::log_error() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return error_;
+}
+
+void TelemetryWriter::SetErrorStream(std::FILE* errors) {
+  std::lock_guard<std::mutex> lk(mu_);
+  errors_ = errors ? errors : stderr;
 }
 
 bool TelemetryWriter::latest(LogRecord* out) const {

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
+#include <cstdio>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -25,14 +26,16 @@ struct TelemetryColumn {
   double (*value)(const LogRecord& r, double period_s);
 };
 
-/// The columns, in file order: time (cycle·T_s, s), deformation (x_s − x_b), platform_displacement,
-/// seat_displacement, seat_acceleration, driver_acceleration, command (the command sent, V;
-/// 0 with the drive disabled), then the loop's bookkeeping (cycle, sequence, timestamps [ns],
-/// latency_ns, exec_ns, missed_cycles, read_status, write_status, status bits, drive_enable,
-/// dac_counts), the supervisor's (supervisor_state, faults, latched_faults, ramp_gain) and the
-/// controller's (controller_command, controller_status, rho, controller_deformation_rate,
-/// controller_acceleration, controller_x3, controller_x4, controller_command_unsaturated,
-/// controller_enable_gain). Enum columns hold the C++ enum values (docs/rig.md lists them).
+/// The columns, in file order: time ((cycle + Σ missed cycles)·T_s, s: the cycle's slot, so
+/// periods skipped by an overrun leave a gap instead of compressing the time axis), deformation
+/// (x_s − x_b), platform_displacement, seat_displacement, seat_acceleration, driver_acceleration,
+/// command (the command sent, V; 0 with the drive disabled), then the loop's bookkeeping (cycle,
+/// sequence, timestamps [ns], latency_ns, exec_ns, missed_cycles, read_status, write_status, status
+/// bits, drive_enable, dac_counts), the supervisor's (supervisor_state, faults, latched_faults,
+/// ramp_gain) and the controller's (controller_command, controller_status, rho,
+/// controller_deformation_rate, controller_acceleration, controller_x3, controller_x4,
+/// controller_command_unsaturated, controller_enable_gain). Enum columns hold the C++ enum values
+/// (docs/rig.md lists them).
 const std::vector<TelemetryColumn>& TelemetryColumns();
 
 /// Loop statistics computed by the writer from every record it drained (so they can be read from
@@ -59,12 +62,22 @@ struct TelemetryFileStatus {
   std::string path;             ///< "" if never logged
   std::uint64_t records = 0;    ///< records written to it
   std::uint64_t overflows = 0;  ///< ring overflows while it was open
+  /// False once a write to the file failed (ENOSPC, EFBIG, EIO, ...): the file is incomplete,
+  /// `error` says what failed, rows drained after the failure are dropped (`dropped`) and not
+  /// counted in `records`. Rows counted before the failure may still be partly lost in the
+  /// HDF5/stdio buffers that could not be written.
+  bool ok = true;
+  std::string error;
+  std::uint64_t dropped = 0;
 };
 
 /// Drains a LogRing<LogRecord> on a writer thread, all the time (records are counted into the
 /// statistics even when no file is open); while a file is open every drained record is written
-/// to it. Lossless: the only loss is the ring's overflow, which is counted (stats, status, the
-/// file's metadata `log_overflows`), never silent. HDF5 files: root attribute `metadata` (JSON),
+/// to it. Never silently lossy: ring overflows are counted (stats, status, the file's metadata
+/// `log_overflows`), and a failed write (full disk, ...) marks the file failed (status ok =
+/// false, `error`; metadata complete = false, write_error, rows_dropped; one line on the error
+/// stream; log_failed() stays true). Existing files are never overwritten (Open refuses them). HDF5
+/// files: root attribute `metadata` (JSON),
 /// `/signals/<column>` float64 datasets (chunked, extendible, with a `unit` attribute), flushed
 /// every flush_interval_s; the metadata attribute is rewritten at Close with the final counts and
 /// the event list. CSV files: the rows go to `<path>.part` while logging; Close writes `<path>`
@@ -98,6 +111,13 @@ class TelemetryWriter {
 
   TelemetryFileStatus file_status() const;
   TelemetryStats stats() const;
+  /// Sticky: true once any log file of this writer had a write failure (also after it was
+  /// closed); log_error() is the first failure's message.
+  bool log_failed() const;
+  std::string log_error() const;
+  /// Where write failures are reported (one line each; default stderr).
+  void SetErrorStream(std::FILE* errors);
+
   /// The newest drained record; false if none yet.
   bool latest(LogRecord* out) const;
 
@@ -107,6 +127,7 @@ class TelemetryWriter {
   void DrainLocked();  // requires mu_
   void CloseLocked(TelemetryFileStatus* st);
   void AddEventLocked(const std::string& text);
+  void FailLocked(const std::string& what);  // marks the open file failed (first failure only)
 
   LogRing<LogRecord>& ring_;
   const double period_s_;
@@ -118,6 +139,9 @@ class TelemetryWriter {
   bool stop_ = false;
   std::unique_ptr<File> file_;
   TelemetryFileStatus last_;
+  bool failed_ = false;
+  std::string error_;
+  std::FILE* errors_ = stderr;
   std::vector<std::string> events_;  // of the open file
   TelemetryStats stats_;
   std::vector<std::uint64_t> fine_hist_;  // 1 µs bins of latency_ns
@@ -125,6 +149,11 @@ class TelemetryWriter {
   LogRecord latest_;
   LogRecord batch_[256];
 };
+
+/// Turns off the HDF5 library's clean-up at process exit (H5dont_atexit; call before any other
+/// HDF5 use). After a failed write the library's exit handler retries closing the failed file
+/// and crashes (HDF5 1.10); the writer closes its files itself.
+void DisableHdf5CleanupAtExit();
 
 /// "YYYY-MM-DDTHH:MM:SS.mmmZ" of the current UTC time.
 std::string UtcNowIso();

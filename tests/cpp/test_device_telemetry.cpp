@@ -3,6 +3,10 @@
 // metadata; a loop that faults loses no record before (or at) the fault.
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -14,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "common/config_error.hpp"
 #include "device/rt_loop.hpp"
 #include "device/sim_backend.hpp"
 #include "device/telemetry_writer.hpp"
@@ -39,6 +44,7 @@ LogRecord MakeRecord(std::uint64_t i) {
   r.latency_ns = 1234 + static_cast<std::int64_t>(i % 7);
   r.prev_exec_ns = 5000 + static_cast<std::int64_t>(i % 11);
   r.missed_cycles = static_cast<std::int32_t>(i % 3 == 0);
+  r.missed_total = i / 3 + 1;  // Σ over j <= i of (j % 3 == 0)
   r.read_status = i % 5 == 0 ? ReadStatus::kNoNewSample : ReadStatus::kOk;
   r.write_status = WriteStatus::kOk;
   r.sample.seq = static_cast<std::uint32_t>(i + 100);
@@ -71,7 +77,7 @@ LogRecord MakeRecord(std::uint64_t i) {
 // column table.
 std::map<std::string, double> Expected(const LogRecord& r, double T) {
   return {
-      {"time", static_cast<double>(r.cycle) * T},
+      {"time", static_cast<double>(r.cycle + r.missed_total) * T},  // the slot, gaps kept
       {"deformation", r.sample.seat_displacement_m - r.sample.platform_displacement_m},
       {"platform_displacement", r.sample.platform_displacement_m},
       {"seat_displacement", r.sample.seat_displacement_m},
@@ -360,6 +366,149 @@ TEST(DeviceTelemetry, NoRecordIsLostBeforeAFault) {
   // The file's deformation at the fault is beyond the hard limit, and within it just before.
   EXPECT_GT(std::fabs(c.columns.at("deformation")[fault_cycle]), sup.stroke_hard_limit_m);
   EXPECT_LE(std::fabs(c.columns.at("deformation")[fault_cycle - 1]), sup.stroke_hard_limit_m);
+  std::remove(path.c_str());
+}
+
+}  // namespace
+}  // namespace activeseat
+
+namespace activeseat {
+namespace {
+
+// Runs `body` in a child process whose files may not grow beyond `fsize_limit` bytes
+// (RLIMIT_FSIZE; SIGXFSZ ignored, so writes fail with EFBIG as on a full disk); returns the
+// child's exit status (body's return value), or -1 if it did not exit normally.
+template <class F>
+int InChildWithFileSizeLimit(rlim_t fsize_limit, F body) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);
+    const rlimit lim{fsize_limit, fsize_limit};
+    if (::setrlimit(RLIMIT_FSIZE, &lim) != 0) ::_exit(100);
+    ::_exit(body());
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// In the child: 9000 records into one file; bit flags of what the writer reported.
+int WriteOnAFullDisk(const std::string& path, LogFormat format, const std::string& err_path) {
+  LogRing<LogRecord> ring(10000);
+  TelemetryWriter w(ring, 0.002, 10000, 0.05);
+  std::FILE* err = std::fopen(err_path.c_str(), "w");
+  w.SetErrorStream(err);
+  try {
+    w.Open(path, format, "{}");
+  } catch (...) {
+    return 101;
+  }
+  for (std::uint64_t i = 0; i < 9000; ++i)
+    if (!ring.push(MakeRecord(i))) return 102;
+  const TelemetryFileStatus st = w.Close();
+  std::fclose(err);
+  int bits = 0;
+  if (st.ok) bits |= 1;               // the failure must be reported
+  if (st.error.empty()) bits |= 2;    // with a message
+  if (st.records >= 9000) bits |= 4;  // and the lost rows not counted as written
+  if (!w.log_failed()) bits |= 8;     // sticky
+  if (st.dropped == 0) bits |= 16;
+  return bits;
+}
+
+class DeviceTelemetryFullDisk : public ::testing::TestWithParam<LogFormat> {};
+
+TEST_P(DeviceTelemetryFullDisk, AWriteFailureIsReportedNotCountedAsWritten) {
+  const LogFormat format = GetParam();
+  const std::string path = TempPath(format == LogFormat::kCsv ? "full.csv" : "full.h5");
+  const std::string err_path = TempPath("full_err.txt");
+  const int rc =
+      InChildWithFileSizeLimit(64 * 1024, [&] { return WriteOnAFullDisk(path, format, err_path); });
+  EXPECT_EQ(rc, 0) << "bits: 1 ok, 2 no error, 4 all rows counted, 8 not sticky, 16 none dropped";
+  std::ifstream in(err_path);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_NE(line.find("activeseatd: error: telemetry:"), std::string::npos) << line;
+  EXPECT_NE(line.find(path), std::string::npos) << line;
+  // The same writes without the limit succeed (the failure is the limit's).
+  const std::string ok_path = TempPath(format == LogFormat::kCsv ? "notfull.csv" : "notfull.h5");
+  EXPECT_EQ(InChildWithFileSizeLimit(RLIM_INFINITY,
+                                     [&] { return WriteOnAFullDisk(ok_path, format, err_path); }),
+            1 | 2 | 4 | 8 | 16);
+  for (const std::string& p : {path, path + ".part", path + ".tmp", ok_path, err_path})
+    std::remove(p.c_str());
+}
+
+INSTANTIATE_TEST_SUITE_P(Formats, DeviceTelemetryFullDisk,
+                         ::testing::Values(LogFormat::kHdf5, LogFormat::kCsv));
+
+TEST(DeviceTelemetry, AnExistingFileIsNeverOverwritten) {
+  for (const LogFormat format : {LogFormat::kHdf5, LogFormat::kCsv}) {
+    const std::string path = TempPath(format == LogFormat::kCsv ? "exists.csv" : "exists.h5");
+    { std::ofstream(path) << "precious\n"; }
+    LogRing<LogRecord> ring(16);
+    TelemetryWriter w(ring, 0.002, 10000, 0.05);
+    try {
+      w.Open(path, format, "{}");
+      ADD_FAILURE() << "Open accepted an existing file";
+      w.Close();
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+    std::ifstream in(path);
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line, "precious");
+    std::remove(path.c_str());
+  }
+  // A CSV log whose path appears while it is open: Close keeps the newcomer (the rows stay in
+  // the part file) and reports the failure.
+  const std::string path = TempPath("race.csv");
+  LogRing<LogRecord> ring(16);
+  TelemetryWriter w(ring, 0.002, 10000, 0.05);
+  std::FILE* err = std::tmpfile();
+  w.SetErrorStream(err);
+  w.Open(path, LogFormat::kCsv, "{}");
+  ASSERT_TRUE(ring.push(MakeRecord(0)));
+  { std::ofstream(path) << "newcomer\n"; }
+  const TelemetryFileStatus st = w.Close();
+  EXPECT_FALSE(st.ok);
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "newcomer");
+  std::fclose(err);
+  for (const std::string& p : {path, path + ".part", path + ".tmp"}) std::remove(p.c_str());
+}
+
+TEST(DeviceTelemetry, MetadataLargerThan64KiBIsWrittenAndReadable) {
+  const std::string path = TempPath("bigmeta.h5");
+  LogRing<LogRecord> ring(1000);
+  TelemetryWriter w(ring, 0.002, 10000, 0.05);
+  const std::string big(70000, 'c');  // > 64 KiB already at Open
+  w.Open(path, LogFormat::kHdf5, json({{"controller_file", big}}).dump());
+  std::vector<LogRecord> recs;
+  for (std::uint64_t i = 0; i < 100; ++i) {
+    recs.push_back(MakeRecord(i));
+    ASSERT_TRUE(ring.push(recs.back()));
+  }
+  constexpr int kEvents = 2000;  // ~200 KiB of events, added to the metadata at Close
+  for (int i = 0; i < kEvents; ++i)
+    w.AddEvent("event " + std::to_string(i) + " " + std::string(80, 'e'));
+  const TelemetryFileStatus st = w.Close();
+  EXPECT_TRUE(st.ok) << st.error;
+  const Hdf5Contents c = ReadHdf5(path);
+  ExpectEqualsRecords(c, recs, 0.002);
+  EXPECT_EQ(c.meta["controller_file"], big);
+  ASSERT_EQ(c.meta["events"].size(), static_cast<std::size_t>(kEvents));
+  EXPECT_NE(c.meta["events"][kEvents - 1].get<std::string>().find("event 1999 "),
+            std::string::npos);
+  EXPECT_EQ(c.meta["complete"], true);
+  // No temporary attribute left behind.
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  EXPECT_EQ(H5Aexists(f, "metadata.new"), 0);
+  H5Fclose(f);
   std::remove(path.c_str());
 }
 
