@@ -3,6 +3,7 @@
 #include <sys/signalfd.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -13,6 +14,7 @@
 #include "common/config_error.hpp"
 #include "device/daemon.hpp"
 #include "device/daemon_config.hpp"
+#include "device/telemetry_writer.hpp"
 
 namespace {
 
@@ -63,6 +65,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "activeseatd: error: --config FILE is required\n%s", kUsage);
     return 2;
   }
+  // No HDF5 clean-up at exit: after a failed write (full disk) the library's exit handler would
+  // retry closing the failed file and crash; the daemon closes its files itself.
+  activeseat::DisableHdf5CleanupAtExit();
   // SIGTERM and SIGINT are taken by a signalfd; block them before any thread starts.
   sigset_t set;
   sigemptyset(&set);
@@ -71,6 +76,11 @@ int main(int argc, char** argv) {
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
   std::signal(SIGPIPE, SIG_IGN);
   const int sfd = signalfd(-1, &set, SFD_CLOEXEC);
+  if (sfd < 0) {
+    // SIGTERM/SIGINT are blocked: without the signalfd they would never be read.
+    std::fprintf(stderr, "activeseatd: error: signalfd: %s\n", std::strerror(errno));
+    return 1;
+  }
   try {
     const activeseat::DaemonConfig cfg = activeseat::LoadDaemonConfig(config_path);
     activeseat::Daemon daemon(cfg, opt);

@@ -1,14 +1,15 @@
 #include "device/daemon.hpp"
 
+#include <fcntl.h>
 #include <poll.h>
 #include <sys/eventfd.h>
 #include <sys/signalfd.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <sstream>
 #include <thread>
 
@@ -26,13 +27,16 @@ namespace {
 
 constexpr double kRequestTimeoutS = 2.0;
 
+// 2026-12-13T19:00:00.123Z → 20261213T190000.123Z
 std::string CompactUtc() {
-  std::string s = UtcNowIso();  // 2026-12-13T19:00:00.123Z → 20261213T190000Z
+  std::string s = UtcNowIso();
   std::string out;
-  for (char c : s.substr(0, 19))
+  for (char c : s.substr(0, 23))
     if (c != '-' && c != ':') out += c;
   return out + "Z";
 }
+
+std::atomic<std::uint64_t> log_counter{0};
 
 bool EndsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() &&
@@ -72,6 +76,7 @@ Daemon::Daemon(const DaemonConfig& config, const DaemonOptions& options)
   controller_name_ = controller_->name();
   controller_text_ = cfg_.controller_text;
   wake_fd_ = ::eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
+  writer_.SetErrorStream(opt_.events);
 }
 
 Daemon::~Daemon() {
@@ -153,7 +158,7 @@ int Daemon::Run(int signal_fd) {
   RtLoop* loop = loop_.get();
   auto body = [this, loop, cycles] {
     PrefaultStack();
-    loop->Run(cycles);
+    loop->Run(cycles, /*disarm_at_end=*/true);
     loop_done_.store(true);
     const std::uint64_t one = 1;
     [[maybe_unused]] ssize_t n = ::write(wake_fd_, &one, sizeof one);
@@ -185,35 +190,43 @@ int Daemon::Run(int signal_fd) {
   }
   shutdown_requested_.store(true);  // commands that change state are refused from now on
   Shutdown();
+  if (writer_.log_failed()) {
+    std::fprintf(opt_.events, "activeseatd: error: exit status %d: %s\n", kDaemonLogFailed,
+                 writer_.log_error().c_str());
+    std::fflush(opt_.events);
+    return kDaemonLogFailed;
+  }
   return kDaemonOk;
 }
 
 void Daemon::Shutdown() {
+  // Control commands that touch the backend are refused from here on (shutdown_requested_), and
+  // the server stops before the backend is shut down, so no command races the backend's close.
   if (!loop_done_.load()) {
-    const SupervisorState s = loop_->published_state();
-    if (s == SupervisorState::kArmed || s == SupervisorState::kRunning) {
-      loop_->Request(SupervisorRequest::kDisarm);
-      const auto deadline = std::chrono::steady_clock::now() +
-                            std::chrono::duration<double>(cfg_.supervisor.ramp_s + 1.0);
-      while (std::chrono::steady_clock::now() < deadline && !loop_done_.load()) {
-        const SupervisorState now = loop_->published_state();
-        if (now == SupervisorState::kIdle || now == SupervisorState::kFault) break;
-        std::this_thread::sleep_for(std::chrono::milliseconds(2));
-      }
+    // The loop forces a disarm every cycle (a racing client arm cannot win) and returns once the
+    // supervisor is idle or faulted; bounded by ramp_s + 1 s.
+    loop_->RequestStopAfterDisarm();
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::duration<double>(cfg_.supervisor.ramp_s + 1.0);
+    while (std::chrono::steady_clock::now() < deadline && !loop_done_.load())
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    if (!loop_done_.load()) {
+      Event("shutdown: the ramp down did not end within ramp_s + 1 s; stopping the loop");
+      loop_->RequestStop();
     }
-    loop_->RequestStop();
   }
   rt_thread_.Join();
+  server_.Stop();
   const BackendResult r = backend_.backend->Shutdown();  // deactivates first: safe output
   Event("stopped after " + std::to_string(loop_->stats().cycles) + " cycles; backend " +
         backend_.backend->name() + " shut down (" + r.message + "), safe output written");
   const TelemetryFileStatus st = writer_.Close();
   if (!st.path.empty() && st.records > 0)
-    std::fprintf(opt_.events, "activeseatd: log %s closed: %llu records, %llu overflows\n",
+    std::fprintf(opt_.events, "activeseatd: log %s closed: %llu records, %llu overflows%s\n",
                  st.path.c_str(), static_cast<unsigned long long>(st.records),
-                 static_cast<unsigned long long>(st.overflows));
+                 static_cast<unsigned long long>(st.overflows),
+                 st.ok ? "" : (", INCOMPLETE: " + st.error).c_str());
   writer_.Stop();
-  server_.Stop();
   std::fprintf(opt_.events, "activeseatd: exit\n");
   std::fflush(opt_.events);
 }
@@ -223,8 +236,8 @@ void Daemon::Shutdown() {
 json Daemon::Handle(const std::string& cmd, const json& req, const PeerCredentials& peer) {
   if (cmd == "status") return Status();
   if (cmd == "stats") return Stats();
-  if (shutdown_requested_.load() &&
-      (cmd == "load_controller" || cmd == "start_log" || cmd == "start_excitation"))
+  if (shutdown_requested_.load() && (cmd == "load_controller" || cmd == "start_log" ||
+                                     cmd == "start_excitation" || cmd == "stop_excitation"))
     throw ControlError("rejected", cmd + ": the daemon is shutting down");
   if (cmd == "arm") return PostRequest(SupervisorRequest::kArm, "arm", peer);
   if (cmd == "disarm") return PostRequest(SupervisorRequest::kDisarm, "disarm", peer);
@@ -249,8 +262,7 @@ double Daemon::PlantTime() const noexcept {
 std::string Daemon::ActiveExcitation() {
   if (backend_.platform) return backend_.platform->active_name(PlantTime());
   std::lock_guard<std::mutex> lk(mu_);
-  if (!box_excitation_.empty() && PlantTime() < box_excitation_end_s_)
-    return box_excitation_;
+  if (!box_excitation_.empty() && PlantTime() < box_excitation_end_s_) return box_excitation_;
   return "";
 }
 
@@ -351,10 +363,14 @@ json Daemon::Status() {
     st["controller"] = {{"path", controller_path_}, {"name", controller_name_}};
   }
   const TelemetryFileStatus f = writer_.file_status();
+  const std::string log_error = writer_.log_error();
   st["logging"] = {{"active", f.active},
                    {"path", f.path.empty() ? json(nullptr) : json(f.path)},
                    {"records", f.records},
-                   {"overflows", f.overflows}};
+                   {"overflows", f.overflows},
+                   {"dropped", f.dropped},
+                   {"ok", log_error.empty()},  // sticky: false after any failed log write
+                   {"error", log_error.empty() ? json(nullptr) : json(log_error)}};
   const std::string exc = ActiveExcitation();
   st["excitation"] = {{"active", !exc.empty()}, {"name", exc.empty() ? json(nullptr) : json(exc)}};
   st["uptime_s"] =
@@ -412,6 +428,44 @@ json Daemon::PostRequest(SupervisorRequest r, const char* what, const PeerCreden
   return {{"state", SupervisorStateName(s)}};
 }
 
+// The text of a controller file: a regular file (a FIFO or device would block the server thread),
+// opened O_NONBLOCK, at most kMaxControllerFileBytes.
+std::string ReadControllerText(const std::string& path) {
+  const std::string where = "= \"" + path + "\" (";
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw ConfigError("path", where + "cannot be opened: " + std::strerror(errno) + ")");
+  struct stat sb {};
+  if (::fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode)) {
+    ::close(fd);
+    throw ConfigError("path", where + "not a regular file)");
+  }
+  if (sb.st_size > kMaxControllerFileBytes) {
+    ::close(fd);
+    throw ConfigError("path",
+                      where + "larger than " + std::to_string(kMaxControllerFileBytes) + " bytes)");
+  }
+  std::string text;
+  char buf[65536];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int e = errno;
+      ::close(fd);
+      throw ConfigError("path", where + "read failed: " + std::strerror(e) + ")");
+    }
+    if (n == 0) break;
+    text.append(buf, static_cast<std::size_t>(n));
+    if (text.size() > static_cast<std::size_t>(kMaxControllerFileBytes)) {
+      ::close(fd);
+      throw ConfigError(
+          "path", where + "larger than " + std::to_string(kMaxControllerFileBytes) + " bytes)");
+    }
+  }
+  ::close(fd);
+  return text;
+}
+
 json Daemon::LoadController(const json& req, const PeerCredentials& peer) {
   if (!req.contains("path") || !req["path"].is_string())
     throw ControlError("bad_request", "\"path\" is missing or not a string");
@@ -424,11 +478,7 @@ json Daemon::LoadController(const json& req, const PeerCredentials& peer) {
   std::unique_ptr<AdaptiveWeightedController> next;
   std::string text;
   try {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw ConfigError("path", "= \"" + path + "\" (cannot be opened)");
-    std::ostringstream os;
-    os << in.rdbuf();
-    text = os.str();
+    text = ReadControllerText(path);
     const ControllerFile file = ParseControllerFile(text, path);
     const double T = file.controller.sample_time_s;
     if (std::fabs(T - cfg_.rt.period_s) > 1e-9 * cfg_.rt.period_s)
@@ -497,8 +547,10 @@ json Daemon::StartLog(const json& req, const PeerCredentials* peer) {
     if (path.empty()) throw ControlError("invalid_argument", "path = \"\" (must not be empty)");
     if (!has_format) format = EndsWith(path, ".csv") ? LogFormat::kCsv : LogFormat::kHdf5;
   } else {
-    path =
-        cfg_.log.dir + "/activeseat-" + CompactUtc() + (format == LogFormat::kCsv ? ".csv" : ".h5");
+    // Unique: milliseconds and a counter (the writer refuses an existing path anyway).
+    path = cfg_.log.dir + "/activeseat-" + CompactUtc() + "-" +
+           std::to_string(log_counter.fetch_add(1) + 1) +
+           (format == LogFormat::kCsv ? ".csv" : ".h5");
   }
   if (writer_.file_status().active)
     throw ControlError("rejected", "a log is already open: " + writer_.file_status().path);
@@ -515,6 +567,10 @@ json Daemon::StopLog(const PeerCredentials* peer) {
   if (!writer_.file_status().active) throw ControlError("rejected", "no log is open");
   Event("stop_log", peer);  // recorded in the file's events
   const TelemetryFileStatus st = writer_.Close();
+  if (!st.ok)
+    throw ControlError("io_error", st.error + " (" + std::to_string(st.records) +
+                                       " records written, " + std::to_string(st.dropped) +
+                                       " dropped)");
   return {{"path", st.path}, {"records", st.records}, {"overflows", st.overflows}};
 }
 

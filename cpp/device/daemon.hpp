@@ -35,15 +35,24 @@ enum DaemonExit : int {
   kDaemonFailure = 1,       ///< the backend or the control socket could not be brought up
   kDaemonConfigError = 2,   ///< invalid configuration (activeseatd: ConfigError at load)
   kDaemonRefusedNonRt = 3,  ///< real hardware without SCHED_FIFO/mlockall and no --allow-non-rt
+  kDaemonLogFailed = 4,     ///< ran and shut down, but a telemetry log write failed (incomplete)
 };
+
+/// Largest controller file load_controller reads [bytes].
+constexpr long kMaxControllerFileBytes = 1 << 20;
+
+/// The text of the controller file `path` for load_controller: ConfigError("path", ...) naming
+/// it unless it is a regular file of at most kMaxControllerFileBytes (a FIFO would block).
+std::string ReadControllerText(const std::string& path);
 
 /// One daemon. The constructor builds every object (ConfigError on invalid settings); Run brings
 /// the backend up, starts the writer, the socket server and the RT thread, waits for SIGTERM or
 /// SIGINT (on `signal_fd`, a signalfd; -1 = none), a `shutdown` command, RequestShutdown or the
-/// cycle count, and then runs the shutdown sequence: disarm (the supervisor's ramp down, bounded
-/// by ramp_s + 1 s), stop the loop, the backend's deactivate (safe output) and shutdown, close the
-/// telemetry file (complete on disk), remove the socket. The control commands (Handle) implement
-/// the contract of docs/rig.md.
+/// cycle count, and then runs the shutdown sequence: disarm (the loop forces the disarm every
+/// cycle until the supervisor is idle or faulted: the ramp down, bounded by ramp_s + 1 s; also at
+/// the end of --cycles), stop the loop and the control server, the backend's deactivate (safe
+/// output) and shutdown, close the telemetry file (complete on disk), remove the socket. The
+/// control commands (Handle) implement the contract of docs/rig.md.
 class Daemon final : public ControlHandler {
  public:
   Daemon(const DaemonConfig& config, const DaemonOptions& options);

@@ -108,6 +108,7 @@ const LogRecord& RtLoop::RunCycle() noexcept {
   in.missed_cycles = missed;
   in.last_write = last_write_;
   in.request = static_cast<SupervisorRequest>(request_.exchange(0, std::memory_order_acq_rel));
+  if (stop_after_disarm_.load(std::memory_order_acquire)) in.request = SupervisorRequest::kDisarm;
   const SupervisorOutput sup = supervisor_.Step(in);
   if (in.request != SupervisorRequest::kNone) {
     last_refused_.store(sup.request_refused, std::memory_order_relaxed);
@@ -133,6 +134,7 @@ const LogRecord& RtLoop::RunCycle() noexcept {
   rec_.latency_ns = latency;
   rec_.prev_exec_ns = prev_exec_ns_;
   rec_.missed_cycles = missed;
+  rec_.missed_total = stats_.missed_cycles;
   rec_.read_status = rs;
   rec_.write_status = ws;
   rec_.sample = sample_;
@@ -160,10 +162,17 @@ const LogRecord& RtLoop::RunCycle() noexcept {
   return rec_;
 }
 
-std::uint64_t RtLoop::Run(std::int64_t max_cycles) noexcept {
+std::uint64_t RtLoop::Run(std::int64_t max_cycles, bool disarm_at_end) noexcept {
   std::uint64_t n = 0;
-  while ((max_cycles < 0 || static_cast<std::int64_t>(n) < max_cycles) &&
-         !stop_.load(std::memory_order_acquire)) {
+  while (!stop_.load(std::memory_order_acquire)) {
+    if (max_cycles >= 0 && static_cast<std::int64_t>(n) >= max_cycles) {
+      if (!disarm_at_end) break;
+      stop_after_disarm_.store(true, std::memory_order_release);
+    }
+    if (stop_after_disarm_.load(std::memory_order_acquire)) {
+      const SupervisorState s = supervisor_.state();
+      if (s == SupervisorState::kIdle || s == SupervisorState::kFault) break;
+    }
     RunCycle();
     ++n;
   }

@@ -24,6 +24,9 @@ struct LogRecord {
   std::int64_t latency_ns = 0;      ///< wake latency (self-paced) or period deviation (paced)
   std::int64_t prev_exec_ns = 0;    ///< execution time of the previous cycle [ns]
   std::int32_t missed_cycles = 0;   ///< cycles skipped by an overrun just before this one
+  /// Σ missed_cycles of every cycle up to and including this one: the cycle's slot is
+  /// cycle + missed_total periods after the first (the telemetry `time` column).
+  std::uint64_t missed_total = 0;
   ReadStatus read_status = ReadStatus::kNoNewSample;
   WriteStatus write_status = WriteStatus::kOk;
   SensorSample sample;                ///< the newest sample (stale if read_status != kOk)
@@ -111,6 +114,12 @@ class RtLoop {
   }
   /// Asks Run to return after the current cycle (any thread). Lock-free.
   void RequestStop() noexcept { stop_.store(true, std::memory_order_release); }
+  /// Asks Run to disarm and return once the supervisor is idle or faulted (any thread; the
+  /// shutdown ramp). From the next cycle on the loop posts kDisarm itself every cycle, in place
+  /// of any operator request (an arm racing the shutdown cannot win). Lock-free.
+  void RequestStopAfterDisarm() noexcept {
+    stop_after_disarm_.store(true, std::memory_order_release);
+  }
   /// Logs the internal signals of `source` in every record (call before Run; may be null).
   void SetSignalSource(const ControllerSignalSource* source) noexcept { signals_ = source; }
 
@@ -133,9 +142,11 @@ class RtLoop {
     return last_refused_.load(std::memory_order_acquire);
   }
 
-  /// Runs cycles until `max_cycles` have run (< 0: until RequestStop). Returns the cycles run.
-  /// RT-safe.
-  std::uint64_t Run(std::int64_t max_cycles) noexcept;
+  /// Runs cycles until `max_cycles` have run (< 0: no limit), RequestStop, or — after
+  /// RequestStopAfterDisarm, or at the end of max_cycles if `disarm_at_end` — until the forced
+  /// disarm has brought the supervisor to idle or fault (the ramp down runs after max_cycles).
+  /// Returns the cycles run. RT-safe.
+  std::uint64_t Run(std::int64_t max_cycles, bool disarm_at_end = false) noexcept;
   /// One cycle; returns its log record (also pushed into the ring). RT-safe.
   const LogRecord& RunCycle() noexcept;
 
@@ -157,6 +168,7 @@ class RtLoop {
   std::int64_t read_timeout_ns_;
   std::atomic<int> request_{0};
   std::atomic<bool> stop_{false};
+  std::atomic<bool> stop_after_disarm_{false};
   const ControllerSignalSource* signals_ = nullptr;
   std::atomic<std::uint64_t> pub_cycles_{0};
   std::atomic<int> pub_state_{0};

@@ -118,6 +118,39 @@ std::string SimConfig(const std::string& dir, const std::string& extra = "") {
          dir + "\"\n" + extra;
 }
 
+struct Columns {
+  json meta;
+  std::map<std::string, std::vector<double>> col;
+};
+
+Columns ReadH5(const std::string& path) {
+  Columns c;
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) return c;
+  const hid_t a = H5Aopen(f, "metadata", H5P_DEFAULT);
+  const hid_t t = H5Aget_type(a);
+  std::string s(H5Tget_size(t), '\0');
+  H5Aread(a, t, s.data());
+  H5Tclose(t);
+  H5Aclose(a);
+  c.meta = json::parse(s.substr(0, s.find('\0')));
+  for (const char* n :
+       {"cycle", "sequence", "deformation", "supervisor_state", "faults", "command", "drive_enable",
+        "latched_faults", "platform_displacement", "latency_ns", "ramp_gain"}) {
+    const hid_t d = H5Dopen2(f, (std::string("/signals/") + n).c_str(), H5P_DEFAULT);
+    const hid_t sp = H5Dget_space(d);
+    hsize_t dims[1] = {0};
+    H5Sget_simple_extent_dims(sp, dims, nullptr);
+    std::vector<double> v(dims[0]);
+    if (dims[0]) H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    c.col[n] = v;
+    H5Sclose(sp);
+    H5Dclose(d);
+  }
+  H5Fclose(f);
+  return c;
+}
+
 // The daemon on a thread of this process.
 class InProcess {
  public:
@@ -319,13 +352,108 @@ TEST(DeviceDaemon, StartAndStopLogWriteACompleteFile) {
   }
   EXPECT_EQ(rows, records);
   EXPECT_TRUE(has_events);
-  // Default path: <log_dir>/activeseat-<UTC>.h5.
-  const json s2 = c.Cmd("start_log");
-  ASSERT_EQ(s2["ok"], true);
-  const std::string p = s2["result"]["path"];
-  EXPECT_TRUE(std::regex_match(p, std::regex(dir + "/activeseat-\\d{8}T\\d{6}Z\\.h5"))) << p;
-  EXPECT_EQ(c.Cmd("stop_log")["ok"], true);
+  EXPECT_EQ(stop["result"].value("ok", true), true);
+  EXPECT_EQ(c.Cmd("status")["result"]["logging"]["ok"], true);
+  // An existing path is refused, naming it; the file is untouched.
+  const json again = c.Call({{"cmd", "start_log"}, {"path", dir + "/a.csv"}});
+  EXPECT_EQ(again["error"]["code"], "invalid_argument") << again;
+  EXPECT_NE(again["error"]["message"].get<std::string>().find(dir + "/a.csv"), std::string::npos);
+  EXPECT_EQ(c.Cmd("status")["result"]["logging"]["active"], false);
+  // Default paths: <log_dir>/activeseat-<UTC with ms>-<counter>.h5, distinct for logs started
+  // back to back (within one second), and each a complete file of its own.
+  std::vector<std::string> paths;
+  for (int i = 0; i < 3; ++i) {
+    const json s2 = c.Cmd("start_log");
+    ASSERT_EQ(s2["ok"], true) << s2;
+    const std::string p = s2["result"]["path"];
+    EXPECT_TRUE(
+        std::regex_match(p, std::regex(dir + "/activeseat-\\d{8}T\\d{6}\\.\\d{3}Z-\\d+\\.h5")))
+        << p;
+    usleep(20000);
+    ASSERT_EQ(c.Cmd("stop_log")["ok"], true);
+    paths.push_back(p);
+  }
+  EXPECT_NE(paths[0], paths[1]);
+  EXPECT_NE(paths[1], paths[2]);
+  for (const std::string& p : paths) EXPECT_EQ(ReadH5(p).meta["complete"], true) << p;
   EXPECT_EQ(d.Stop(), kDaemonOk);
+}
+
+// The rows of a log after `from`: a ramp down — disarming with a non-increasing ramp gain, then
+// idle with the drive disabled and 0 V in the last row.
+void ExpectRampDownAtTheEnd(const Columns& col, std::size_t from) {
+  const auto& state = col.col.at("supervisor_state");
+  const auto& gain = col.col.at("ramp_gain");
+  ASSERT_GT(state.size(), from);
+  std::size_t disarming = 0;
+  for (std::size_t i = from; i + 1 < state.size(); ++i) {
+    if (state[i] == static_cast<int>(SupervisorState::kDisarming)) {
+      ++disarming;
+      EXPECT_LE(gain[i + 1], gain[i]) << "row " << i;
+    }
+  }
+  EXPECT_GT(disarming, 1u);  // a ramp, not a cut
+  EXPECT_EQ(state.back(), static_cast<int>(SupervisorState::kIdle));
+  EXPECT_EQ(col.col.at("drive_enable").back(), 0.0);
+  EXPECT_EQ(col.col.at("command").back(), 0.0);
+}
+
+TEST(DeviceDaemon, ShutdownWhileDisarmingStillRampsDownToIdle) {
+  const std::string dir = TempDir("shutdown_disarming");
+  InProcess d(SimConfig(dir, "[supervisor]\nramp_s = 0.4\n"));
+  Client c(d.cfg().control.socket);
+  ASSERT_TRUE(c.ok());
+  ASSERT_EQ(c.Call({{"cmd", "start_log"}, {"path", dir + "/l.h5"}})["ok"], true);
+  ASSERT_EQ(c.Cmd("arm")["ok"], true);
+  EXPECT_TRUE(WaitState(c, "running"));
+  const json dis = c.Cmd("disarm");
+  ASSERT_EQ(dis["result"]["state"], "disarming") << dis;
+  // Shutdown at once, mid-ramp; an arm that races it is refused or loses.
+  const json r = c.Cmd("shutdown");
+  EXPECT_EQ(r["ok"], true);
+  const json arm = c.Cmd("arm");
+  EXPECT_NE(arm["ok"], true) << arm;
+  EXPECT_EQ(d.Stop(), kDaemonOk);
+  ExpectRampDownAtTheEnd(ReadH5(dir + "/l.h5"), 0);
+}
+
+TEST(DeviceDaemon, StopExcitationIsRefusedOnceShutdownIsRequested) {
+  const std::string dir = TempDir("shutdown_exc");
+  InProcess d(SimConfig(dir, "[supervisor]\nramp_s = 0.4\n"));
+  Client c(d.cfg().control.socket);
+  ASSERT_TRUE(c.ok());
+  ASSERT_EQ(c.Call({{"cmd", "start_excitation"}, {"excitation", "sine:1:0.001"}})["ok"], true);
+  ASSERT_EQ(c.Cmd("arm")["ok"], true);
+  EXPECT_TRUE(WaitState(c, "running"));
+  ASSERT_EQ(c.Cmd("shutdown")["ok"], true);
+  // The ramp takes 0.4 s; until the server stops, backend commands are refused, never run.
+  const json r = c.Cmd("stop_excitation");
+  if (r.is_object()) {
+    EXPECT_EQ(r["ok"], false) << r;
+    EXPECT_EQ(r["error"]["code"], "rejected") << r;
+  }
+  EXPECT_EQ(d.Stop(), kDaemonOk);
+}
+
+TEST(DeviceDaemon, LoadControllerRefusesAFifoAndAnOversizedFile) {
+  const std::string dir = TempDir("fifo");
+  const std::string fifo = dir + "/ctl.fifo";
+  ::unlink(fifo.c_str());
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string big = dir + "/big.toml";
+  WriteFile(big, std::string((1 << 20) + 1, '#'));
+  InProcess d(SimConfig(dir));
+  Client c(d.cfg().control.socket);
+  ASSERT_TRUE(c.ok());
+  for (const std::string& bad : {fifo, big, dir}) {
+    SCOPED_TRACE(bad);
+    const json r = c.Call({{"cmd", "load_controller"}, {"path", bad}});  // returns, no hang
+    EXPECT_EQ(r["error"]["code"], "invalid_argument") << r;
+    EXPECT_NE(r["error"]["message"].get<std::string>().find(bad), std::string::npos) << r;
+  }
+  EXPECT_EQ(c.Cmd("status")["result"]["controller"]["path"], kController);
+  EXPECT_EQ(d.Stop(), kDaemonOk);  // Shutdown's join does not hang on the server thread
+  ::unlink(fifo.c_str());
 }
 
 TEST(DeviceDaemon, TheShutdownCommandRampsDownAndExits) {
@@ -503,38 +631,6 @@ std::string UdpConfig(const std::string& dir, int port, const std::string& extra
          "[log]\ndir = \"" + dir + "\"\nautostart = true\nflush_interval_s = 0.2\n" + extra;
 }
 
-struct Columns {
-  json meta;
-  std::map<std::string, std::vector<double>> col;
-};
-
-Columns ReadH5(const std::string& path) {
-  Columns c;
-  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (f < 0) return c;
-  const hid_t a = H5Aopen(f, "metadata", H5P_DEFAULT);
-  const hid_t t = H5Aget_type(a);
-  std::string s(H5Tget_size(t), '\0');
-  H5Aread(a, t, s.data());
-  H5Tclose(t);
-  H5Aclose(a);
-  c.meta = json::parse(s.substr(0, s.find('\0')));
-  for (const char* n : {"cycle", "sequence", "deformation", "supervisor_state", "faults", "command",
-                        "drive_enable", "latched_faults", "platform_displacement", "latency_ns"}) {
-    const hid_t d = H5Dopen2(f, (std::string("/signals/") + n).c_str(), H5P_DEFAULT);
-    const hid_t sp = H5Dget_space(d);
-    hsize_t dims[1] = {0};
-    H5Sget_simple_extent_dims(sp, dims, nullptr);
-    std::vector<double> v(dims[0]);
-    if (dims[0]) H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-    c.col[n] = v;
-    H5Sclose(sp);
-    H5Dclose(d);
-  }
-  H5Fclose(f);
-  return c;
-}
-
 std::string OnlyLog(const std::string& dir) {
   std::string found;
   std::FILE* p = ::popen(("ls " + dir + "/*.h5 2>/dev/null").c_str(), "r");
@@ -569,8 +665,12 @@ TEST(DeviceDaemonProcess, ClosedLoopTenSecondsAgainstTheVirtualRig) {
   EXPECT_EQ(col.meta["complete"], true);
   EXPECT_EQ(col.meta["log_overflows"], 0);
   const auto& cycle = col.col.at("cycle");
-  ASSERT_EQ(cycle.size(), static_cast<std::size_t>(kCycles));  // every cycle
-  for (int i = 0; i < kCycles; ++i) ASSERT_EQ(cycle[i], i);
+  // Every cycle: the kCycles, then the disarm ramp that --cycles ends with.
+  ASSERT_GT(cycle.size(), static_cast<std::size_t>(kCycles));
+  for (std::size_t i = 0; i < cycle.size(); ++i) ASSERT_EQ(cycle[i], static_cast<double>(i));
+  EXPECT_EQ(col.col.at("supervisor_state")[kCycles - 1],
+            static_cast<int>(SupervisorState::kRunning));
+  ExpectRampDownAtTheEnd(col, kCycles);
   // No gap in the sample sequence: one new sample per cycle.
   const auto& seq = col.col.at("sequence");
   for (int i = 1; i < kCycles; ++i) ASSERT_EQ(seq[i], seq[i - 1] + 1) << "cycle " << i;
@@ -613,8 +713,8 @@ TEST(DeviceDaemonProcess, RealTimeTenSecondsOnTheBoxClock) {
   const Columns col = ReadH5(OnlyLog(dir));
   EXPECT_EQ(col.meta["log_overflows"], 0);
   const auto& cycle = col.col.at("cycle");
-  ASSERT_EQ(cycle.size(), static_cast<std::size_t>(kCycles));
-  for (int i = 0; i < kCycles; ++i) ASSERT_EQ(cycle[i], i);
+  ASSERT_GT(cycle.size(), static_cast<std::size_t>(kCycles));  // then the disarm ramp
+  for (std::size_t i = 0; i < cycle.size(); ++i) ASSERT_EQ(cycle[i], static_cast<double>(i));
   const auto& seq = col.col.at("sequence");
   long gaps = 0, repeats = 0;
   for (int i = 1; i < kCycles; ++i) {
@@ -701,6 +801,47 @@ TEST(DeviceDaemonProcess, SigkillOfTheDaemonDropsTheRigToSafeOutputWithinNFrames
   // The HDF5 file of a killed daemon is readable up to its last flush.
   const Columns col = ReadH5(OnlyLog(dir));
   EXPECT_EQ(col.meta["complete"], false);
+}
+
+TEST(DeviceDaemonProcess, ALogOnAFullDiskIsReportedAndTheExitStatusIs4) {
+  const std::string dir = TempDir("fulldisk");
+  const std::string cfg = dir + "/sim.toml";
+  WriteFile(cfg, SimConfig(dir, "autostart = true\nflush_interval_s = 0.1\n"));
+  // Files may not grow beyond 200 KiB (SIGXFSZ ignored: writes fail with EFBIG, as on ENOSPC).
+  Process d("/bin/sh", {"-c", "trap '' XFSZ; ulimit -f 200; exec " + std::string(ACTIVESEATD) +
+                                  " --config " + cfg + " --cycles 1500"});
+  ASSERT_NE(d.WaitFor("running:"), "");
+  Client c(dir + "/activeseatd.sock");
+  ASSERT_TRUE(c.ok());
+  ASSERT_NE(d.WaitFor("error: telemetry:"), "");
+  const json st = c.Cmd("status");
+  if (st.is_object()) {  // unless the 1500 cycles are over already
+    EXPECT_EQ(st["result"]["logging"]["ok"], false) << st;
+    EXPECT_TRUE(st["result"]["logging"]["error"].is_string()) << st;
+  }
+  EXPECT_EQ(d.Wait(), kDaemonLogFailed);
+  EXPECT_NE(d.All().find("exit status 4"), std::string::npos);
+}
+
+TEST(DeviceDaemon, StopLogOfAFailedLogReplies_io_error) {
+  // The write failure here: the CSV log's final file cannot be created (its directory is made
+  // read-only while logging; root ignores the mode, so a removed directory is used instead).
+  const std::string dir = TempDir("stoplog_fail");
+  const std::string sub = dir + "/logs";
+  ::mkdir(sub.c_str(), 0755);
+  InProcess d(SimConfig(dir));
+  Client c(d.cfg().control.socket);
+  ASSERT_TRUE(c.ok());
+  ASSERT_EQ(c.Call({{"cmd", "start_log"}, {"path", sub + "/x.csv"}})["ok"], true);
+  usleep(100000);
+  ASSERT_EQ(std::system(("rm -rf " + sub).c_str()), 0);
+  const json r = c.Cmd("stop_log");
+  EXPECT_EQ(r["ok"], false) << r;
+  EXPECT_EQ(r["error"]["code"], "io_error") << r;
+  EXPECT_NE(r["error"]["message"].get<std::string>().find(sub + "/x.csv"), std::string::npos);
+  const json st = c.Cmd("status")["result"]["logging"];
+  EXPECT_EQ(st["ok"], false) << st;  // sticky
+  EXPECT_EQ(d.Stop(), kDaemonLogFailed);
 }
 
 TEST(DeviceDaemonProcess, ConfigErrorsExitWithStatus2AndTheKey) {

@@ -2,12 +2,14 @@
 // controller in the loop, overrun skipping, the jitter histogram and no allocation per cycle.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "allocation_counter.hpp"
 #include "device/rt_loop.hpp"
+#include "device/telemetry_writer.hpp"
 #include "device_test_backend.hpp"
 #include "runtime/adaptive_weighted_controller.hpp"
 #include "synthesis/controller_file.hpp"
@@ -156,6 +158,55 @@ TEST(DeviceRtLoop, OverrunsAreSkippedNeverCaughtUp) {
   EXPECT_EQ(st.jitter_histogram[0], 999u);
   EXPECT_EQ(st.jitter_histogram[kJitterBins - 1], 1u);
   EXPECT_EQ(st.max_latency_ns, 3 * T);
+}
+
+TEST(DeviceRtLoop, TheTimeColumnKeepsTheGapOfSkippedPeriods) {
+  Rig rig(InjectedFault::kOverrun, 2000);
+  rig.backend.fault_cycle = 500;
+  rig.backend.fault_cycles = 1;
+  rig.backend.stall_periods = 4;  // cycle 501 wakes 3 periods late
+  rig.RunTo(1000);
+  const std::vector<LogRecord> log = rig.Drain();
+  ASSERT_EQ(log.size(), 1000u);
+  const double T = kT;
+  const auto& time = TelemetryColumns()[0];
+  ASSERT_STREQ(time.name, "time");
+  // Independent reference: the slot on the fake clock, relative to the first slot.
+  for (std::size_t k = 0; k < log.size(); ++k) {
+    const double slot_s = static_cast<double>(log[k].t_scheduled_ns - log[0].t_scheduled_ns) * 1e-9;
+    ASSERT_NEAR(time.value(log[k], T), slot_s, 1e-9) << "cycle " << k;
+  }
+  EXPECT_NEAR(time.value(log[501], T) - time.value(log[500], T), 4 * T, 1e-12);
+}
+
+TEST(DeviceRtLoop, RunWithDisarmAtEndRampsDownToIdleAfterTheCycles) {
+  Rig rig(InjectedFault::kNone, 4000);
+  rig.RunTo(1000);  // armed at cycle 10, running by now
+  ASSERT_EQ(rig.loop->supervisor().state(), SupervisorState::kRunning);
+  rig.Drain();
+  // A client's arm posted while the loop ramps down does not win.
+  rig.loop->Request(SupervisorRequest::kArm);
+  const std::uint64_t n = rig.loop->Run(100, /*disarm_at_end=*/true);
+  const std::vector<LogRecord> log = rig.Drain();
+  ASSERT_EQ(log.size(), n);
+  // Independent count: ramp_s / T cycles of the ramp after the 100 (α from 1 to 0).
+  const long ramp_cycles = std::lround(SupervisorConfig{}.ramp_s / kT);
+  EXPECT_GE(static_cast<long>(n), 100 + ramp_cycles - 1);
+  EXPECT_LE(static_cast<long>(n), 100 + ramp_cycles + 2);
+  EXPECT_EQ(log[99].state, SupervisorState::kRunning);
+  for (std::size_t k = 101; k + 1 < log.size(); ++k) {
+    EXPECT_EQ(log[k].state, SupervisorState::kDisarming) << k;
+    EXPECT_LE(log[k + 1].ramp_gain, log[k].ramp_gain) << k;
+  }
+  EXPECT_EQ(log.back().state, SupervisorState::kIdle);
+  EXPECT_FALSE(log.back().command.drive_enable);
+  // Further runs stop at once: the loop stays in the stop-after-disarm mode, idle.
+  EXPECT_EQ(rig.loop->Run(-1), 0u);
+  // Without disarm_at_end, Run stops after exactly the cycles asked for (another loop).
+  Rig plain(InjectedFault::kNone, 4000);
+  plain.RunTo(1000);
+  EXPECT_EQ(plain.loop->Run(100), 100u);
+  EXPECT_EQ(plain.loop->supervisor().state(), SupervisorState::kRunning);
 }
 
 TEST(DeviceRtLoop, CycleAllocatesNothing) {
