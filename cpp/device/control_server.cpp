@@ -1,7 +1,9 @@
 #include "device/control_server.hpp"
 
 #include <fcntl.h>
+#include <grp.h>
 #include <poll.h>
+#include <pwd.h>
 #include <sys/eventfd.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
@@ -10,6 +12,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <vector>
 
@@ -50,9 +53,36 @@ bool PeerAllowed(const ControlSettings& s, uid_t owner, const PeerCredentials& p
   if (s.allow_owner && p.uid == owner) return true;
   for (auto u : s.allowed_uids)
     if (static_cast<std::int64_t>(p.uid) == u) return true;
-  for (auto g : s.allowed_gids)
-    if (static_cast<std::int64_t>(p.gid) == g) return true;
+  if (s.allowed_gids.empty()) return false;
+  for (gid_t pg : PeerGroups(p.uid, p.gid))
+    for (auto g : s.allowed_gids)
+      if (static_cast<std::int64_t>(pg) == g) return true;
   return false;
+}
+
+std::vector<gid_t> PeerGroups(uid_t uid, gid_t gid) {
+  std::vector<gid_t> groups{gid};
+  long bufsize = ::sysconf(_SC_GETPW_R_SIZE_MAX);
+  std::vector<char> buf(static_cast<std::size_t>(bufsize > 0 ? bufsize : 16384));
+  passwd pw{};
+  passwd* found = nullptr;
+  while (::getpwuid_r(uid, &pw, buf.data(), buf.size(), &found) == ERANGE && buf.size() < 1 << 20)
+    buf.resize(buf.size() * 2);
+  if (!found) return groups;  // no account: the primary gid only
+  int n = 32;
+  std::vector<gid_t> list;
+  for (int tries = 0; tries < 8; ++tries) {
+    list.resize(static_cast<std::size_t>(n));
+    int m = n;
+    if (::getgrouplist(pw.pw_name, gid, list.data(), &m) >= 0) {
+      list.resize(static_cast<std::size_t>(m));
+      for (gid_t g : list)
+        if (std::find(groups.begin(), groups.end(), g) == groups.end()) groups.push_back(g);
+      break;
+    }
+    n = std::max(m, 2 * n);
+  }
+  return groups;
 }
 
 std::string HandleRequestLine(ControlHandler& handler, const std::string& line,
@@ -148,13 +178,26 @@ void ControlServer::Loop() {
     }
     return !c.closing;
   };
+  // After an accept error other than "no connection pending" (EMFILE, ENFILE, ENOBUFS, ...) the
+  // listening socket stays readable: it is left out of the poll set for kAcceptBackoff.
+  using SteadyClock = std::chrono::steady_clock;
+  constexpr auto kAcceptBackoff = std::chrono::milliseconds(100);
+  SteadyClock::time_point backoff_until{};
   for (;;) {
+    const auto now = SteadyClock::now();
+    const bool backoff = now < backoff_until;
     fds.clear();
     fds.push_back({wake_fd_, POLLIN, 0});
-    fds.push_back({listen_fd_, POLLIN, 0});
+    fds.push_back({listen_fd_, static_cast<short>(backoff ? 0 : POLLIN), 0});
     for (auto& c : clients)
       fds.push_back({c->fd, static_cast<short>(POLLIN | (c->out.empty() ? 0 : POLLOUT)), 0});
-    if (::poll(fds.data(), fds.size(), -1) < 0) {
+    const int timeout_ms =
+        backoff ? static_cast<int>(
+                      std::chrono::duration_cast<std::chrono::milliseconds>(backoff_until - now)
+                          .count()) +
+                      1
+                : -1;
+    if (::poll(fds.data(), fds.size(), timeout_ms) < 0) {
       if (errno == EINTR) continue;
       break;
     }
@@ -162,7 +205,11 @@ void ControlServer::Loop() {
     if (fds[1].revents & POLLIN) {
       for (;;) {
         const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
-        if (fd < 0) break;
+        if (fd < 0) {
+          if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR && errno != ECONNABORTED)
+            backoff_until = SteadyClock::now() + kAcceptBackoff;
+          break;
+        }
         auto c = std::make_unique<Client>();
         c->fd = fd;
         ucred cred{};
@@ -174,6 +221,17 @@ void ControlServer::Loop() {
           c->out = ErrorLine(nullptr, "unauthorized",
                              "peer uid " + std::to_string(cred.uid) + " gid " +
                                  std::to_string(cred.gid) + " is not allowed on this socket") +
+                   "\n";
+          c->closing = true;
+          flush(*c);
+          ::close(fd);
+          continue;
+        }
+        if (clients.size() >= kMaxControlClients) {
+          ++rejected_;
+          c->out = ErrorLine(nullptr, "rejected",
+                             "too many clients (" + std::to_string(kMaxControlClients) +
+                                 " connected); try again later") +
                    "\n";
           c->closing = true;
           flush(*c);

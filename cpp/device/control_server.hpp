@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "device/daemon_config.hpp"
 
@@ -46,8 +47,13 @@ class ControlHandler {
 };
 
 /// Whether `peer` may use the socket under `settings`, for a daemon running as `owner_uid`: uid 0
-/// (if allow_root), the owner (if allow_owner), a uid in allowed_uids or a gid in allowed_gids.
+/// (if allow_root), the owner (if allow_owner), a uid in allowed_uids or a gid in allowed_gids —
+/// the peer's primary gid or any supplementary group of its account (PeerGroups).
 bool PeerAllowed(const ControlSettings& settings, uid_t owner_uid, const PeerCredentials& peer);
+
+/// The groups of `uid`: `gid` (the peer's primary group), then the account's supplementary groups
+/// (getgrouplist on the uid's passwd entry; only `gid` if the uid has no account).
+std::vector<gid_t> PeerGroups(uid_t uid, gid_t gid);
 
 /// The reply line (without '\n') to one request line: framing and validation of the contract
 /// (JSON object with a string "cmd"; "id" echoed, null if absent), then the handler.
@@ -55,12 +61,16 @@ std::string HandleRequestLine(ControlHandler& handler, const std::string& line,
                               const PeerCredentials& peer);
 
 inline constexpr std::size_t kMaxRequestLineBytes = 64 * 1024;
+/// Connections served at once; one more gets one "rejected" error line and is closed.
+inline constexpr std::size_t kMaxControlClients = 16;
 
 /// The socket server: one thread with poll() over the listening socket, the clients and an
 /// eventfd for stopping. Each connection's peer is checked once with SO_PEERCRED (unauthorised:
 /// one "unauthorized" error line, then closed). Lines longer than kMaxRequestLineBytes get a
 /// "bad_request" error and the connection is closed. Replies are written in order; a client that
-/// does not read them is buffered (and closed beyond 1 MiB of unread replies).
+/// does not read them is buffered (and closed beyond 1 MiB of unread replies). At most
+/// kMaxControlClients connections; after an accept error (EMFILE, ...) accepting pauses 100 ms
+/// instead of spinning on the readable listening socket.
 class ControlServer {
  public:
   ControlServer(const ControlSettings& settings, ControlHandler& handler);
@@ -77,6 +87,8 @@ class ControlServer {
   const std::string& path() const noexcept { return settings_.socket; }
   /// Connections refused by the SO_PEERCRED check.
   std::uint64_t unauthorized() const noexcept { return unauthorized_.load(); }
+  /// Connections refused because kMaxControlClients were connected.
+  std::uint64_t rejected() const noexcept { return rejected_.load(); }
 
  private:
   void Loop();
@@ -88,6 +100,7 @@ class ControlServer {
   int wake_fd_ = -1;
   std::thread thread_;
   std::atomic<std::uint64_t> unauthorized_{0};
+  std::atomic<std::uint64_t> rejected_{0};
 };
 
 }  // namespace activeseat

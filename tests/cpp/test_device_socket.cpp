@@ -3,13 +3,16 @@
 // stale-socket rule, and a bounded fuzz run against the real daemon that must not crash it.
 #include <gtest/gtest.h>
 #include <poll.h>
+#include <pwd.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <fstream>
 #include <memory>
 #include <random>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -236,6 +239,68 @@ TEST(DeviceSocket, ThePeerRuleAllowsListedUidsAndGids) {
   server.Start();
   Conn c(server.path());
   EXPECT_EQ(c.Request({{"cmd", "echo"}})["ok"], true);
+}
+
+TEST(DeviceSocket, ASupplementaryGroupOfTheAllowedGidIsAccepted) {
+  // Independent reference: /etc/group's member lists (a supplementary membership), read here.
+  std::ifstream in("/etc/group");
+  std::string line;
+  gid_t group = 0;
+  passwd* member = nullptr;
+  while (std::getline(in, line) && !member) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ':')) f.push_back(cell);
+    if (f.size() < 4 || f[3].empty()) continue;
+    const std::string user = f[3].substr(0, f[3].find(','));
+    passwd* pw = ::getpwnam(user.c_str());
+    const gid_t g = static_cast<gid_t>(std::stoul(f[2]));
+    if (pw && pw->pw_gid != g) {
+      group = g;
+      member = pw;
+    }
+  }
+  if (!member) GTEST_SKIP() << "no user with a supplementary group in /etc/group";
+  ControlSettings s;
+  s.allow_owner = false;
+  s.allow_root = false;
+  s.allowed_gids = {static_cast<std::int64_t>(group)};
+  const PeerCredentials p{1, member->pw_uid, member->pw_gid};
+  EXPECT_TRUE(PeerAllowed(s, 0, p)) << member->pw_name << " in group " << group;
+  // Not for another primary group of a uid without that membership (no account: 0x7ffffff0).
+  EXPECT_FALSE(PeerAllowed(s, 0, PeerCredentials{1, 0x7ffffff0u, member->pw_gid}));
+}
+
+TEST(DeviceSocket, ClientsBeyondTheCapGetOneRejectedLineAndAreClosed) {
+  FakeHandler h;
+  ControlServer server(Settings("cap"), h);
+  server.Start();
+  std::vector<std::unique_ptr<Conn>> conns;
+  for (std::size_t i = 0; i < kMaxControlClients; ++i) {
+    conns.push_back(std::make_unique<Conn>(server.path()));
+    ASSERT_TRUE(conns.back()->connected());
+    ASSERT_EQ(conns.back()->Request({{"cmd", "echo"}})["ok"], true) << i;  // served
+  }
+  Conn extra(server.path());
+  ASSERT_TRUE(extra.connected());
+  const json r = json::parse(extra.Line());
+  EXPECT_EQ(r["ok"], false);
+  EXPECT_EQ(r["error"]["code"], "rejected");
+  bool eof = false;
+  EXPECT_EQ(extra.Line(&eof), "");
+  EXPECT_TRUE(eof);
+  EXPECT_EQ(server.rejected(), 1u);
+  // One leaves: a new client is served again.
+  conns.pop_back();
+  for (int i = 0; i < 100; ++i) {
+    Conn again(server.path());
+    again.Send(json({{"cmd", "echo"}}).dump() + "\n");
+    const json a = json::parse(again.Line(), nullptr, false);
+    if (a.is_object() && a["ok"] == true) return;
+    usleep(10000);  // the server may not have seen the close yet
+  }
+  ADD_FAILURE() << "no client served after one left";
 }
 
 TEST(DeviceSocket, AStaleSocketIsReplacedButALiveOneIsRefused) {
