@@ -1,4 +1,5 @@
-// A lossless-by-construction single-producer/single-consumer ring for the RT loop's log records.
+// A single-producer/single-consumer ring for the RT loop's log records: never silently lossy
+// (a push into a full ring is refused and counted as an overflow).
 #pragma once
 
 #include <atomic>
