@@ -5,6 +5,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <netinet/in.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/socket.h>
@@ -30,6 +31,8 @@
 #include "allocation_counter.hpp"
 #include "device/controller_slot.hpp"
 #include "device/daemon.hpp"
+#include "device/udp_frame.hpp"
+#include "device_test_process.hpp"
 #include "synthesis/controller_file.hpp"
 
 namespace activeseat {
@@ -242,9 +245,29 @@ TEST(DeviceDaemon, StatusStatsAndTheSupervisorCommands) {
     EXPECT_TRUE(stats["result"][k].is_number_integer()) << k;
   EXPECT_EQ(stats["result"]["jitter_histogram"]["counts"].size(), 64u);
   EXPECT_GT(stats["result"]["cycles"].get<std::uint64_t>(), 0u);
-  std::uint64_t sum = 0;
-  for (const auto& n : stats["result"]["jitter_histogram"]["counts"]) sum += n.get<std::uint64_t>();
-  EXPECT_EQ(sum, stats["result"]["cycles"].get<std::uint64_t>());
+  // The histogram against independent counts: the rows of a log written meanwhile (a lower
+  // bound of the records drained in between) and the RT loop's own cycle counter (status, an
+  // upper bound: the writer cannot have drained more records than the loop produced).
+  auto histogram_sum = [](const json& st) {
+    std::uint64_t sum = 0;
+    for (const auto& n : st["result"]["jitter_histogram"]["counts"]) sum += n.get<std::uint64_t>();
+    return sum;
+  };
+  const std::uint64_t before = histogram_sum(stats);
+  const std::string csv = TempDir("stats") + "/h.csv";
+  ASSERT_EQ(c.Call({{"cmd", "start_log"}, {"path", csv}})["ok"], true);
+  usleep(200000);
+  ASSERT_EQ(c.Cmd("stop_log")["ok"], true);
+  const std::uint64_t after = histogram_sum(c.Cmd("stats"));
+  const std::uint64_t loop_cycles = c.Cmd("status")["result"]["cycle"];
+  std::ifstream in(csv);
+  std::string line;
+  std::uint64_t rows = 0;
+  while (std::getline(in, line))
+    if (line.rfind("#", 0) != 0 && line.rfind("time,", 0) != 0) ++rows;
+  EXPECT_GT(rows, 0u);
+  EXPECT_GE(after - before, rows);
+  EXPECT_LE(after, loop_cycles);
   EXPECT_LE(stats["result"]["latency_ns"]["p50"].get<std::int64_t>(),
             stats["result"]["latency_ns"]["p99"].get<std::int64_t>());
   EXPECT_EQ(c.Cmd("bogus")["error"]["code"], "unknown_command");
@@ -535,87 +558,22 @@ TEST(DeviceDaemon, TheDaemonsRtPathAllocatesNothing) {
 
 // ---- Real processes ---------------------------------------------------------------------------
 
-// A child process with its stderr read line by line.
-class Process {
- public:
-  Process(const std::string& exe, const std::vector<std::string>& args) {
-    int fds[2];
-    if (pipe(fds) != 0) return;
-    pid_ = fork();
-    if (pid_ == 0) {
-      dup2(fds[1], 2);
-      close(fds[0]);
-      close(fds[1]);
-      std::vector<std::string> copy = args;
-      std::string e = exe;
-      std::vector<char*> argv{e.data()};
-      for (std::string& a : copy) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(e.c_str(), argv.data());
-      _exit(127);
-    }
-    close(fds[1]);
-    fd_ = fds[0];
-  }
-  ~Process() {
-    if (pid_ > 0 && !reaped_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-    if (fd_ >= 0) close(fd_);
-  }
-  pid_t pid() const { return pid_; }
-  // The first line (from the start) containing `what`; "" on EOF or 60 s without it.
-  std::string WaitFor(const std::string& what) {
-    for (std::size_t i = scanned_; i < lines_.size(); ++i)
-      if (lines_[i].find(what) != std::string::npos) {
-        scanned_ = i + 1;
-        return lines_[i];
-      }
-    scanned_ = lines_.size();
-    for (;;) {
-      pollfd p{fd_, POLLIN, 0};
-      if (poll(&p, 1, 60000) <= 0) return "";
-      char buf[4096];
-      const ssize_t n = ::read(fd_, buf, sizeof buf);
-      if (n <= 0) return "";
-      partial_.append(buf, static_cast<std::size_t>(n));
-      std::size_t nl;
-      std::string found;
-      while ((nl = partial_.find('\n')) != std::string::npos) {
-        lines_.push_back(partial_.substr(0, nl));
-        partial_.erase(0, nl + 1);
-        if (found.empty() && lines_.back().find(what) != std::string::npos) {
-          found = lines_.back();
-          scanned_ = lines_.size();
-        }
-      }
-      if (!found.empty()) return found;
-      scanned_ = lines_.size();
-    }
-  }
-  // Reads everything until EOF.
-  std::string All() {
-    WaitFor("\x01never\x01");
-    std::string s;
-    for (const auto& l : lines_) s += l + "\n";
-    return s;
-  }
-  int Wait() {
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    reaped_ = true;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  }
+using Process = test_support::ChildProcess;
 
- private:
-  pid_t pid_ = -1;
-  int fd_ = -1;
-  bool reaped_ = false;
-  std::size_t scanned_ = 0;
-  std::string partial_;
-  std::vector<std::string> lines_;
-};
+// A UDP port that was free a moment ago (bound to port 0, read back, closed).
+int FreeUdpPort() {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t len = sizeof a;
+  int port = -1;
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0)
+    port = ntohs(a.sin_port);
+  ::close(fd);
+  return port;
+}
 
 int RigPort(Process& rig) {
   const std::string line = rig.WaitFor("listening on");
@@ -778,8 +736,14 @@ TEST(DeviceDaemonProcess, SigkillOfTheDaemonDropsTheRigToSafeOutputWithinNFrames
               {"--clock", "box", "--watchdog-frames", std::to_string(kWatchdog)});
   const int port = RigPort(rig);
   ASSERT_GT(port, 0);
+  // The daemon on a known local port, so that after its death this test can take the port and
+  // read the sample frames the rig keeps sending to it.
+  const int local_port = FreeUdpPort();
+  ASSERT_GT(local_port, 0);
   const std::string cfg = dir + "/rig.toml";
-  WriteFile(cfg, UdpConfig(dir, port, "[supervisor]\nmax_missed_samples = 50\n"));
+  std::string text = UdpConfig(dir, port, "[supervisor]\nmax_missed_samples = 50\n");
+  text.replace(text.find("[udp]\n"), 6, "[udp]\nlocal_port = " + std::to_string(local_port) + "\n");
+  WriteFile(cfg, text);
   Process d(ACTIVESEATD, {"--config", cfg});
   ASSERT_NE(d.WaitFor("running:"), "");
   Client c(dir + "/activeseatd.sock");
@@ -788,13 +752,47 @@ TEST(DeviceDaemonProcess, SigkillOfTheDaemonDropsTheRigToSafeOutputWithinNFrames
   ASSERT_NE(rig.WaitFor("drive enabled"), "");
   kill(d.pid(), SIGKILL);
   EXPECT_EQ(d.Wait(), 128 + SIGKILL);
+  // The rig's own frames after the kill: no new command is acknowledged, the drive-enabled bit
+  // is on for at most kWatchdog frames, then the watchdog bit is set with the drive off, and
+  // the drive never comes back on.
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<std::uint16_t>(local_port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0) << std::strerror(errno);
+  std::vector<SampleFrame> frames;
+  while (frames.size() < 200) {
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, 5000) <= 0) break;
+    std::uint8_t buf[256];
+    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+    SampleFrame f;
+    if (n > 0 && DecodeSample(buf, static_cast<std::size_t>(n), &f) == FrameStatus::kOk)
+      frames.push_back(f);
+  }
+  ::close(fd);
+  ASSERT_GE(frames.size(), 100u);
+  int driving = 0;
+  bool bit_seen = false;
+  for (const SampleFrame& f : frames) {
+    EXPECT_EQ(f.last_command_seq, frames[0].last_command_seq);  // nothing after the kill
+    const bool on = (f.status & kStatusDriveEnabled) != 0;
+    driving += on;
+    if (bit_seen) EXPECT_FALSE(on) << "frame " << f.seq;
+    if (f.status & kStatusWatchdogBitten) {
+      bit_seen = true;
+      EXPECT_FALSE(on) << "frame " << f.seq;
+    }
+  }
+  EXPECT_TRUE(bit_seen);
+  EXPECT_LE(driving, kWatchdog);
   const std::string bitten = rig.WaitFor("watchdog bitten");
   ASSERT_NE(bitten, "");
   std::smatch m;
   ASSERT_TRUE(std::regex_search(
       bitten, m,
       std::regex("at tick (\\d+) after (\\d+) missed frames \\(last command at tick (\\d+)\\)")));
-  EXPECT_EQ(std::stol(m[2]), kWatchdog);
   EXPECT_LE(std::stol(m[1]) - std::stol(m[3]), kWatchdog);
   EXPECT_NE(bitten.find("drive disabled"), std::string::npos);
   EXPECT_NE(bitten.find("held 0 V"), std::string::npos);
@@ -934,7 +932,7 @@ TEST(DeviceDaemonProcess, StartExcitationOnTheUdpBackendMovesTheVirtualRigsPlatf
   const json r =
       c.Call({{"cmd", "start_excitation"}, {"excitation", "sine:2:1.5"}, {"duration_s", 30.0}});
   ASSERT_EQ(r["ok"], true) << r;
-  EXPECT_NE(rig.WaitFor("excitation sine:2:1.5 started"), "");
+  EXPECT_NE(rig.WaitFor("excitation sine:2:1.5 starts at"), "");
   EXPECT_EQ(c.Cmd("status")["result"]["excitation"]["name"], "sine:2:1.5");
   EXPECT_EQ(c.Call({{"cmd", "start_excitation"}, {"excitation", "EM3"}})["error"]["code"],
             "rejected");

@@ -19,6 +19,7 @@
 #include "device/sim_backend.hpp"
 #include "device/udp_backend.hpp"
 #include "device/virtual_rig.hpp"
+#include "device_test_process.hpp"
 #include "runtime/adaptive_weighted_controller.hpp"
 #include "synthesis/controller_file.hpp"
 
@@ -31,88 +32,24 @@ AdaptiveWeightedConfig ShippedController() {
 }
 
 // The virtual rig as a child process; its stderr is read line by line.
-class RigProcess {
+class RigProcess : public test_support::ChildProcess {
  public:
-  explicit RigProcess(const std::vector<std::string>& args) {
-    int fds[2];
-    if (pipe(fds) != 0) return;
-    pid_ = fork();
-    if (pid_ == 0) {
-      dup2(fds[1], 2);
-      close(fds[0]);
-      close(fds[1]);
-      std::vector<char*> argv;
-      static std::string exe = ACTIVESEAT_VIRTUAL_RIG;
-      argv.push_back(exe.data());
-      std::vector<std::string> copy = args;
-      for (std::string& a : copy) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(exe.c_str(), argv.data());
-      _exit(127);
-    }
-    close(fds[1]);
-    fd_ = fds[0];
+  explicit RigProcess(const std::vector<std::string>& args)
+      : ChildProcess(ACTIVESEAT_VIRTUAL_RIG, args) {
     const std::string line = WaitFor("listening on");
     std::smatch m;
     if (std::regex_search(line, m, std::regex(":(\\d+) \\(clock"))) port_ = std::stoi(m[1]);
   }
-  ~RigProcess() {
-    if (pid_ > 0 && !reaped_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-    if (fd_ >= 0) close(fd_);
-  }
   int port() const { return port_; }
-  const std::vector<std::string>& lines() const { return lines_; }
-  // Reads lines until one contains `what` (returned) or EOF / 30 s without it ("" returned).
-  std::string WaitFor(const std::string& what) {
-    for (std::size_t i = scanned_; i < lines_.size(); ++i) {
-      if (lines_[i].find(what) != std::string::npos) {
-        scanned_ = i + 1;
-        return lines_[i];
-      }
-    }
-    scanned_ = lines_.size();
-    for (;;) {
-      pollfd p{fd_, POLLIN, 0};
-      if (poll(&p, 1, 30000) <= 0) return "";
-      char buf[4096];
-      const ssize_t n = ::read(fd_, buf, sizeof buf);
-      if (n <= 0) return "";
-      partial_.append(buf, static_cast<std::size_t>(n));
-      std::size_t nl;
-      std::string found;
-      while ((nl = partial_.find('\n')) != std::string::npos) {
-        lines_.push_back(partial_.substr(0, nl));
-        partial_.erase(0, nl + 1);
-        if (found.empty() && lines_.back().find(what) != std::string::npos) {
-          found = lines_.back();
-          scanned_ = lines_.size();
-        }
-      }
-      if (!found.empty()) return found;
-      scanned_ = lines_.size();
-    }
-  }
   // SIGTERM, then the exit line; returns the exit status.
   int Terminate(std::string* exit_line) {
-    kill(pid_, SIGTERM);
+    ::kill(pid(), SIGTERM);
     *exit_line = WaitFor("virtual-rig: exit");
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    reaped_ = true;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return Wait();
   }
 
  private:
-  pid_t pid_ = -1;
-  int fd_ = -1;
   int port_ = 0;
-  bool reaped_ = false;
-  std::size_t scanned_ = 0;
-  std::string partial_;
-  std::vector<std::string> lines_;
 };
 
 long Field(const std::string& line, const std::string& key) {
