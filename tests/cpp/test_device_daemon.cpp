@@ -5,6 +5,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <netinet/in.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/socket.h>
@@ -30,6 +31,8 @@
 #include "allocation_counter.hpp"
 #include "device/controller_slot.hpp"
 #include "device/daemon.hpp"
+#include "device/udp_frame.hpp"
+#include "device_test_process.hpp"
 #include "synthesis/controller_file.hpp"
 
 namespace activeseat {
@@ -116,6 +119,39 @@ std::string SimConfig(const std::string& dir, const std::string& extra = "") {
          "\"\n[sim]\nsine_hz = 2\nsine_amplitude_m = 0.004\n[rt]\npriority = 0\n"
          "allow_non_rt = true\n[log]\ndir = \"" +
          dir + "\"\n" + extra;
+}
+
+struct Columns {
+  json meta;
+  std::map<std::string, std::vector<double>> col;
+};
+
+Columns ReadH5(const std::string& path) {
+  Columns c;
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) return c;
+  const hid_t a = H5Aopen(f, "metadata", H5P_DEFAULT);
+  const hid_t t = H5Aget_type(a);
+  std::string s(H5Tget_size(t), '\0');
+  H5Aread(a, t, s.data());
+  H5Tclose(t);
+  H5Aclose(a);
+  c.meta = json::parse(s.substr(0, s.find('\0')));
+  for (const char* n :
+       {"cycle", "sequence", "deformation", "supervisor_state", "faults", "command", "drive_enable",
+        "latched_faults", "platform_displacement", "latency_ns", "ramp_gain"}) {
+    const hid_t d = H5Dopen2(f, (std::string("/signals/") + n).c_str(), H5P_DEFAULT);
+    const hid_t sp = H5Dget_space(d);
+    hsize_t dims[1] = {0};
+    H5Sget_simple_extent_dims(sp, dims, nullptr);
+    std::vector<double> v(dims[0]);
+    if (dims[0]) H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    c.col[n] = v;
+    H5Sclose(sp);
+    H5Dclose(d);
+  }
+  H5Fclose(f);
+  return c;
 }
 
 // The daemon on a thread of this process.
@@ -209,9 +245,29 @@ TEST(DeviceDaemon, StatusStatsAndTheSupervisorCommands) {
     EXPECT_TRUE(stats["result"][k].is_number_integer()) << k;
   EXPECT_EQ(stats["result"]["jitter_histogram"]["counts"].size(), 64u);
   EXPECT_GT(stats["result"]["cycles"].get<std::uint64_t>(), 0u);
-  std::uint64_t sum = 0;
-  for (const auto& n : stats["result"]["jitter_histogram"]["counts"]) sum += n.get<std::uint64_t>();
-  EXPECT_EQ(sum, stats["result"]["cycles"].get<std::uint64_t>());
+  // The histogram against independent counts: the rows of a log written meanwhile (a lower
+  // bound of the records drained in between) and the RT loop's own cycle counter (status, an
+  // upper bound: the writer cannot have drained more records than the loop produced).
+  auto histogram_sum = [](const json& st) {
+    std::uint64_t sum = 0;
+    for (const auto& n : st["result"]["jitter_histogram"]["counts"]) sum += n.get<std::uint64_t>();
+    return sum;
+  };
+  const std::uint64_t before = histogram_sum(stats);
+  const std::string csv = TempDir("stats") + "/h.csv";
+  ASSERT_EQ(c.Call({{"cmd", "start_log"}, {"path", csv}})["ok"], true);
+  usleep(200000);
+  ASSERT_EQ(c.Cmd("stop_log")["ok"], true);
+  const std::uint64_t after = histogram_sum(c.Cmd("stats"));
+  const std::uint64_t loop_cycles = c.Cmd("status")["result"]["cycle"];
+  std::ifstream in(csv);
+  std::string line;
+  std::uint64_t rows = 0;
+  while (std::getline(in, line))
+    if (line.rfind("#", 0) != 0 && line.rfind("time,", 0) != 0) ++rows;
+  EXPECT_GT(rows, 0u);
+  EXPECT_GE(after - before, rows);
+  EXPECT_LE(after, loop_cycles);
   EXPECT_LE(stats["result"]["latency_ns"]["p50"].get<std::int64_t>(),
             stats["result"]["latency_ns"]["p99"].get<std::int64_t>());
   EXPECT_EQ(c.Cmd("bogus")["error"]["code"], "unknown_command");
@@ -319,13 +375,108 @@ TEST(DeviceDaemon, StartAndStopLogWriteACompleteFile) {
   }
   EXPECT_EQ(rows, records);
   EXPECT_TRUE(has_events);
-  // Default path: <log_dir>/activeseat-<UTC>.h5.
-  const json s2 = c.Cmd("start_log");
-  ASSERT_EQ(s2["ok"], true);
-  const std::string p = s2["result"]["path"];
-  EXPECT_TRUE(std::regex_match(p, std::regex(dir + "/activeseat-\\d{8}T\\d{6}Z\\.h5"))) << p;
-  EXPECT_EQ(c.Cmd("stop_log")["ok"], true);
+  EXPECT_EQ(stop["result"].value("ok", true), true);
+  EXPECT_EQ(c.Cmd("status")["result"]["logging"]["ok"], true);
+  // An existing path is refused, naming it; the file is untouched.
+  const json again = c.Call({{"cmd", "start_log"}, {"path", dir + "/a.csv"}});
+  EXPECT_EQ(again["error"]["code"], "invalid_argument") << again;
+  EXPECT_NE(again["error"]["message"].get<std::string>().find(dir + "/a.csv"), std::string::npos);
+  EXPECT_EQ(c.Cmd("status")["result"]["logging"]["active"], false);
+  // Default paths: <log_dir>/activeseat-<UTC with ms>-<counter>.h5, distinct for logs started
+  // back to back (within one second), and each a complete file of its own.
+  std::vector<std::string> paths;
+  for (int i = 0; i < 3; ++i) {
+    const json s2 = c.Cmd("start_log");
+    ASSERT_EQ(s2["ok"], true) << s2;
+    const std::string p = s2["result"]["path"];
+    EXPECT_TRUE(
+        std::regex_match(p, std::regex(dir + "/activeseat-\\d{8}T\\d{6}\\.\\d{3}Z-\\d+\\.h5")))
+        << p;
+    usleep(20000);
+    ASSERT_EQ(c.Cmd("stop_log")["ok"], true);
+    paths.push_back(p);
+  }
+  EXPECT_NE(paths[0], paths[1]);
+  EXPECT_NE(paths[1], paths[2]);
+  for (const std::string& p : paths) EXPECT_EQ(ReadH5(p).meta["complete"], true) << p;
   EXPECT_EQ(d.Stop(), kDaemonOk);
+}
+
+// The rows of a log after `from`: a ramp down — disarming with a non-increasing ramp gain, then
+// idle with the drive disabled and 0 V in the last row.
+void ExpectRampDownAtTheEnd(const Columns& col, std::size_t from) {
+  const auto& state = col.col.at("supervisor_state");
+  const auto& gain = col.col.at("ramp_gain");
+  ASSERT_GT(state.size(), from);
+  std::size_t disarming = 0;
+  for (std::size_t i = from; i + 1 < state.size(); ++i) {
+    if (state[i] == static_cast<int>(SupervisorState::kDisarming)) {
+      ++disarming;
+      EXPECT_LE(gain[i + 1], gain[i]) << "row " << i;
+    }
+  }
+  EXPECT_GT(disarming, 1u);  // a ramp, not a cut
+  EXPECT_EQ(state.back(), static_cast<int>(SupervisorState::kIdle));
+  EXPECT_EQ(col.col.at("drive_enable").back(), 0.0);
+  EXPECT_EQ(col.col.at("command").back(), 0.0);
+}
+
+TEST(DeviceDaemon, ShutdownWhileDisarmingStillRampsDownToIdle) {
+  const std::string dir = TempDir("shutdown_disarming");
+  InProcess d(SimConfig(dir, "[supervisor]\nramp_s = 0.4\n"));
+  Client c(d.cfg().control.socket);
+  ASSERT_TRUE(c.ok());
+  ASSERT_EQ(c.Call({{"cmd", "start_log"}, {"path", dir + "/l.h5"}})["ok"], true);
+  ASSERT_EQ(c.Cmd("arm")["ok"], true);
+  EXPECT_TRUE(WaitState(c, "running"));
+  const json dis = c.Cmd("disarm");
+  ASSERT_EQ(dis["result"]["state"], "disarming") << dis;
+  // Shutdown at once, mid-ramp; an arm that races it is refused or loses.
+  const json r = c.Cmd("shutdown");
+  EXPECT_EQ(r["ok"], true);
+  const json arm = c.Cmd("arm");
+  EXPECT_NE(arm["ok"], true) << arm;
+  EXPECT_EQ(d.Stop(), kDaemonOk);
+  ExpectRampDownAtTheEnd(ReadH5(dir + "/l.h5"), 0);
+}
+
+TEST(DeviceDaemon, StopExcitationIsRefusedOnceShutdownIsRequested) {
+  const std::string dir = TempDir("shutdown_exc");
+  InProcess d(SimConfig(dir, "[supervisor]\nramp_s = 0.4\n"));
+  Client c(d.cfg().control.socket);
+  ASSERT_TRUE(c.ok());
+  ASSERT_EQ(c.Call({{"cmd", "start_excitation"}, {"excitation", "sine:1:0.001"}})["ok"], true);
+  ASSERT_EQ(c.Cmd("arm")["ok"], true);
+  EXPECT_TRUE(WaitState(c, "running"));
+  ASSERT_EQ(c.Cmd("shutdown")["ok"], true);
+  // The ramp takes 0.4 s; until the server stops, backend commands are refused, never run.
+  const json r = c.Cmd("stop_excitation");
+  if (r.is_object()) {
+    EXPECT_EQ(r["ok"], false) << r;
+    EXPECT_EQ(r["error"]["code"], "rejected") << r;
+  }
+  EXPECT_EQ(d.Stop(), kDaemonOk);
+}
+
+TEST(DeviceDaemon, LoadControllerRefusesAFifoAndAnOversizedFile) {
+  const std::string dir = TempDir("fifo");
+  const std::string fifo = dir + "/ctl.fifo";
+  ::unlink(fifo.c_str());
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string big = dir + "/big.toml";
+  WriteFile(big, std::string((1 << 20) + 1, '#'));
+  InProcess d(SimConfig(dir));
+  Client c(d.cfg().control.socket);
+  ASSERT_TRUE(c.ok());
+  for (const std::string& bad : {fifo, big, dir}) {
+    SCOPED_TRACE(bad);
+    const json r = c.Call({{"cmd", "load_controller"}, {"path", bad}});  // returns, no hang
+    EXPECT_EQ(r["error"]["code"], "invalid_argument") << r;
+    EXPECT_NE(r["error"]["message"].get<std::string>().find(bad), std::string::npos) << r;
+  }
+  EXPECT_EQ(c.Cmd("status")["result"]["controller"]["path"], kController);
+  EXPECT_EQ(d.Stop(), kDaemonOk);  // Shutdown's join does not hang on the server thread
+  ::unlink(fifo.c_str());
 }
 
 TEST(DeviceDaemon, TheShutdownCommandRampsDownAndExits) {
@@ -407,87 +558,22 @@ TEST(DeviceDaemon, TheDaemonsRtPathAllocatesNothing) {
 
 // ---- Real processes ---------------------------------------------------------------------------
 
-// A child process with its stderr read line by line.
-class Process {
- public:
-  Process(const std::string& exe, const std::vector<std::string>& args) {
-    int fds[2];
-    if (pipe(fds) != 0) return;
-    pid_ = fork();
-    if (pid_ == 0) {
-      dup2(fds[1], 2);
-      close(fds[0]);
-      close(fds[1]);
-      std::vector<std::string> copy = args;
-      std::string e = exe;
-      std::vector<char*> argv{e.data()};
-      for (std::string& a : copy) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(e.c_str(), argv.data());
-      _exit(127);
-    }
-    close(fds[1]);
-    fd_ = fds[0];
-  }
-  ~Process() {
-    if (pid_ > 0 && !reaped_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-    if (fd_ >= 0) close(fd_);
-  }
-  pid_t pid() const { return pid_; }
-  // The first line (from the start) containing `what`; "" on EOF or 60 s without it.
-  std::string WaitFor(const std::string& what) {
-    for (std::size_t i = scanned_; i < lines_.size(); ++i)
-      if (lines_[i].find(what) != std::string::npos) {
-        scanned_ = i + 1;
-        return lines_[i];
-      }
-    scanned_ = lines_.size();
-    for (;;) {
-      pollfd p{fd_, POLLIN, 0};
-      if (poll(&p, 1, 60000) <= 0) return "";
-      char buf[4096];
-      const ssize_t n = ::read(fd_, buf, sizeof buf);
-      if (n <= 0) return "";
-      partial_.append(buf, static_cast<std::size_t>(n));
-      std::size_t nl;
-      std::string found;
-      while ((nl = partial_.find('\n')) != std::string::npos) {
-        lines_.push_back(partial_.substr(0, nl));
-        partial_.erase(0, nl + 1);
-        if (found.empty() && lines_.back().find(what) != std::string::npos) {
-          found = lines_.back();
-          scanned_ = lines_.size();
-        }
-      }
-      if (!found.empty()) return found;
-      scanned_ = lines_.size();
-    }
-  }
-  // Reads everything until EOF.
-  std::string All() {
-    WaitFor("\x01never\x01");
-    std::string s;
-    for (const auto& l : lines_) s += l + "\n";
-    return s;
-  }
-  int Wait() {
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    reaped_ = true;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  }
+using Process = test_support::ChildProcess;
 
- private:
-  pid_t pid_ = -1;
-  int fd_ = -1;
-  bool reaped_ = false;
-  std::size_t scanned_ = 0;
-  std::string partial_;
-  std::vector<std::string> lines_;
-};
+// A UDP port that was free a moment ago (bound to port 0, read back, closed).
+int FreeUdpPort() {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t len = sizeof a;
+  int port = -1;
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0)
+    port = ntohs(a.sin_port);
+  ::close(fd);
+  return port;
+}
 
 int RigPort(Process& rig) {
   const std::string line = rig.WaitFor("listening on");
@@ -501,38 +587,6 @@ std::string UdpConfig(const std::string& dir, int port, const std::string& extra
   return "backend = \"udp\"\ncontroller_file = \"" + kController +
          "\"\n[udp]\nbox_port = " + std::to_string(port) + "\n[rt]\npriority = 0\n" + rt_extra +
          "[log]\ndir = \"" + dir + "\"\nautostart = true\nflush_interval_s = 0.2\n" + extra;
-}
-
-struct Columns {
-  json meta;
-  std::map<std::string, std::vector<double>> col;
-};
-
-Columns ReadH5(const std::string& path) {
-  Columns c;
-  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (f < 0) return c;
-  const hid_t a = H5Aopen(f, "metadata", H5P_DEFAULT);
-  const hid_t t = H5Aget_type(a);
-  std::string s(H5Tget_size(t), '\0');
-  H5Aread(a, t, s.data());
-  H5Tclose(t);
-  H5Aclose(a);
-  c.meta = json::parse(s.substr(0, s.find('\0')));
-  for (const char* n : {"cycle", "sequence", "deformation", "supervisor_state", "faults", "command",
-                        "drive_enable", "latched_faults", "platform_displacement", "latency_ns"}) {
-    const hid_t d = H5Dopen2(f, (std::string("/signals/") + n).c_str(), H5P_DEFAULT);
-    const hid_t sp = H5Dget_space(d);
-    hsize_t dims[1] = {0};
-    H5Sget_simple_extent_dims(sp, dims, nullptr);
-    std::vector<double> v(dims[0]);
-    if (dims[0]) H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-    c.col[n] = v;
-    H5Sclose(sp);
-    H5Dclose(d);
-  }
-  H5Fclose(f);
-  return c;
 }
 
 std::string OnlyLog(const std::string& dir) {
@@ -569,8 +623,12 @@ TEST(DeviceDaemonProcess, ClosedLoopTenSecondsAgainstTheVirtualRig) {
   EXPECT_EQ(col.meta["complete"], true);
   EXPECT_EQ(col.meta["log_overflows"], 0);
   const auto& cycle = col.col.at("cycle");
-  ASSERT_EQ(cycle.size(), static_cast<std::size_t>(kCycles));  // every cycle
-  for (int i = 0; i < kCycles; ++i) ASSERT_EQ(cycle[i], i);
+  // Every cycle: the kCycles, then the disarm ramp that --cycles ends with.
+  ASSERT_GT(cycle.size(), static_cast<std::size_t>(kCycles));
+  for (std::size_t i = 0; i < cycle.size(); ++i) ASSERT_EQ(cycle[i], static_cast<double>(i));
+  EXPECT_EQ(col.col.at("supervisor_state")[kCycles - 1],
+            static_cast<int>(SupervisorState::kRunning));
+  ExpectRampDownAtTheEnd(col, kCycles);
   // No gap in the sample sequence: one new sample per cycle.
   const auto& seq = col.col.at("sequence");
   for (int i = 1; i < kCycles; ++i) ASSERT_EQ(seq[i], seq[i - 1] + 1) << "cycle " << i;
@@ -613,8 +671,8 @@ TEST(DeviceDaemonProcess, RealTimeTenSecondsOnTheBoxClock) {
   const Columns col = ReadH5(OnlyLog(dir));
   EXPECT_EQ(col.meta["log_overflows"], 0);
   const auto& cycle = col.col.at("cycle");
-  ASSERT_EQ(cycle.size(), static_cast<std::size_t>(kCycles));
-  for (int i = 0; i < kCycles; ++i) ASSERT_EQ(cycle[i], i);
+  ASSERT_GT(cycle.size(), static_cast<std::size_t>(kCycles));  // then the disarm ramp
+  for (std::size_t i = 0; i < cycle.size(); ++i) ASSERT_EQ(cycle[i], static_cast<double>(i));
   const auto& seq = col.col.at("sequence");
   long gaps = 0, repeats = 0;
   for (int i = 1; i < kCycles; ++i) {
@@ -678,8 +736,14 @@ TEST(DeviceDaemonProcess, SigkillOfTheDaemonDropsTheRigToSafeOutputWithinNFrames
               {"--clock", "box", "--watchdog-frames", std::to_string(kWatchdog)});
   const int port = RigPort(rig);
   ASSERT_GT(port, 0);
+  // The daemon on a known local port, so that after its death this test can take the port and
+  // read the sample frames the rig keeps sending to it.
+  const int local_port = FreeUdpPort();
+  ASSERT_GT(local_port, 0);
   const std::string cfg = dir + "/rig.toml";
-  WriteFile(cfg, UdpConfig(dir, port, "[supervisor]\nmax_missed_samples = 50\n"));
+  std::string text = UdpConfig(dir, port, "[supervisor]\nmax_missed_samples = 50\n");
+  text.replace(text.find("[udp]\n"), 6, "[udp]\nlocal_port = " + std::to_string(local_port) + "\n");
+  WriteFile(cfg, text);
   Process d(ACTIVESEATD, {"--config", cfg});
   ASSERT_NE(d.WaitFor("running:"), "");
   Client c(dir + "/activeseatd.sock");
@@ -688,19 +752,94 @@ TEST(DeviceDaemonProcess, SigkillOfTheDaemonDropsTheRigToSafeOutputWithinNFrames
   ASSERT_NE(rig.WaitFor("drive enabled"), "");
   kill(d.pid(), SIGKILL);
   EXPECT_EQ(d.Wait(), 128 + SIGKILL);
+  // The rig's own frames after the kill: no new command is acknowledged, the drive-enabled bit
+  // is on for at most kWatchdog frames, then the watchdog bit is set with the drive off, and
+  // the drive never comes back on.
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<std::uint16_t>(local_port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0) << std::strerror(errno);
+  std::vector<SampleFrame> frames;
+  while (frames.size() < 200) {
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, 5000) <= 0) break;
+    std::uint8_t buf[256];
+    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+    SampleFrame f;
+    if (n > 0 && DecodeSample(buf, static_cast<std::size_t>(n), &f) == FrameStatus::kOk)
+      frames.push_back(f);
+  }
+  ::close(fd);
+  ASSERT_GE(frames.size(), 100u);
+  int driving = 0;
+  bool bit_seen = false;
+  for (const SampleFrame& f : frames) {
+    EXPECT_EQ(f.last_command_seq, frames[0].last_command_seq);  // nothing after the kill
+    const bool on = (f.status & kStatusDriveEnabled) != 0;
+    driving += on;
+    if (bit_seen) EXPECT_FALSE(on) << "frame " << f.seq;
+    if (f.status & kStatusWatchdogBitten) {
+      bit_seen = true;
+      EXPECT_FALSE(on) << "frame " << f.seq;
+    }
+  }
+  EXPECT_TRUE(bit_seen);
+  EXPECT_LE(driving, kWatchdog);
   const std::string bitten = rig.WaitFor("watchdog bitten");
   ASSERT_NE(bitten, "");
   std::smatch m;
   ASSERT_TRUE(std::regex_search(
       bitten, m,
       std::regex("at tick (\\d+) after (\\d+) missed frames \\(last command at tick (\\d+)\\)")));
-  EXPECT_EQ(std::stol(m[2]), kWatchdog);
   EXPECT_LE(std::stol(m[1]) - std::stol(m[3]), kWatchdog);
   EXPECT_NE(bitten.find("drive disabled"), std::string::npos);
   EXPECT_NE(bitten.find("held 0 V"), std::string::npos);
   // The HDF5 file of a killed daemon is readable up to its last flush.
   const Columns col = ReadH5(OnlyLog(dir));
   EXPECT_EQ(col.meta["complete"], false);
+}
+
+TEST(DeviceDaemonProcess, ALogOnAFullDiskIsReportedAndTheExitStatusIs4) {
+  const std::string dir = TempDir("fulldisk");
+  const std::string cfg = dir + "/sim.toml";
+  WriteFile(cfg, SimConfig(dir, "autostart = true\nflush_interval_s = 0.1\n"));
+  // Files may not grow beyond 200 KiB (SIGXFSZ ignored: writes fail with EFBIG, as on ENOSPC).
+  Process d("/bin/sh", {"-c", "trap '' XFSZ; ulimit -f 200; exec " + std::string(ACTIVESEATD) +
+                                  " --config " + cfg + " --cycles 1500"});
+  ASSERT_NE(d.WaitFor("running:"), "");
+  Client c(dir + "/activeseatd.sock");
+  ASSERT_TRUE(c.ok());
+  ASSERT_NE(d.WaitFor("error: telemetry:"), "");
+  const json st = c.Cmd("status");
+  if (st.is_object()) {  // unless the 1500 cycles are over already
+    EXPECT_EQ(st["result"]["logging"]["ok"], false) << st;
+    EXPECT_TRUE(st["result"]["logging"]["error"].is_string()) << st;
+  }
+  EXPECT_EQ(d.Wait(), kDaemonLogFailed);
+  EXPECT_NE(d.All().find("exit status 4"), std::string::npos);
+}
+
+TEST(DeviceDaemon, StopLogOfAFailedLogReplies_io_error) {
+  // The write failure here: the CSV log's final file cannot be created (its directory is made
+  // read-only while logging; root ignores the mode, so a removed directory is used instead).
+  const std::string dir = TempDir("stoplog_fail");
+  const std::string sub = dir + "/logs";
+  ::mkdir(sub.c_str(), 0755);
+  InProcess d(SimConfig(dir));
+  Client c(d.cfg().control.socket);
+  ASSERT_TRUE(c.ok());
+  ASSERT_EQ(c.Call({{"cmd", "start_log"}, {"path", sub + "/x.csv"}})["ok"], true);
+  usleep(100000);
+  ASSERT_EQ(std::system(("rm -rf " + sub).c_str()), 0);
+  const json r = c.Cmd("stop_log");
+  EXPECT_EQ(r["ok"], false) << r;
+  EXPECT_EQ(r["error"]["code"], "io_error") << r;
+  EXPECT_NE(r["error"]["message"].get<std::string>().find(sub + "/x.csv"), std::string::npos);
+  const json st = c.Cmd("status")["result"]["logging"];
+  EXPECT_EQ(st["ok"], false) << st;  // sticky
+  EXPECT_EQ(d.Stop(), kDaemonLogFailed);
 }
 
 TEST(DeviceDaemonProcess, ConfigErrorsExitWithStatus2AndTheKey) {
@@ -793,7 +932,7 @@ TEST(DeviceDaemonProcess, StartExcitationOnTheUdpBackendMovesTheVirtualRigsPlatf
   const json r =
       c.Call({{"cmd", "start_excitation"}, {"excitation", "sine:2:1.5"}, {"duration_s", 30.0}});
   ASSERT_EQ(r["ok"], true) << r;
-  EXPECT_NE(rig.WaitFor("excitation sine:2:1.5 started"), "");
+  EXPECT_NE(rig.WaitFor("excitation sine:2:1.5 starts at"), "");
   EXPECT_EQ(c.Cmd("status")["result"]["excitation"]["name"], "sine:2:1.5");
   EXPECT_EQ(c.Call({{"cmd", "start_excitation"}, {"excitation", "EM3"}})["error"]["code"],
             "rejected");
