@@ -105,13 +105,19 @@ def test_hdf5_telemetry_loads_with_every_cycle(hdf5_log):
     assert meta["sample_rate_hz"] == 500.0
     assert meta["complete"] is True
     assert meta["log_overflows"] == 0
-    assert meta["records"] == 4000
+    # 4000 cycles, then the disarm ramp that `--cycles` ends with (ramp_s = 0.5 s: 250 cycles).
+    n = meta["records"]
+    assert n == 4000 + 250
     assert meta["controller_file"] == CONTROLLER.read_text()
     assert 'backend = "udp"' in meta["config"]
     assert any("arm -> armed" in e for e in meta["events"])
     data = log.data
     assert list(data.columns) == meta["columns"]
-    np.testing.assert_array_equal(data["cycle"], np.arange(4000))
+    np.testing.assert_array_equal(data["cycle"], np.arange(n))
+    ramp = data.iloc[4000:]
+    assert (ramp["supervisor_state"].iloc[:-1] == 3).all()  # disarming ...
+    assert ramp["supervisor_state"].iloc[-1] == 0 and ramp["drive_enable"].iloc[-1] == 0  # idle
+    assert (np.diff(ramp["ramp_gain"]) <= 0).all() and ramp["ramp_gain"].iloc[-1] == 0
     np.testing.assert_array_equal(np.diff(data["sequence"]), 1)  # lock-step: no gap
     # The time column is the loop's sample time; in lock-step it must follow the box's own
     # clock (t_device_ns, stamped by the virtual rig), an independent time base.
@@ -129,8 +135,8 @@ def test_hdf5_telemetry_loads_with_every_cycle(hdf5_log):
 def test_csv_telemetry_loads_like_the_hdf5_one(tmp_path):
     log = io.load_log(_run(tmp_path, 600, "csv"))
     assert log.schema == "plant"
-    assert log.metadata["records"] == 600
-    np.testing.assert_array_equal(log.data["cycle"], np.arange(600))
+    assert log.metadata["records"] == 600 + 250  # with the disarm ramp at the end
+    np.testing.assert_array_equal(log.data["cycle"], np.arange(850))
 
 
 def test_logged_data_round_trip_into_fit_plant(hdf5_log):
