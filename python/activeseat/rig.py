@@ -46,8 +46,8 @@ REQUEST_ERRORS = ("bad_request", "unknown_command", "invalid_argument")
 
 class RigError(RuntimeError):
     """The daemon answered a request with an error. ``code`` is the error code of the protocol
-    (``rejected``, ``unauthorized``, ``internal``, …), ``message`` the daemon's text and ``reply``
-    the whole reply object."""
+    (``rejected``, ``unauthorized``, ``io_error`` — the log could not be written —, ``internal``,
+    …), ``message`` the daemon's text and ``reply`` the whole reply object."""
 
     def __init__(self, cmd: str, code: str, message: str, reply: dict | None = None):
         super().__init__(f"{cmd}: {code}: {message}")
@@ -195,7 +195,8 @@ class RigClient:
 
     def stop_log(self) -> dict:
         """Stops logging; the file is complete when this returns: ``{"path", "records",
-        "overflows"}``."""
+        "overflows"}``. A log whose writing failed (e.g. a full disk) raises RigError with code
+        ``io_error``; ``status()["logging"]`` has ``ok``, ``error`` and ``dropped`` meanwhile."""
         return self.request("stop_log")
 
     def start_excitation(self, excitation: str, duration_s: float | None = None) -> dict:
