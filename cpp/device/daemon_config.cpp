@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -49,6 +50,13 @@ std::string Describe(const toml::node& n) {
   return os.str();
 }
 
+// A TOML float, or an integer as a double; nullopt for any other node.
+std::optional<double> NumberOf(const toml::node& n) {
+  if (auto d = n.value_exact<double>()) return *d;
+  if (auto i = n.value_exact<std::int64_t>()) return static_cast<double>(*i);
+  return std::nullopt;
+}
+
 // One TOML table with the keys read from it tracked, so that Finish() can refuse unknown keys.
 class Table {
  public:
@@ -69,13 +77,9 @@ class Table {
   bool Get(const std::string& key, double& out) {
     const toml::node* n = Node(key);
     if (!n) return false;
-    if (auto d = n->value_exact<double>()) {
-      out = *d;
-    } else if (auto i = n->value_exact<std::int64_t>()) {
-      out = static_cast<double>(*i);
-    } else {
-      Bad(key, *n, "must be a number");
-    }
+    const std::optional<double> d = NumberOf(*n);
+    if (!d) Bad(key, *n, "must be a number");
+    out = *d;
     return true;
   }
   bool Get(const std::string& key, std::int64_t& out) {
@@ -124,12 +128,9 @@ class Table {
         if (!b) throw ConfigError(ek, "= " + Describe(e) + " (must be a boolean)");
         out[i] = *b;
       } else {
-        if (auto d = e.value_exact<double>())
-          out[i] = *d;
-        else if (auto v = e.value_exact<std::int64_t>())
-          out[i] = static_cast<double>(*v);
-        else
-          throw ConfigError(ek, "= " + Describe(e) + " (must be a number)");
+        const std::optional<double> d = NumberOf(e);
+        if (!d) throw ConfigError(ek, "= " + Describe(e) + " (must be a number)");
+        out[i] = *d;
       }
     }
     return true;

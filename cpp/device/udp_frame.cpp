@@ -60,6 +60,19 @@ FrameStatus CheckHeader(const std::uint8_t* p, std::size_t n, std::size_t size,
   return FrameStatus::kOk;
 }
 
+// CheckHeader, then the common header fields into `out` (every frame struct has seq, flags and
+// t_ns); the twin of PutHeader.
+template <class Frame>
+FrameStatus DecodeHeader(const std::uint8_t* p, std::size_t n, std::size_t size, FrameType type,
+                         Frame* out) noexcept {
+  const FrameStatus s = CheckHeader(p, n, size, type);
+  if (s != FrameStatus::kOk) return s;
+  out->seq = Get32(p + 8);
+  out->flags = Get32(p + 12);
+  out->t_ns = static_cast<std::int64_t>(Get64(p + 16));
+  return s;
+}
+
 }  // namespace
 
 std::uint32_t Crc32(const std::uint8_t* data, std::size_t n) noexcept {
@@ -87,22 +100,16 @@ void EncodeSample(const SampleFrame& f, std::array<std::uint8_t, kSampleFrameSiz
 }
 
 FrameStatus DecodeCommand(const std::uint8_t* p, std::size_t n, CommandFrame* out) noexcept {
-  const FrameStatus s = CheckHeader(p, n, kCommandFrameSize, FrameType::kCommand);
+  const FrameStatus s = DecodeHeader(p, n, kCommandFrameSize, FrameType::kCommand, out);
   if (s != FrameStatus::kOk) return s;
-  out->seq = Get32(p + 8);
-  out->flags = Get32(p + 12);
-  out->t_ns = static_cast<std::int64_t>(Get64(p + 16));
   out->echo_sample_seq = Get32(p + 24);
   out->dac_counts = static_cast<std::int32_t>(Get32(p + 28));
   return s;
 }
 
 FrameStatus DecodeSample(const std::uint8_t* p, std::size_t n, SampleFrame* out) noexcept {
-  const FrameStatus s = CheckHeader(p, n, kSampleFrameSize, FrameType::kSample);
+  const FrameStatus s = DecodeHeader(p, n, kSampleFrameSize, FrameType::kSample, out);
   if (s != FrameStatus::kOk) return s;
-  out->seq = Get32(p + 8);
-  out->flags = Get32(p + 12);
-  out->t_ns = static_cast<std::int64_t>(Get64(p + 16));
   out->last_command_seq = Get32(p + 24);
   out->status = Get32(p + 28);
   for (int i = 0; i < 4; ++i) out->raw[i] = static_cast<std::int32_t>(Get32(p + 32 + 4 * i));
@@ -129,11 +136,8 @@ void EncodeExcitationReply(const ExcitationReplyFrame& f,
 }
 
 FrameStatus DecodeExcitation(const std::uint8_t* p, std::size_t n, ExcitationFrame* out) noexcept {
-  const FrameStatus s = CheckHeader(p, n, kExcitationFrameSize, FrameType::kExcitation);
+  const FrameStatus s = DecodeHeader(p, n, kExcitationFrameSize, FrameType::kExcitation, out);
   if (s != FrameStatus::kOk) return s;
-  out->seq = Get32(p + 8);
-  out->flags = Get32(p + 12);
-  out->t_ns = static_cast<std::int64_t>(Get64(p + 16));
   out->duration_ns = static_cast<std::int64_t>(Get64(p + 24));
   for (std::size_t i = 0; i < kExcitationSpecBytes; ++i)
     out->spec[i] = static_cast<char>(p[32 + i]);
@@ -143,11 +147,8 @@ FrameStatus DecodeExcitation(const std::uint8_t* p, std::size_t n, ExcitationFra
 
 FrameStatus DecodeExcitationReply(const std::uint8_t* p, std::size_t n,
                                   ExcitationReplyFrame* out) noexcept {
-  const FrameStatus s = CheckHeader(p, n, kExcitationReplySize, FrameType::kExcitationReply);
+  const FrameStatus s = DecodeHeader(p, n, kExcitationReplySize, FrameType::kExcitationReply, out);
   if (s != FrameStatus::kOk) return s;
-  out->seq = Get32(p + 8);
-  out->flags = Get32(p + 12);
-  out->t_ns = static_cast<std::int64_t>(Get64(p + 16));
   out->echo_seq = Get32(p + 24);
   out->status = static_cast<std::int32_t>(Get32(p + 28));
   return s;
