@@ -324,15 +324,16 @@ class RigProcess:
             except subprocess.TimeoutExpired:
                 self._proc.kill()
                 self._proc.wait()
-        self._reader.join(timeout=2.0)
-        if self._proc.stderr is not None:
-            self._proc.stderr.close()
+        self._reap()
         return self._proc.returncode
 
     def kill(self) -> None:
         """SIGKILL (no clean-up: for watchdog tests)."""
         self._proc.kill()
         self._proc.wait()
+        self._reap()
+
+    def _reap(self) -> None:  # after the exit: the last stderr lines read, the pipe closed
         self._reader.join(timeout=2.0)
         if self._proc.stderr is not None:
             self._proc.stderr.close()
