@@ -1,5 +1,9 @@
 cmake_minimum_required(VERSION 3.24...3.31)
-project(activeseat VERSION 0.1.0 LANGUAGES C CXX)
+# The version lives in one place, pyproject.toml's [project].version; cpp/common/version.cpp is
+# generated from it (common/version.hpp), so a version change recompiles one file.
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/pyproject.toml _as_version_line REGEX "^version = ")
+string(REGEX REPLACE "^version = \"([0-9]+\\.[0-9]+\\.[0-9]+)\".*" "\\1" _as_version "${_as_version_line}")
+project(activeseat VERSION ${_as_version} LANGUAGES C CXX)
 
 # Ceres 2.2 (Debian 13) requires C++17.
 set(CMAKE_CXX_STANDARD 17)
@@ -21,6 +25,18 @@ option(ACTIVESEAT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ACTIVESEAT_BUILD_BENCH "Build the Google Benchmark executable (if found)" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+# ccache when present (a launcher given on the command line or in the environment wins). Set
+# ACTIVESEAT_CCACHE=OFF to build without it.
+option(ACTIVESEAT_CCACHE "Compile through ccache when it is installed" ON)
+if(ACTIVESEAT_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER AND NOT DEFINED ENV{CMAKE_CXX_COMPILER_LAUNCHER})
+  find_program(ACTIVESEAT_CCACHE_PROGRAM ccache)
+  if(ACTIVESEAT_CCACHE_PROGRAM)
+    set(CMAKE_C_COMPILER_LAUNCHER ${ACTIVESEAT_CCACHE_PROGRAM})
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${ACTIVESEAT_CCACHE_PROGRAM})
+    message(STATUS "ccache: ${ACTIVESEAT_CCACHE_PROGRAM}")
+  endif()
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # No version in find_package: SUNDIALS' config-version file only accepts the same major version,
@@ -76,10 +92,11 @@ file(GLOB ACTIVESEAT_CORE_SOURCES CONFIGURE_DEPENDS
 if(NOT COMEDI_FOUND)
   list(FILTER ACTIVESEAT_CORE_SOURCES EXCLUDE REGEX "/cpp/device/comedi_[^/]*\\.cpp$")
 endif()
+configure_file(cmake/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp @ONLY)
+list(APPEND ACTIVESEAT_CORE_SOURCES ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp)
 add_library(activeseat_core STATIC ${ACTIVESEAT_CORE_SOURCES})
 target_include_directories(activeseat_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
 target_compile_options(activeseat_core PRIVATE -Wall -Wextra -Wno-unused-parameter)
-target_compile_definitions(activeseat_core PUBLIC ACTIVESEAT_VERSION="${PROJECT_VERSION}")
 # SUNDIALS stays private: on Debian 13 its headers pull <mpi.h>; no public header includes them.
 target_link_libraries(activeseat_core
   PUBLIC Eigen3::Eigen

@@ -29,7 +29,9 @@ venv: $(STAMP_DEPS)
 build: $(STAMP_DEPS)
 	$(PIP) install -q --no-build-isolation -Cbuild-dir=$(BUILD_DIR) -e .[test]
 
+# The pip build compiles only the wheel's targets; the C++ tests are built here, in the same tree.
 test-cpp: build
+	$(VENV)/bin/cmake --build $(BUILD_DIR) --target activeseat_tests -j2
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j2
 
 test-py: build
@@ -41,6 +43,7 @@ demo: build
 	$(VENV)/bin/activeseat reproduce --out out
 
 bench: build
+	$(VENV)/bin/cmake --build $(BUILD_DIR) --target activeseat_bench -j2
 	$(BUILD_DIR)/activeseat_bench --benchmark_min_time=0.5
 	$(PY) bench/bench_sim_vs_scipy.py
 	$(PY) bench/bench_synthesis_vs_cvxpy.py

@@ -20,6 +20,7 @@
 #include "runtime/controller.hpp"
 #include "runtime/deformation_feedback_controller.hpp"
 #include "sim/simulator.hpp"
+#include "synthesis/controller_file.hpp"
 #include "synthesis/design_spec.hpp"
 
 namespace activeseat {

@@ -7,9 +7,11 @@ recorded in its provenance note. The a posteriori checks (certification level 3)
 vertex of the full parameter box unless --no-posterior; the vertices the certificate covers
 are those of the highest certified level's box.
 
-Example:
+Examples (the two shipped files):
     .venv/bin/python tools/make_default_controller.py --params paper_nominal \\
-        --spec isolation --mode isolation --out data/controllers/default.toml
+        --spec isolation --mode scheduled --out data/controllers/default.toml
+    .venv/bin/python tools/make_default_controller.py --params paper_nominal \\
+        --spec isolation --mode isolation --out data/controllers/constant_k.toml
 """
 
 from __future__ import annotations
@@ -50,6 +52,38 @@ def _parser() -> argparse.ArgumentParser:
         "--cancellation", type=float, default=defaults.damping_cancellation_N_s_per_m, help="N s/m"
     )
     p.add_argument(
+        "--stroke-stiffness",
+        type=float,
+        default=defaults.stroke_stiffness_N_per_m,
+        help="scheduled mode: relative stiffness of the sigma = 0 target [N/m]",
+    )
+    p.add_argument(
+        "--stroke-damping",
+        type=float,
+        default=defaults.stroke_damping_N_s_per_m,
+        help="scheduled mode: relative damping of the sigma = 0 target [N s/m]",
+    )
+    p.add_argument(
+        "--schedule",
+        choices=[s for s in _core.GainSchedule.__members__ if s != "constant"],
+        default=defaults.gain_schedule.name,
+        help="scheduled mode: the scheduling signal",
+    )
+    p.add_argument(
+        "--comfort-weight",
+        type=float,
+        default=defaults.comfort_target_weight,
+        help="scheduled mode: weight of the sigma = 1 target against the sigma = 0 one",
+    )
+    p.add_argument("--schedule-width", type=float, default=defaults.schedule_width_m, help="m")
+    p.add_argument("--schedule-exponent", type=float, default=defaults.schedule_exponent)
+    p.add_argument(
+        "--stopping-deceleration",
+        type=float,
+        default=defaults.stopping_deceleration_m_per_s2,
+        help="a_p of the predicted stopping point [m/s^2]",
+    )
+    p.add_argument(
         "--epsilon-grid", default=None, help="comma-separated epsilon grid (default: the spec's)"
     )
     p.add_argument(
@@ -88,6 +122,13 @@ def main(argv: list[str] | None = None) -> int:
         skyhook_N_s_per_m=args.skyhook,
         damping_cancellation_N_s_per_m=args.cancellation,
         certify_full_box=args.certify_full_box,
+        stroke_stiffness_N_per_m=args.stroke_stiffness,
+        stroke_damping_N_s_per_m=args.stroke_damping,
+        comfort_target_weight=args.comfort_weight,
+        gain_schedule=_core.GainSchedule.__members__[args.schedule],
+        schedule_width_m=args.schedule_width,
+        schedule_exponent=args.schedule_exponent,
+        stopping_deceleration_m_per_s2=args.stopping_deceleration,
     )
     print(f"designing ({args.spec} spec, {args.mode} mode) ...", file=sys.stderr)
     design = _core.design_controller(plant, spec, options)
@@ -100,8 +141,9 @@ def main(argv: list[str] | None = None) -> int:
     if not args.no_posterior:
         print("a posteriori checks over the full box ...", file=sys.stderr)
         levels = design.certification
+        gains = [list(k) for k in design.gain_vertices()]
         posterior = synthesis.level3_check(
-            design.K, plant, spec, levels.level1, levels.level2, args.tau_grid_points
+            gains, plant, spec, levels.level1, levels.level2, args.tau_grid_points
         )
         print(f"level 3: {posterior.status.name}: {posterior.message}", file=sys.stderr)
     if args.friction_compensation is not None and args.friction_compensation < 0:

@@ -14,10 +14,7 @@
 #include <thread>
 
 #include "common/config_error.hpp"
-
-#ifndef ACTIVESEAT_VERSION
-#define ACTIVESEAT_VERSION ""
-#endif
+#include "common/version.hpp"
 
 namespace activeseat {
 
@@ -375,7 +372,7 @@ json Daemon::Status() {
   st["excitation"] = {{"active", !exc.empty()}, {"name", exc.empty() ? json(nullptr) : json(exc)}};
   st["uptime_s"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
-  st["version"] = ACTIVESEAT_VERSION;
+  st["version"] = Version();
   st["pid"] = static_cast<long>(::getpid());
   return st;
 }
@@ -517,7 +514,7 @@ std::string Daemon::LogMetadata() const {
   m["config"] = cfg_.text;
   m["config_path"] = cfg_.origin;
   m["backend"] = BackendKindName(cfg_.backend);
-  m["version"] = ACTIVESEAT_VERSION;
+  m["version"] = Version();
   m["start_utc"] = UtcNowIso();
   m["period_s"] = cfg_.rt.period_s;
   m["daemon_pid"] = static_cast<long>(::getpid());

@@ -4,32 +4,10 @@
 #include <cmath>
 
 #include "common/config_error.hpp"
-#include "synthesis/augmented_system.hpp"
 
 namespace activeseat {
 
 static_assert(std::atomic<bool>::is_always_lock_free, "SetEnabled must be lock-free (RT-safe)");
-
-AdaptiveWeightedConfig AdaptiveWeightedConfigFromSpec(const DesignSpec& spec,
-                                                      const std::array<double, 4>& K,
-                                                      double sample_time_s) {
-  Validate(spec);
-  AdaptiveWeightedConfig c;
-  c.K = K;
-  c.sample_time_s = sample_time_s;
-  c.omega_c_rad_per_s = spec.omega_c_rad_per_s;
-  c.k1 = spec.k1;
-  c.k2 = spec.k2;
-  c.k3 = spec.k3;
-  c.k4 = spec.k4;
-  c.filter_variant = spec.filter_variant;
-  c.rho_form = spec.rho_form;
-  c.a_rho = spec.a_rho;
-  c.b_rho_m = spec.b_rho_m;
-  c.u_max_V = UMax(spec);
-  Validate(c);
-  return c;
-}
 
 void Validate(const AdaptiveWeightedConfig& c) {
   for (int i = 0; i < 4; ++i) RequireFinite("K[" + std::to_string(i) + "]", c.K[i]);
@@ -49,6 +27,19 @@ void Validate(const AdaptiveWeightedConfig& c) {
     throw ConfigError("a_rho", "= " + FormatValue(c.a_rho) + " (must be in (0, 1])");
   RequirePositive("b_rho_m", c.b_rho_m);
   RequirePositive("fixed_rho", c.fixed_rho);
+  if (c.gain_schedule != GainSchedule::kConstant &&
+      c.gain_schedule != GainSchedule::kStoppingPoint &&
+      c.gain_schedule != GainSchedule::kDeformation)
+    throw ConfigError("gain_schedule", "= " + std::to_string(static_cast<int>(c.gain_schedule)) +
+                                           " (not a GainSchedule)");
+  for (int i = 0; i < 4; ++i) RequireFinite("K_stroke[" + std::to_string(i) + "]", c.K_stroke[i]);
+  RequirePositive("schedule_width_m", c.schedule_width_m);
+  RequireFinite("schedule_width_m", c.schedule_width_m);
+  if (!(c.schedule_exponent >= 1.0 && c.schedule_exponent <= 16.0))
+    throw ConfigError("schedule_exponent",
+                      "= " + FormatValue(c.schedule_exponent) + " (must be in [1, 16])");
+  RequirePositive("stopping_deceleration_m_per_s2", c.stopping_deceleration_m_per_s2);
+  RequireFinite("stopping_deceleration_m_per_s2", c.stopping_deceleration_m_per_s2);
   RequirePositive("rate_filter_hz", c.rate_filter_hz);
   const double nyquist_hz = 0.5 / c.sample_time_s;
   if (!(c.rate_filter_hz < nyquist_hz))
@@ -83,6 +74,7 @@ AdaptiveWeightedController::AdaptiveWeightedController(const AdaptiveWeightedCon
   g4_ = -std::expm1(-cfg_.k4 * wc * T);
   alpha_step_ = cfg_.enable_ramp_s > 0.0 ? T / cfg_.enable_ramp_s : INFINITY;
   slew_step_V_ = cfg_.slew_rate_V_per_s * T;
+  for (int i = 0; i < 4; ++i) dK_[i] = cfg_.K_stroke[i] - cfg_.K[i];
   Reset();
 }
 
@@ -149,9 +141,19 @@ ControlOutput AdaptiveWeightedController::Step(const SensorSignals& s) noexcept 
     x4 = x4_ + g4_ * (x4_target - x4_);
   }
 
-  const double u_law =
+  double u_law =
       cfg_.K[0] * x + cfg_.K[1] * xdot + cfg_.K[2] * x3 + cfg_.K[3] * x4 +
       cfg_.friction_compensation_V * std::tanh(xdot / cfg_.friction_compensation_velocity_m_per_s);
+  double sched = 0.0, sigma = 1.0;
+  if (cfg_.gain_schedule != GainSchedule::kConstant) {
+    // K(σ)·ξ = K·ξ + (1 − σ)·(K_stroke − K)·ξ; kConstant skips this, so version-1 files run
+    // bit-identical to the constant-K law.
+    sched = cfg_.gain_schedule == GainSchedule::kStoppingPoint
+                ? StoppingPoint(x, xdot, cfg_.stopping_deceleration_m_per_s2)
+                : x;
+    sigma = StrokeSchedule(sched, cfg_.schedule_width_m, cfg_.schedule_exponent);
+    u_law += (1.0 - sigma) * (dK_[0] * x + dK_[1] * xdot + dK_[2] * x3 + dK_[3] * x4);
+  }
   if (!std::isfinite(u_law)) return Invalid(s, x, a);
   primed_ = true;
   x3_ = x3;
@@ -170,6 +172,8 @@ ControlOutput AdaptiveWeightedController::Step(const SensorSignals& s) noexcept 
   sig_.deformation_rate_m_per_s = xdot;
   sig_.acceleration_m_per_s2 = a;
   sig_.rho = rho;
+  sig_.schedule_signal_m = sched;
+  sig_.sigma = sigma;
   sig_.x3_m_per_s2 = x3;
   sig_.x4_m = x4;
   sig_.command_unsaturated_V = u_law;

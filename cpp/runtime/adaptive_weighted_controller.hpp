@@ -7,9 +7,10 @@
 #include <string>
 
 #include "plant/plant_params.hpp"
+#include "plant/scissor.hpp"
 #include "runtime/controller.hpp"
+#include "runtime/deformation_weight.hpp"
 #include "runtime/rate_filter.hpp"
-#include "synthesis/design_spec.hpp"
 
 namespace activeseat {
 
@@ -22,8 +23,9 @@ enum class AccelerationSource {
 };
 
 /// Configuration of AdaptiveWeightedController: the gain K of Theorem 2 (K = Y X⁻¹, unscaled), the
-/// weighting filters (7)–(8) and ρ(x) of the design it came from, and the runtime limits.
-/// AdaptiveWeightedConfigFromSpec fills the design fields from a DesignSpec.
+/// weighting filters (7)–(8) and ρ(x) of the design it came from, the optional gain schedule
+/// (issue 13), and the runtime limits. AdaptiveWeightedConfigFromSpec
+/// (synthesis/controller_file.hpp) fills the design fields from a DesignSpec.
 struct AdaptiveWeightedConfig {
   /// K = [K1, K2, K3, K4] of u = K·[x, ẋ, x3, x4] (math.md §2.5), physical units
   /// [V/m, V·s/m, V·s²/m, V/m] (x3 = G1·a is an acceleration, x4 = G2·x a displacement), finite.
@@ -53,6 +55,22 @@ struct AdaptiveWeightedConfig {
   /// The constant ρ used when adaptive_rho is false [-], finite and > 0. Default 1.
   double fixed_rho = 1.0;
 
+  // ---- Gain schedule K(σ) = σ·K + (1 − σ)·K_stroke (issue 13; format version 2) ---------------
+  /// What schedules the gain. kConstant (default) is the constant-K law of format version 1,
+  /// bit for bit; K_stroke and the schedule fields are then unused.
+  GainSchedule gain_schedule = GainSchedule::kConstant;
+  /// K_stroke, the gain at σ = 0 (stroke keeping: relative stiffness and damping that let the
+  /// seat follow the platform's slow motion) [V/m, V·s/m, V·s²/m, V/m], finite. At σ = 1 the
+  /// law is u = K·ξ (isolation). Default 0.
+  std::array<double, 4> K_stroke = {0.0, 0.0, 0.0, 0.0};
+  /// b_σ, width of the schedule σ = exp(−(|s|/b_σ)^p) [m], finite and > 0. [study] 0.028 m.
+  double schedule_width_m = 0.028;
+  /// p, exponent of the schedule [-], finite and in [1, 16]. [study] 4 (flat near 0, then fast).
+  double schedule_exponent = 4.0;
+  /// a_p, deceleration of the predicted stopping point x_p = x + ẋ|ẋ|/(2a_p) [m/s²], finite and
+  /// > 0 (kStoppingPoint only). [study] 3 m/s² (F_max/m = 5 m/s² less a margin for the delay).
+  double stopping_deceleration_m_per_s2 = 3.0;
+
   // ---- Measurement ---------------------------------------------------------------------------
   /// f_f, cut-off of the band-limited differentiator that estimates ẋ from x (see
   /// BandLimitedDifferentiator) [Hz], > 0 and < the Nyquist frequency 1/(2T_s). Default 50 Hz: 5×
@@ -78,7 +96,8 @@ struct AdaptiveWeightedConfig {
   // ---- Output -----------------------------------------------------------------------------------
   /// u_max, command saturation |u| ≤ u_max [V], finite and > 0. Default F_max/k̄_u = 400 N /
   /// k_u(h0 + x_max) = 9.26 V (math.md §1.4, §5), which enforces |F_a| ≤ F_max.
-  double u_max_V = 400.0 / ForceGainRange(ScissorParams{}, EndStopParams{}.x_max_m).max;
+  double u_max_V =
+      400.0 / Scissor(ScissorParams{}).ForceGain(ScissorParams{}.h0_m + EndStopParams{}.x_max_m);
   /// Optional slew limit |u_k − u_{k−1}| ≤ slew·T_s [V/s], > 0; +inf (default) disables it.
   double slew_rate_V_per_s = INFINITY;
   /// T_ramp, time over which SetEnabled ramps the output gain between 0 and 1 [s], finite and
@@ -90,15 +109,9 @@ struct AdaptiveWeightedConfig {
   bool start_enabled = true;
 };
 
-/// The design fields of `config` (ω_c, k1..k4, filter variant, ρ form, a_ρ, b_ρ, and
-/// u_max = UMax(spec)) taken from `spec`, with gain `K` (unscaled) and sample time `sample_time_s`;
-/// other fields keep their defaults. Throws ConfigError for an invalid spec or result.
-AdaptiveWeightedConfig AdaptiveWeightedConfigFromSpec(const DesignSpec& spec,
-                                                      const std::array<double, 4>& K,
-                                                      double sample_time_s = 0.002);
-
 /// Throws ConfigError naming the first invalid field of `config` and its value (e.g. "K[2]",
-/// "a_rho", "rate_filter_hz" at or above Nyquist, "slew_rate_V_per_s" <= 0 or NaN).
+/// "a_rho", "rate_filter_hz" at or above Nyquist, "slew_rate_V_per_s" <= 0 or NaN,
+/// "K_stroke[1]", "schedule_width_m", "schedule_exponent", "gain_schedule").
 void Validate(const AdaptiveWeightedConfig& config);
 
 /// Internal signals of the latest Step, for logging (a fixed struct, no allocation).
@@ -108,6 +121,8 @@ struct AdaptiveWeightedSignals {
   double deformation_rate_m_per_s = 0.0;  ///< ẋ̂_k, band-limited derivative of x [m/s]
   double acceleration_m_per_s2 = 0.0;     ///< a_k, the accelerometer signal fed to G1 [m/s²]
   double rho = 1.0;                       ///< ρ_k = ρ(x_k), or fixed_rho [-]
+  double schedule_signal_m = 0.0;         ///< s_k: x_p (stopping point) or x_k; 0 if constant
+  double sigma = 1.0;                     ///< σ_k of the gain schedule (1 for kConstant) [-]
   double x3_m_per_s2 = 0.0;               ///< virtual state x3 = G1·a [m/s²]
   double x4_m = 0.0;                      ///< virtual state x4 = G2·x [m]
   double command_unsaturated_V = 0.0;     ///< K·[x, ẋ̂, x3, x4] before saturation and ramp [V]
@@ -124,7 +139,7 @@ struct AdaptiveWeightedSignals {
 /// Each Step (RT-safe: noexcept, allocation-free, no locks):
 ///  1. x_k = x_s − x_b from the two displacement sensors; a_k from the chosen accelerometer.
 ///  2. ẋ̂_k by BandLimitedDifferentiator (Tustin, cut-off rate_filter_hz).
-///  3. ρ_k = ρ(x_k) (Rho of augmented_system.hpp), or fixed_rho.
+///  3. ρ_k = ρ(x_k) (Rho of runtime/deformation_weight.hpp), or fixed_rho.
 ///  4. The filters ẋ3 = −p3·x3 + g3·a, ẋ4 = −p4·x4 + g4·x (variant A: p3 = k2ρω_c, g3 = k1ρω_c;
 ///     variant B: p3 = k2ω_c and the input is ρ·a; p4 = k4ω_c, g4 = k3ω_c) are advanced by their
 ///     exact solution over one sample with the input held at its newest sample:
@@ -136,7 +151,9 @@ struct AdaptiveWeightedSignals {
 ///     Tustin's pole tends to −1 and rings). Holding the newest sample makes the
 ///     filter lead the continuous one by T/2 for slowly varying inputs (1.8° at 5 Hz at
 ///     T = 2 ms), where the forward hold (a_{k−1} held over [t_{k−1}, t_k)) lags it by T/2.
-///  5. u_law = K·[x_k, ẋ̂_k, x3_k, x4_k]; u_sat = clamp(u_law, ±u_max); u = α_k·u_sat, then the
+///  5. The gain: K for kConstant; otherwise σ_k = StrokeSchedule(s_k) of s_k = x_p (the predicted
+///     stopping point of x_k, ẋ̂_k) or x_k, and K(σ_k) = σ_k·K + (1 − σ_k)·K_stroke.
+///  6. u_law = K(σ_k)·[x_k, ẋ̂_k, x3_k, x4_k]; u_sat = clamp(u_law, ±u_max); u = α_k·u_sat, then the
 ///     optional slew limit |u_k − u_{k−1}| ≤ slew·T. Status kSaturated when either limit changed
 ///     the command sent.
 ///
@@ -183,13 +200,14 @@ class AdaptiveWeightedController final : public Controller {
 
   AdaptiveWeightedConfig cfg_;
   // Constants derived from cfg_ (fixed after construction).
-  double x3_gain_;      // k1/k2, DC gain of G1
-  double x4_gain_;      // k3/k4, DC gain of G2
-  double p3_unit_T_;    // k2·ω_c·T (variant A: times ρ per step)
-  double g3_fixed_;     // 1 − e^{−k2 ω_c T} (variant B)
-  double g4_;           // 1 − e^{−k4 ω_c T}
-  double alpha_step_;   // Δα per sample, T/T_ramp (inf for T_ramp = 0)
-  double slew_step_V_;  // slew·T (inf if off)
+  double x3_gain_;              // k1/k2, DC gain of G1
+  double x4_gain_;              // k3/k4, DC gain of G2
+  double p3_unit_T_;            // k2·ω_c·T (variant A: times ρ per step)
+  double g3_fixed_;             // 1 − e^{−k2 ω_c T} (variant B)
+  double g4_;                   // 1 − e^{−k4 ω_c T}
+  double alpha_step_;           // Δα per sample, T/T_ramp (inf for T_ramp = 0)
+  double slew_step_V_;          // slew·T (inf if off)
+  std::array<double, 4> dK_{};  // K_stroke − K (the schedule's increment)
   // Working memory (reset by Reset()).
   BandLimitedDifferentiator rate_;
   std::atomic<bool> enabled_{true};

@@ -15,19 +15,7 @@ inline constexpr int kAugmentedStateDim = 4;  ///< n: x = [x, ẋ, x3, x4].
 inline constexpr int kDisturbanceDim = 2;     ///< n_w: w = [ẍ_b [m/s²], f_d [N]].
 inline constexpr int kInputDim = 1;           ///< n_u: u [V].
 
-/// Deformation-dependent weight ρ(x) of math.md §2.3 [-], RT-safe (no allocation, no throw):
-///   Gaussian: ρ(x) = a_ρ + (1 − a_ρ)·exp(−(x/b_ρ)²)
-///   rational: ρ(x) = (b_ρ² + a_ρ·x²)/(b_ρ² + x²)
-/// Both give a_ρ < ρ(x) ≤ 1, ρ(0) = 1, ρ even and decreasing in |x|. `x_m` is the deformation
-/// x = x_s − x_b [m]; requires b_ρ > 0 (checked by Validate(DesignSpec), not here).
-inline double Rho(double x_m, double a_rho, double b_rho_m, RhoForm form) noexcept {
-  const double r = x_m / b_rho_m;
-  const double r2 = r * r;
-  if (form == RhoForm::kRational) return (1.0 + a_rho * r2) / (1.0 + r2);
-  return a_rho + (1.0 - a_rho) * std::exp(-r2);
-}
-
-/// ρ(x) with the weight parameters of `spec`. RT-safe.
+/// ρ(x) (Rho of runtime/deformation_weight.hpp) with the weight parameters of `spec`. RT-safe.
 inline double Rho(double x_m, const DesignSpec& spec) noexcept {
   return Rho(x_m, spec.a_rho, spec.b_rho_m, spec.rho_form);
 }

@@ -26,6 +26,12 @@ enum class DesignMode {
   kIsolation,
   /// At γ = (1 + δ)·γ_min, the smallest X-weighted gain (target K_t = 0): a gain bound.
   kMinimumGain,
+  /// The deformation-scheduled law of issue 13, u = K(σ)·ξ with K(σ) = σ·K + (1 − σ)·K_stroke:
+  /// SolveTheorem2ScheduledTargetGain at γ = (1 + δ)·γ_min with two targets, the isolation
+  /// target K_t at σ = 1 and the stroke-keeping target K_t + ΔK_t at σ = 0 (relative stiffness
+  /// and damping, StrokeTargetIncrement), one common Lyapunov matrix. Certified for every
+  /// scheduling signal within [0, 1] (CheckTheorem1 with gain vertices).
+  kScheduled,
 };
 
 /// Short lower-case name of `mode`, e.g. "isolation".
@@ -49,6 +55,24 @@ struct DesignOptions {
   double damping_cancellation_N_s_per_m = 250.0;
   /// Whether to attempt level 2 (Theorem 1 over the full box of FullBox, 32 vertices; slow).
   bool certify_full_box = true;
+
+  // ---- kScheduled only: the stroke-keeping target and the runtime schedule -------------------
+  /// k_stroke, relative stiffness the σ = 0 target adds [N/m], >= 0. [study] 4100 (100 V/m at
+  /// k_u(h0) = 41 N/V: the seat follows platform motion below about 1.6 Hz).
+  double stroke_stiffness_N_per_m = 4100.0;
+  /// c_stroke, relative damping the σ = 0 target adds [N·s/m], >= 0. [study] 1640 (40 V·s/m).
+  double stroke_damping_N_s_per_m = 1640.0;
+  /// w_c, weight of the σ = 1 (comfort) target against the σ = 0 one in the second pass [-], > 0
+  /// (SolveTheorem2ScheduledTargetGain's w_0; w_1 = 1): the common Lyapunov matrix cannot keep
+  /// both vertices at their targets, and a larger w_c keeps the comfort gain nearer the
+  /// isolation law at the cost of a weaker stroke vertex. [study] 1 (stroke_study.py: 10 kept
+  /// the comfort vertex nearer but left end-stop contact on random 2 m/s² and 1.5 g shocks)
+  double comfort_target_weight = 1.0;
+  /// The schedule the controller file gets (AdaptiveWeightedConfig fields of the same names).
+  GainSchedule gain_schedule = GainSchedule::kStoppingPoint;
+  double schedule_width_m = 0.028;              ///< b_σ [m], > 0. [study]
+  double schedule_exponent = 4.0;               ///< p [-], in [1, 16]. [study]
+  double stopping_deceleration_m_per_s2 = 3.0;  ///< a_p [m/s²], > 0. [study]
 };
 
 /// Throws ConfigError naming the first invalid field.
@@ -59,6 +83,10 @@ void Validate(const DesignOptions& options);
 ///   K_t = [0, c_cancel/k̄, −c_sky/(k̄·k1·ω_c), 0]   [V/m, V·s/m, V·s²/m, V/m].
 Eigen::RowVector4d IsolationTargetGain(const DesignSpec& spec, const PlantParams& plant,
                                        const DesignOptions& options);
+
+/// The stroke-keeping increment of the σ = 0 target of DesignMode::kScheduled, with
+/// k̄ = k_u(h0): ΔK_t = [−k_stroke/k̄, −c_stroke/k̄, 0, 0] [V/m, V·s/m, V·s²/m, V/m].
+Eigen::RowVector4d StrokeTargetIncrement(const PlantParams& plant, const DesignOptions& options);
 
 /// Certification levels of a gain (issue 3), never more than was proven.
 struct CertificationLevels {
@@ -79,9 +107,18 @@ struct ControllerDesign {
   SynthesisResult second_pass;  ///< pass 2 (kNotRun for kGammaOptimal)
   Eigen::RowVector4d K = Eigen::RowVector4d::Constant(std::nan(""));  ///< the designed gain
   Eigen::RowVector4d target_gain = Eigen::RowVector4d::Zero();        ///< K_t of pass 2
+  /// kScheduled: the gain at σ = 0 (NaN otherwise) and its target K_t + ΔK_t (zero otherwise).
+  Eigen::RowVector4d K_stroke = Eigen::RowVector4d::Constant(std::nan(""));
+  Eigen::RowVector4d target_gain_stroke = Eigen::RowVector4d::Zero();
   CertificationLevels certification;
   double total_time_s = 0.0;  ///< wall-clock time of the whole design [s]
   bool ok() const { return status == SynthesisStatus::kFeasible; }
+  /// Whether the design is the scheduled law (K and K_stroke).
+  bool scheduled() const { return options.mode == DesignMode::kScheduled; }
+  /// {K} or, scheduled, {K, K_stroke}: the gain vertices the certificate covers.
+  GainVertices gain_vertices() const {
+    return scheduled() ? GainVertices{K, K_stroke} : GainVertices{K};
+  }
 };
 
 /// Progress callback: a stage name ("gamma_min", "second_pass", "level1", "level2"), the number
@@ -100,5 +137,8 @@ ControllerDesign DesignController(const PlantParams& plant, const DesignSpec& sp
 /// Certification levels 1 and 2 of any gain K for the weights of `spec` (CertifyGain).
 CertificationLevels CertifyLevels(const PlantParams& plant, const DesignSpec& spec,
                                   const Eigen::RowVector4d& K, bool certify_full_box = true);
+/// CertifyLevels of a scheduled gain (its gain vertices).
+CertificationLevels CertifyLevels(const PlantParams& plant, const DesignSpec& spec,
+                                  const GainVertices& K, bool certify_full_box = true);
 
 }  // namespace activeseat

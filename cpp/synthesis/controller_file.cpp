@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
@@ -19,12 +20,30 @@
 #include <vector>
 
 #include "common/config_error.hpp"
-
-#ifndef ACTIVESEAT_VERSION
-#define ACTIVESEAT_VERSION ""
-#endif
+#include "common/version.hpp"
 
 namespace activeseat {
+
+AdaptiveWeightedConfig AdaptiveWeightedConfigFromSpec(const DesignSpec& spec,
+                                                      const std::array<double, 4>& K,
+                                                      double sample_time_s) {
+  Validate(spec);
+  AdaptiveWeightedConfig c;
+  c.K = K;
+  c.sample_time_s = sample_time_s;
+  c.omega_c_rad_per_s = spec.omega_c_rad_per_s;
+  c.k1 = spec.k1;
+  c.k2 = spec.k2;
+  c.k3 = spec.k3;
+  c.k4 = spec.k4;
+  c.filter_variant = spec.filter_variant;
+  c.rho_form = spec.rho_form;
+  c.a_rho = spec.a_rho;
+  c.b_rho_m = spec.b_rho_m;
+  c.u_max_V = UMax(spec);
+  Validate(c);
+  return c;
+}
 namespace {
 
 // ---- Enum <-> string tables ---------------------------------------------------------------------
@@ -55,7 +74,14 @@ const EnumTable<DesignMode>& Table(DesignMode*) {
   static const EnumTable<DesignMode> t = {
       {DesignModeName(DesignMode::kGammaOptimal), DesignMode::kGammaOptimal},
       {DesignModeName(DesignMode::kIsolation), DesignMode::kIsolation},
-      {DesignModeName(DesignMode::kMinimumGain), DesignMode::kMinimumGain}};
+      {DesignModeName(DesignMode::kMinimumGain), DesignMode::kMinimumGain},
+      {DesignModeName(DesignMode::kScheduled), DesignMode::kScheduled}};
+  return t;
+}
+const EnumTable<GainSchedule>& Table(GainSchedule*) {
+  static const EnumTable<GainSchedule> t = {{"constant", GainSchedule::kConstant},
+                                            {"stopping_point", GainSchedule::kStoppingPoint},
+                                            {"deformation", GainSchedule::kDeformation}};
   return t;
 }
 
@@ -93,6 +119,50 @@ std::string JoinNames(const std::vector<std::string>& names) {
 
 constexpr bool kOptional = true;
 
+// The [controller] fields that shape the law (the certificate digest covers them).
+template <class C, class V>
+void VisitLaw(C& c, V&& v) {
+  const char* s = "controller";
+  v(s, "K", c.K, false);
+  v(s, "sample_time_s", c.sample_time_s, false);
+  v(s, "omega_c_rad_per_s", c.omega_c_rad_per_s, false);
+  v(s, "k1", c.k1, false);
+  v(s, "k2", c.k2, false);
+  v(s, "k3", c.k3, false);
+  v(s, "k4", c.k4, false);
+  v(s, "filter_variant", c.filter_variant, false);
+  v(s, "rho_form", c.rho_form, false);
+  v(s, "a_rho", c.a_rho, false);
+  v(s, "b_rho_m", c.b_rho_m, false);
+  v(s, "adaptive_rho", c.adaptive_rho, false);
+  v(s, "fixed_rho", c.fixed_rho, false);
+  v(s, "u_max_V", c.u_max_V, false);
+  v(s, "gain_schedule", c.gain_schedule, kOptional);
+  v(s, "K_stroke", c.K_stroke, kOptional);
+  v(s, "schedule_width_m", c.schedule_width_m, kOptional);
+  v(s, "schedule_exponent", c.schedule_exponent, kOptional);
+  v(s, "stopping_deceleration_m_per_s2", c.stopping_deceleration_m_per_s2, kOptional);
+}
+
+// The keys a version-1 file does not have.
+const std::set<std::string>& Version2Keys() {
+  static const std::set<std::string> k = {"controller.gain_schedule",
+                                          "controller.K_stroke",
+                                          "controller.schedule_width_m",
+                                          "controller.schedule_exponent",
+                                          "controller.stopping_deceleration_m_per_s2",
+                                          "design.target_gain_stroke",
+                                          "design.options.stroke_stiffness_N_per_m",
+                                          "design.options.stroke_damping_N_s_per_m",
+                                          "design.options.comfort_target_weight",
+                                          "design.options.gain_schedule",
+                                          "design.options.schedule_width_m",
+                                          "design.options.schedule_exponent",
+                                          "design.options.stopping_deceleration_m_per_s2",
+                                          "certificate.digest"};
+  return k;
+}
+
 template <class C, class V>
 void VisitConfig(C& c, V&& v) {
   const char* s = "controller";
@@ -117,6 +187,11 @@ void VisitConfig(C& c, V&& v) {
   v(s, "slew_rate_V_per_s", c.slew_rate_V_per_s, false);
   v(s, "enable_ramp_s", c.enable_ramp_s, false);
   v(s, "start_enabled", c.start_enabled, false);
+  v(s, "gain_schedule", c.gain_schedule, kOptional);
+  v(s, "K_stroke", c.K_stroke, kOptional);
+  v(s, "schedule_width_m", c.schedule_width_m, kOptional);
+  v(s, "schedule_exponent", c.schedule_exponent, kOptional);
+  v(s, "stopping_deceleration_m_per_s2", c.stopping_deceleration_m_per_s2, kOptional);
 }
 
 template <class D, class V>
@@ -202,6 +277,7 @@ void VisitFields(F& f, V&& v) {
   v("design", "second_pass_gamma", d.second_pass_gamma, false);
   v("design", "second_pass_epsilon", d.second_pass_epsilon, false);
   v("design", "target_gain", d.target_gain, false);
+  v("design", "target_gain_stroke", d.target_gain_stroke, kOptional);
   auto& o = d.options;
   v("design.options", "mode", o.mode, false);
   v("design.options", "gamma_rel_tol", o.gamma_rel_tol, false);
@@ -210,7 +286,16 @@ void VisitFields(F& f, V&& v) {
   v("design.options", "skyhook_N_s_per_m", o.skyhook_N_s_per_m, false);
   v("design.options", "damping_cancellation_N_s_per_m", o.damping_cancellation_N_s_per_m, false);
   v("design.options", "certify_full_box", o.certify_full_box, false);
+  v("design.options", "stroke_stiffness_N_per_m", o.stroke_stiffness_N_per_m, kOptional);
+  v("design.options", "stroke_damping_N_s_per_m", o.stroke_damping_N_s_per_m, kOptional);
+  v("design.options", "comfort_target_weight", o.comfort_target_weight, kOptional);
+  v("design.options", "gain_schedule", o.gain_schedule, kOptional);
+  v("design.options", "schedule_width_m", o.schedule_width_m, kOptional);
+  v("design.options", "schedule_exponent", o.schedule_exponent, kOptional);
+  v("design.options", "stopping_deceleration_m_per_s2", o.stopping_deceleration_m_per_s2,
+    kOptional);
   v("certificate", "highest_level", f.certificate.highest_level, false);
+  v("certificate", "digest", f.certificate.digest, kOptional);
   VisitLevel("certificate.level1", f.certificate.level1, v);
   VisitLevel("certificate.level2", f.certificate.level2, v);
 }
@@ -445,7 +530,8 @@ struct Writer {
   void operator()(const char* s, const char* k, const bool& v, bool) {
     Put(s, k, v ? "true" : "false");
   }
-  void operator()(const char* s, const char* k, const std::string& v, bool) {
+  void operator()(const char* s, const char* k, const std::string& v, bool optional) {
+    if (optional && v.empty()) return;  // an absent optional string reads back as ""
     Put(s, k, TomlString(v));
   }
   template <class E, class = std::enable_if_t<std::is_enum_v<E>>>
@@ -598,6 +684,15 @@ std::string Header(const ControllerFile& f) {
   h += "#\n# Control law u = sat(K·[x, ẋ, x3, x4]) at T_s = " + g(c.sample_time_s) + " s, |u| ≤ " +
        g(c.u_max_V) + " V:\n#   K = [" + g(c.K[0]) + " V/m, " + g(c.K[1]) + " V·s/m, " + g(c.K[2]) +
        " V·s²/m, " + g(c.K[3]) + " V/m]\n";
+  if (c.gain_schedule != GainSchedule::kConstant)
+    h += "#   scheduled: K(σ) = σ·K + (1 − σ)·K_stroke, K_stroke = [" + g(c.K_stroke[0]) + ", " +
+         g(c.K_stroke[1]) + ", " + g(c.K_stroke[2]) + ", " + g(c.K_stroke[3]) +
+         "], σ = exp(−(|s|/" + g(c.schedule_width_m) + " m)^" + g(c.schedule_exponent) +
+         "), s = " + EnumName(c.gain_schedule) +
+         (c.gain_schedule == GainSchedule::kStoppingPoint
+              ? " x + ẋ|ẋ|/(2·" + g(c.stopping_deceleration_m_per_s2) + " m/s²)"
+              : std::string()) +
+         "\n";
   h += "#   filter variant " + EnumName(c.filter_variant) + ", ω_c = " + g(c.omega_c_rad_per_s) +
        " rad/s, ρ " + (c.adaptive_rho ? "adaptive" : "fixed at " + g(c.fixed_rho)) + " (" +
        EnumName(c.rho_form) + ", a_ρ = " + g(c.a_rho) + ", b_ρ = " + g(c.b_rho_m) + " m)\n";
@@ -608,7 +703,9 @@ std::string Header(const ControllerFile& f) {
          ", " + d.second_pass_status + ")";
   h += "; τ̄ = " + g(f.design_spec.tau_bar_s) + " s.\n";
   h += "# Certification (never more than was proven): highest level " +
-       std::to_string(cert.highest_level) + ".\n";
+       std::to_string(cert.highest_level) +
+       (cert.digest.empty() ? ", NOT bound to this law (no digest)" : ", digest " + cert.digest) +
+       ".\n";
   auto level = [&](const char* name, const CertificationLevelSummary& l) {
     h += std::string("#   ") + name + ": " + l.status;
     if (l.status != "not_run")
@@ -633,9 +730,9 @@ std::string Header(const ControllerFile& f) {
 }  // namespace
 
 void Validate(const ControllerFile& f) {
-  if (f.format_version != kControllerFileFormatVersion)
+  if (f.format_version != 1 && f.format_version != kControllerFileFormatVersion)
     throw ConfigError("format_version", "= " + std::to_string(f.format_version) +
-                                            " (unsupported; this library reads version " +
+                                            " (unsupported; this library reads versions 1 and " +
                                             std::to_string(kControllerFileFormatVersion) + ")");
   Prefixed("controller.", [&] { Validate(f.controller); });
   Prefixed("design_spec.", [&] { Validate(f.design_spec); });
@@ -667,9 +764,25 @@ void Validate(const ControllerFile& f) {
   const auto& d = f.design;
   RequireName("design.status", d.status, SynthesisStatusNames());
   RequireName("design.second_pass_status", d.second_pass_status, SynthesisStatusNames());
-  for (int i = 0; i < 4; ++i)
+  for (int i = 0; i < 4; ++i) {
     RequireFinite("design.target_gain[" + std::to_string(i) + "]", d.target_gain[i]);
+    RequireFinite("design.target_gain_stroke[" + std::to_string(i) + "]", d.target_gain_stroke[i]);
+  }
   Prefixed("design.options.", [&] { Validate(d.options); });
+  if (d.options.mode == DesignMode::kScheduled) {
+    const auto& o = d.options;
+    if (c.gain_schedule != o.gain_schedule)
+      throw ConfigError("controller.gain_schedule",
+                        "= '" + EnumName(c.gain_schedule) +
+                            "' (must equal design.options.gain_schedule = '" +
+                            EnumName(o.gain_schedule) + "' of the scheduled design)");
+    RequireEqual("controller.schedule_width_m", c.schedule_width_m,
+                 "design.options.schedule_width_m", o.schedule_width_m);
+    RequireEqual("controller.schedule_exponent", c.schedule_exponent,
+                 "design.options.schedule_exponent", o.schedule_exponent);
+    RequireEqual("controller.stopping_deceleration_m_per_s2", c.stopping_deceleration_m_per_s2,
+                 "design.options.stopping_deceleration_m_per_s2", o.stopping_deceleration_m_per_s2);
+  }
   const auto& cert = f.certificate;
   ValidateLevel("certificate.level1", cert.level1);
   ValidateLevel("certificate.level2", cert.level2);
@@ -690,10 +803,24 @@ ControllerFile MakeControllerFile(const ControllerDesign& design, double sample_
                         "= " + FormatValue(design.K(i)) + " (no gain was synthesised; status " +
                             SynthesisStatusName(design.status) + ": " + design.message + ")");
   ControllerFile f;
-  f.provenance.activeseat_version = ACTIVESEAT_VERSION;
+  f.provenance.activeseat_version = Version();
   f.provenance.created_utc = UtcNow();
   const std::array<double, 4> K = {design.K(0), design.K(1), design.K(2), design.K(3)};
   f.controller = AdaptiveWeightedConfigFromSpec(design.spec, K, sample_time_s);
+  if (design.scheduled()) {
+    for (int i = 0; i < 4; ++i) {
+      if (!std::isfinite(design.K_stroke(i)))
+        throw ConfigError("design.K_stroke[" + std::to_string(i) + "]",
+                          "= " + FormatValue(design.K_stroke(i)) + " (no gain was synthesised)");
+      f.controller.K_stroke[i] = design.K_stroke(i);
+      f.design.target_gain_stroke[i] = design.target_gain_stroke(i);
+    }
+    f.controller.gain_schedule = design.options.gain_schedule;
+    f.controller.schedule_width_m = design.options.schedule_width_m;
+    f.controller.schedule_exponent = design.options.schedule_exponent;
+    f.controller.stopping_deceleration_m_per_s2 = design.options.stopping_deceleration_m_per_s2;
+    Prefixed("controller.", [&] { Validate(f.controller); });
+  }
   f.design_spec = design.spec;
   auto& d = f.design;
   d.status = SynthesisStatusName(design.status);
@@ -705,13 +832,21 @@ ControllerFile MakeControllerFile(const ControllerDesign& design, double sample_
   d.second_pass_gamma = design.second_pass.gamma;
   d.second_pass_epsilon = design.second_pass.epsilon;
   for (int i = 0; i < 4; ++i) d.target_gain[i] = design.target_gain(i);
-  f.certificate.highest_level = design.certification.highest();
-  f.certificate.level1 = Summarize(design.certification.level1);
-  f.certificate.level2 = Summarize(design.certification.level2);
+  if (posterior && !(posterior->K == design.K))
+    throw ConfigError("posterior.K", "(the a posteriori checks were run for another gain)");
+  SetCertificate(f, design.certification, posterior);
+  Validate(f);
+  return f;
+}
+
+void SetCertificate(ControllerFile& f, const CertificationLevels& levels,
+                    const PosteriorCheckResult* posterior) {
+  f.certificate = CertificateSummary{};
+  f.certificate.highest_level = levels.highest();
+  f.certificate.level1 = Summarize(levels.level1);
+  f.certificate.level2 = Summarize(levels.level2);
   if (posterior) {
     const auto& r = *posterior;
-    if (!(r.K == design.K))
-      throw ConfigError("posterior.K", "(the a posteriori checks were run for another gain)");
     PosteriorSummary p;
     p.status = PosteriorStatusName(r.status);
     p.message = r.message;
@@ -732,12 +867,54 @@ ControllerFile MakeControllerFile(const ControllerDesign& design, double sample_
     p.x_max_m = r.x_max_m;
     f.certificate.level3 = p;
   }
-  Validate(f);
-  return f;
+  f.certificate.digest = CertificateDigest(f);
 }
 
-std::string ControllerFileToToml(const ControllerFile& file) {
-  Validate(file);
+std::string CertificateDigest(const ControllerFile& file) {
+  Writer w;
+  ControllerFile f = file;
+  VisitLaw(f.controller, w);
+  VisitSpec(f.design_spec, w);
+  std::string text;
+  for (const auto& [section, lines] : w.sections) {
+    text += "[" + section + "]\n";
+    for (const auto& l : lines) text += l + "\n";
+  }
+  std::uint64_t h = 14695981039346656037ull;  // FNV-1a, 64 bit
+  for (unsigned char ch : text) {
+    h ^= ch;
+    h *= 1099511628211ull;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(h));
+  return std::string("fnv1a64:") + hex;
+}
+
+std::string CertificateMismatch(const ControllerFile& file) {
+  if (file.certificate.digest.empty())
+    return file.format_version == 1
+               ? "the file is format version 1, whose certificate is not bound to its gain "
+                 "(no certificate.digest); re-certify it with `activeseat certify FILE`"
+               : "the file has no certificate.digest (it was not written by a certification)";
+  const std::string now = CertificateDigest(file);
+  if (now != file.certificate.digest)
+    return "certificate.digest = '" + file.certificate.digest +
+           "' does not match the law and spec in the file ('" + now +
+           "'): the gain, the schedule, the filters or the design spec were edited after "
+           "certification";
+  return "";
+}
+
+int CertifiedLevel(const ControllerFile& file) {
+  return CertificateMismatch(file).empty() ? file.certificate.highest_level : 0;
+}
+
+std::string ControllerFileToToml(const ControllerFile& in) {
+  Validate(in);
+  // Always written as the current version (a version-1 file read in is upgraded; its missing
+  // digest keeps it uncertified).
+  ControllerFile file = in;
+  file.format_version = kControllerFileFormatVersion;
   Writer w;
   VisitFields(file, w);
   if (file.certificate.level3) VisitPosterior(*file.certificate.level3, w);
@@ -765,12 +942,20 @@ ControllerFile ParseControllerFile(std::string_view toml_text, const std::string
   ControllerFile f;
   Reader reader{root, origin};
   reader("", "format_version", f.format_version, false);
-  if (f.format_version != kControllerFileFormatVersion)
+  if (f.format_version != 1 && f.format_version != kControllerFileFormatVersion)
     throw ConfigError(origin + ": format_version",
                       "= " + std::to_string(f.format_version) +
-                          " (unsupported; this library reads version " +
+                          " (unsupported; this library reads versions 1 and " +
                           std::to_string(kControllerFileFormatVersion) + ")");
   CheckUnknownKeys(root, "", origin);
+  if (f.format_version == 1)
+    for (const std::string& key : Version2Keys()) {
+      const auto dot = key.rfind('.');
+      if (reader.Section(key.substr(0, dot)) &&
+          reader.Section(key.substr(0, dot))->get(key.substr(dot + 1)))
+        throw ConfigError(origin + ": " + key,
+                          "(a format_version 2 key; this file says format_version = 1)");
+    }
   VisitFields(f, reader);
   if (reader.Section(kLevel3)) {
     PosteriorSummary p;

@@ -4,7 +4,8 @@
 //
 // This header is the single source of the file format documentation.
 //
-// ## Schema, format_version = 1
+// ## Schema, format_version = 2 (version 1 is still read: it is version 2 without the keys marked
+// "v2"; a version-1 file is a constant-K law and its certificate has no digest)
 //
 // Every key listed is required unless marked (optional). Numbers are TOML floats (integers are
 // accepted where a float is expected; `inf`, `nan` as in TOML 1.0); doubles are written in the
@@ -14,7 +15,7 @@
 // invalid values are errors (ConfigError naming the dotted key path, e.g. `controller.K[2]`, and
 // the value).
 //
-//   format_version = 1                      integer, the only supported version
+//   format_version = 2                      integer; 1 and 2 are read, 2 is written
 //
 //   [provenance]
 //   activeseat_version = "0.1.0"            library version that wrote the file
@@ -29,6 +30,9 @@
 //   u_max_V, slew_rate_V_per_s (inf = off), enable_ramp_s     numbers
 //   filter_variant = "A" | "B";  rho_form = "gaussian" | "rational"
 //   acceleration_source = "driver" | "seat";  adaptive_rho, start_enabled   booleans
+//   v2, optional: gain_schedule = "constant" | "stopping_point" | "deformation" (default
+//   constant); K_stroke = [4 finite numbers] (the gain at σ = 0); schedule_width_m,
+//   schedule_exponent, stopping_deceleration_m_per_s2   numbers (AdaptiveWeightedConfig)
 //   Validated by Validate(AdaptiveWeightedConfig). The design fields (omega_c_rad_per_s, k1..k4,
 //   filter_variant, rho_form, a_rho, b_rho_m) must equal those of [design_spec] (the certificate
 //   covers only that filter and ρ), and u_max_V must not exceed F_max_N/k_u_envelope_N_per_V.
@@ -50,13 +54,22 @@
 //   second_pass_status (as status), second_pass_gamma, second_pass_epsilon   pass 2 (nan, not_run
 //                                           for gamma_optimal)
 //   target_gain = [4 finite numbers]        K_t of pass 2 (zeros unless isolation)
+//   target_gain_stroke = [4 numbers]        v2, optional: the σ = 0 target of mode scheduled
 //   [design.options]                        DesignOptions, every field:
-//   mode = "gamma_optimal" | "isolation" | "minimum_gain"; gamma_rel_tol, delta,
-//   second_pass_epsilon, skyhook_N_s_per_m, damping_cancellation_N_s_per_m   numbers;
+//   mode = "gamma_optimal" | "isolation" | "minimum_gain" | "scheduled" (v2); gamma_rel_tol,
+//   delta, second_pass_epsilon, skyhook_N_s_per_m, damping_cancellation_N_s_per_m   numbers;
 //   certify_full_box                        boolean.  Validated by Validate(DesignOptions).
+//   v2, optional: stroke_stiffness_N_per_m, stroke_damping_N_s_per_m, comfort_target_weight,
+//   gain_schedule, schedule_width_m, schedule_exponent, stopping_deceleration_m_per_s2
+//   (DesignOptions; for mode scheduled the schedule must equal the [controller]'s)
 //
 //   [certificate]
 //   highest_level = 0 | 1 | 2               must equal what level1/level2 statuses give
+//   digest = "fnv1a64:<16 hex digits>"      v2 (optional when read): CertificateDigest of the
+//                                           law and the spec the levels were proven for. A file
+//                                           whose digest is absent or differs is loaded as
+//                                           *uncertified* (CertificateMismatch says why): a
+//                                           hand-edited gain is never run as certified.
 //   [certificate.level1], [certificate.level2]   Theorem 1 results (CertificationLevels):
 //   status (as design.status), message, gamma (certified γ; finite > 0 when feasible),
 //   tau_bar_s, vertex_count (integer >= 0), with_constraints (boolean)
@@ -80,8 +93,15 @@
 
 namespace activeseat {
 
+/// The design fields of `config` (ω_c, k1..k4, filter variant, ρ form, a_ρ, b_ρ, and
+/// u_max = UMax(spec)) taken from `spec`, with gain `K` (unscaled) and sample time `sample_time_s`;
+/// other fields keep their defaults. Throws ConfigError for an invalid spec or result.
+AdaptiveWeightedConfig AdaptiveWeightedConfigFromSpec(const DesignSpec& spec,
+                                                      const std::array<double, 4>& K,
+                                                      double sample_time_s = 0.002);
+
 /// The format version this library writes and reads.
-inline constexpr int kControllerFileFormatVersion = 1;
+inline constexpr int kControllerFileFormatVersion = 2;
 
 /// Where the file came from.
 struct ControllerProvenance {
@@ -102,6 +122,8 @@ struct ControllerDesignSummary {
   double second_pass_gamma = std::nan("");     ///< γ of pass 2, (1 + δ)·γ_min [-]
   double second_pass_epsilon = std::nan("");   ///< ε of pass 2 [-]
   std::array<double, 4> target_gain = {0.0, 0.0, 0.0, 0.0};  ///< K_t [V/m, V·s/m, V·s²/m, V/m]
+  /// The σ = 0 target of mode scheduled (zeros otherwise) [V/m, V·s/m, V·s²/m, V/m].
+  std::array<double, 4> target_gain_stroke = {0.0, 0.0, 0.0, 0.0};
 };
 
 /// One Theorem 1 certification level (CertificationResult without the matrices).
@@ -138,6 +160,8 @@ struct PosteriorSummary {
 /// What was proven about the gain, never more (issue 3 certification levels).
 struct CertificateSummary {
   int highest_level = 0;  ///< CertificationLevels::highest(): 0, 1 or 2
+  /// CertificateDigest of the law and spec the levels were proven for ("" in version-1 files).
+  std::string digest;
   CertificationLevelSummary level1;
   CertificationLevelSummary level2;
   std::optional<PosteriorSummary> level3;  ///< present iff the a posteriori checks were run
@@ -162,6 +186,12 @@ struct ControllerFile {
 ControllerFile MakeControllerFile(const ControllerDesign& design, double sample_time_s = 0.002,
                                   const PosteriorCheckResult* posterior = nullptr);
 
+/// Replaces the certificate section of `f` by `levels` (and level 3 from `posterior` if given)
+/// and binds it to f's current law and spec (CertificateDigest): what `activeseat certify FILE`
+/// writes after re-running the certification of the law in the file.
+void SetCertificate(ControllerFile& f, const CertificationLevels& levels,
+                    const PosteriorCheckResult* posterior = nullptr);
+
 /// The TOML text of `file`, with a human-readable header comment. Validates `file` first.
 std::string ControllerFileToToml(const ControllerFile& file);
 
@@ -178,5 +208,20 @@ void SaveControllerFile(const ControllerFile& file, const std::string& path);
 
 /// Throws ConfigError naming the first invalid field (dotted key path as in the file).
 void Validate(const ControllerFile& file);
+
+/// "fnv1a64:" and 16 hex digits of the FNV-1a hash of the canonical TOML text (shortest
+/// round-trip floats) of what a certificate covers: every [controller] field that shapes the law
+/// (K, K_stroke, the schedule, the filters and ρ, u_max_V, sample_time_s) and the whole
+/// [design_spec]. Not a cryptographic signature: it detects edits, not forgery.
+std::string CertificateDigest(const ControllerFile& file);
+
+/// Why `file`'s certificate does not cover its law, or "" if it does: a missing digest (a
+/// version-1 file, or one written without certification) or a digest that differs from
+/// CertificateDigest(file) (the law or the spec was edited after certification).
+std::string CertificateMismatch(const ControllerFile& file);
+
+/// The certification level that holds for `file`'s law: certificate.highest_level if
+/// CertificateMismatch is empty, else 0.
+int CertifiedLevel(const ControllerFile& file);
 
 }  // namespace activeseat

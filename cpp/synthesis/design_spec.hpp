@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "plant/plant_params.hpp"
+#include "runtime/deformation_weight.hpp"
 
 namespace activeseat {
 
@@ -26,13 +27,6 @@ struct Interval {
   bool Contains(double value) const { return min <= value && value <= max; }
 };
 
-/// Functional form of the deformation-dependent weight ρ(x) (math.md §2.3). Both have
-/// a_ρ < ρ(x) ≤ 1, ρ(0) = 1, even and decreasing in |x|.
-enum class RhoForm {
-  kGaussian,  ///< ρ(x) = a_ρ + (1 − a_ρ)·exp(−(x/b_ρ)²). [R] default.
-  kRational,  ///< ρ(x) = (b_ρ² + a_ρ·x²)/(b_ρ² + x²). [R]
-};
-
 /// Which interval [ρ_min, ρ_max] the LMI vertices span (math.md §2.3).
 enum class RhoInterval {
   /// [a_ρ, 1]: globally valid, whatever the deformation. Default: it stays valid even if a
@@ -40,15 +34,6 @@ enum class RhoInterval {
   kGlobal,
   /// [ρ(x_max), 1]: valid while |x| ≤ x_max, which constraint (33) guarantees for ‖w̃‖₂² ≤ w_max.
   kWithinStroke,
-};
-
-/// How ρ enters the acceleration filter G1 (math.md §2.2).
-enum class FilterVariant {
-  /// Eq. (7): G1(s; ρ) = k1·ρ·ω_c/(s + k2·ρ·ω_c): gain and bandwidth grow with ρ. [R] default.
-  kA,
-  /// Variant B: G1(s) = k1·ω_c/(s + k2·ω_c) applied to ρ·a: ρ is an input weight only, the pole
-  /// stays at −k2·ω_c (for the Young-inequality route of math.md §3.6).
-  kB,
 };
 
 /// k_u(h0 ∓ x_max) from the scissor geometry, eq. (39): the interval of the command-to-force gain

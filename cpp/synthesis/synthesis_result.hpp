@@ -9,6 +9,11 @@
 
 namespace activeseat {
 
+/// The vertex gains of a scheduled gain K(σ) = Σ_j λ_j(σ)·K_j (convex weights): for the law
+/// K(σ) = σ·K + (1 − σ)·K_stroke, σ ∈ [0, 1], the two gains {K, K_stroke}. A single entry is a
+/// constant gain. Physical units [V/m, V·s/m, V·s²/m, V/m].
+using GainVertices = std::vector<Eigen::RowVector4d>;
+
 /// Outcome of a synthesis. Starts at kNotRun.
 enum class SynthesisStatus {
   kNotRun,    ///< nothing solved yet
@@ -51,6 +56,8 @@ struct SynthesisResult {
   /// K = Ỹ X̃⁻¹ S⁻¹, the physical gain u = K x [V/m, V·s/m, V·s²/m, V/-] (NaN unless feasible or
   /// a point was computed).
   Eigen::RowVector4d K = Eigen::RowVector4d::Constant(std::nan(""));
+  /// Scheduled synthesis only: the gain at every gain vertex, K_j = Y_j X⁻¹ (K is the first).
+  GainVertices K_vertices;
   // Certificate on the scaled system (x = S x̃, w = W w̃); empty if no point was computed.
   Eigen::Matrix4d X = Eigen::Matrix4d::Constant(std::nan(""));
   Eigen::Matrix4d Zbar = Eigen::Matrix4d::Constant(std::nan(""));

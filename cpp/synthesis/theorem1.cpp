@@ -21,20 +21,35 @@ using Eigen::MatrixXd;
 
 MatrixXd Eye(int n) { return MatrixXd::Identity(n, n); }
 
-void RequireFiniteGain(const Eigen::RowVector4d& K) {
-  for (int i = 0; i < 4; ++i) RequireFinite("K[" + std::to_string(i) + "]", K(i));
+void RequireFiniteGain(const Eigen::RowVector4d& K, const std::string& name = "K") {
+  for (int i = 0; i < 4; ++i) RequireFinite(name + "[" + std::to_string(i) + "]", K(i));
 }
 
-// The variables and LMIs of Theorem 1 for a fixed gain. `neg_gamma2` is the (3,3) block −γ²·I
-// (a constant, or −g·I with g a decision scalar).
+void RequireFiniteGains(const GainVertices& Ks) {
+  if (Ks.empty()) throw ConfigError("K", "has no gain vertex");
+  if (Ks.size() == 1) return RequireFiniteGain(Ks.front());
+  for (size_t j = 0; j < Ks.size(); ++j)
+    RequireFiniteGain(Ks[j], "K_vertices[" + std::to_string(j) + "]");
+}
+
+GainVertices ScaleGains(const GainVertices& Ks, const DesignSpec& spec) {
+  GainVertices out;
+  for (const auto& K : Ks) out.push_back(ScaleGain(K, spec));
+  return out;
+}
+
+// The variables and LMIs of Theorem 1 for a fixed gain, or for the vertex gains of a scheduled
+// gain (one Φ per plant vertex and gain vertex, plant vertex outer). `neg_gamma2` is the (3,3)
+// block −γ²·I (a constant, or −g·I with g a decision scalar).
 struct Theorem1Lmis {
   LmiVar P, Z, N1, N2;
   std::vector<LmiExpr> phis;
-  LmiExpr con_u, con_x;
+  std::vector<LmiExpr> con_u;  // one per gain vertex
+  LmiExpr con_x;
 };
 
 Theorem1Lmis AddTheorem1(LmiBuilder& lmi, const DesignSpec& spec,
-                         const std::vector<Vertex>& vertices, const Eigen::RowVector4d& Ks,
+                         const std::vector<Vertex>& vertices, const GainVertices& gains,
                          const LmiExpr& neg_gamma2, const LmiExpr* t) {
   constexpr int n = kAugmentedStateDim;
   constexpr int nw = kDisturbanceDim;
@@ -49,53 +64,57 @@ Theorem1Lmis AddTheorem1(LmiBuilder& lmi, const DesignSpec& spec,
   const LmiExpr P = out.P, Z = out.Z, N1 = out.N1, N2 = out.N2;
   lmi.AddLmi(P, LmiRelation::kPositiveDefinite, "P");
   if (delayed) lmi.AddLmi(Z, LmiRelation::kPositiveDefinite, "Z");
-  const MatrixXd K = Ks;  // 1×n, on the scaled system
-  for (size_t i = 0; i < vertices.size(); ++i) {
-    const AugmentedSystem& s = vertices[i].scaled;
-    const MatrixXd A = s.A, B = s.B, E = s.E, C = s.C, D = s.D, F = s.F;
-    const MatrixXd BK = B * K, DK = D * K;
-    LmiExpr phi;
-    if (delayed) {
-      // (15) in lower-triangular block form; columns [x | x(t−τ) | w | N | Z | z].
-      phi = SymmetricBlockMatrix({
-          {P * A + MatrixXd(A.transpose()) * P + N1 + N1.Transpose()},
-          {MatrixXd(BK.transpose()) * P - N1.Transpose() + N2, -(N2 + N2.Transpose())},
-          {MatrixXd(E.transpose()) * P, LmiExpr::Zero(nw, n), neg_gamma2},
-          {tau * N1.Transpose(), tau * N2.Transpose(), LmiExpr::Zero(n, nw), -tau * Z},
-          {tau * (Z * A), tau * (Z * BK), tau * (Z * E), LmiExpr::Zero(n, n), -tau * Z},
-          {LmiExpr(C), LmiExpr(DK), LmiExpr(F), LmiExpr::Zero(nz, n), LmiExpr::Zero(nz, n),
-           LmiExpr(MatrixXd(-Eye(nz)))},
-      });
-    } else {
-      const MatrixXd Acl = A + BK, Ccl = C + DK;
-      phi = SymmetricBlockMatrix({
-          {P * Acl + MatrixXd(Acl.transpose()) * P},
-          {MatrixXd(E.transpose()) * P, neg_gamma2},
-          {LmiExpr(Ccl), LmiExpr(F), LmiExpr(MatrixXd(-Eye(nz)))},
-      });
+  for (size_t i = 0; i < vertices.size(); ++i)
+    for (size_t j = 0; j < gains.size(); ++j) {
+      const MatrixXd K = gains[j];  // 1×n, on the scaled system
+      const AugmentedSystem& s = vertices[i].scaled;
+      const MatrixXd A = s.A, B = s.B, E = s.E, C = s.C, D = s.D, F = s.F;
+      const MatrixXd BK = B * K, DK = D * K;
+      LmiExpr phi;
+      if (delayed) {
+        // (15) in lower-triangular block form; columns [x | x(t−τ) | w | N | Z | z].
+        phi = SymmetricBlockMatrix({
+            {P * A + MatrixXd(A.transpose()) * P + N1 + N1.Transpose()},
+            {MatrixXd(BK.transpose()) * P - N1.Transpose() + N2, -(N2 + N2.Transpose())},
+            {MatrixXd(E.transpose()) * P, LmiExpr::Zero(nw, n), neg_gamma2},
+            {tau * N1.Transpose(), tau * N2.Transpose(), LmiExpr::Zero(n, nw), -tau * Z},
+            {tau * (Z * A), tau * (Z * BK), tau * (Z * E), LmiExpr::Zero(n, n), -tau * Z},
+            {LmiExpr(C), LmiExpr(DK), LmiExpr(F), LmiExpr::Zero(nz, n), LmiExpr::Zero(nz, n),
+             LmiExpr(MatrixXd(-Eye(nz)))},
+        });
+      } else {
+        const MatrixXd Acl = A + BK, Ccl = C + DK;
+        phi = SymmetricBlockMatrix({
+            {P * Acl + MatrixXd(Acl.transpose()) * P},
+            {MatrixXd(E.transpose()) * P, neg_gamma2},
+            {LmiExpr(Ccl), LmiExpr(F), LmiExpr(MatrixXd(-Eye(nz)))},
+        });
+      }
+      const std::string name = gains.size() == 1
+                                   ? "phi[" + std::to_string(i) + "]"
+                                   : "phi[" + std::to_string(i) + "," + std::to_string(j) + "]";
+      if (t != nullptr) {
+        lmi.AddLmi(phi - (*t) * Eye(phi.rows()), LmiRelation::kNegativeSemidefinite, name);
+      } else {
+        lmi.AddLmi(phi, LmiRelation::kNegativeDefinite, name);
+      }
+      out.phis.push_back(phi);
     }
-    const std::string name = "phi[" + std::to_string(i) + "]";
-    if (t != nullptr) {
-      lmi.AddLmi(phi - (*t) * Eye(phi.rows()), LmiRelation::kNegativeSemidefinite, name);
-    } else {
-      lmi.AddLmi(phi, LmiRelation::kNegativeDefinite, name);
-    }
-    out.phis.push_back(phi);
-  }
   return out;
 }
 
 // Theorem 1 implies stability at τ = 0, so an unstable A_i + B_i K at some vertex excludes any
 // certificate. Returns a message naming the vertex, or "" if every vertex is stable.
-std::string UnstableDelayFreeVertex(const std::vector<Vertex>& vertices,
-                                    const Eigen::RowVector4d& K) {
-  for (size_t i = 0; i < vertices.size(); ++i) {
-    const Eigen::Matrix4d Acl = vertices[i].system.A + vertices[i].system.B * K;
-    const double re = Acl.eigenvalues().real().maxCoeff();
-    if (!(re < 0.0))
-      return "the delay-free closed loop A + BK at vertex " + std::to_string(i) +
-             " has an eigenvalue with real part " + FormatG(re) + " >= 0";
-  }
+std::string UnstableDelayFreeVertex(const std::vector<Vertex>& vertices, const GainVertices& Ks) {
+  for (size_t i = 0; i < vertices.size(); ++i)
+    for (size_t j = 0; j < Ks.size(); ++j) {
+      const Eigen::Matrix4d Acl = vertices[i].system.A + vertices[i].system.B * Ks[j];
+      const double re = Acl.eigenvalues().real().maxCoeff();
+      if (!(re < 0.0))
+        return "the delay-free closed loop A + BK at vertex " + std::to_string(i) +
+               (Ks.size() == 1 ? "" : " and gain vertex " + std::to_string(j)) +
+               " has an eigenvalue with real part " + FormatG(re) + " >= 0";
+    }
   return "";
 }
 
@@ -103,15 +122,14 @@ std::string UnstableDelayFreeVertex(const std::vector<Vertex>& vertices,
 
 namespace {
 
-CertificationResult CheckTheorem1Once(const DesignSpec& spec, const Eigen::RowVector4d& K,
-                                      double gamma, bool with_constraints,
-                                      const SdpOptions& options) {
+CertificationResult CheckTheorem1Once(const DesignSpec& spec, const GainVertices& K, double gamma,
+                                      bool with_constraints, const SdpOptions& options) {
   Validate(spec);
   Validate(options);
   RequirePositive("gamma", gamma);
-  RequireFiniteGain(K);
+  RequireFiniteGains(K);
   const std::vector<Vertex> vertices = EnumerateVertices(spec);
-  const Eigen::RowVector4d Ks = ScaleGain(K, spec);
+  const GainVertices Ks = ScaleGains(K, spec);
   const double margin = kTheorem1StrictMargin;
   const bool delayed = spec.tau_bar_s > 0.0;
   const double beta = gamma * gamma * spec.w_max;
@@ -121,8 +139,9 @@ CertificationResult CheckTheorem1Once(const DesignSpec& spec, const Eigen::RowVe
   result.gamma = gamma;
   result.tau_bar = spec.tau_bar_s;
   result.with_constraints = with_constraints;
-  result.K = K;
-  result.vertex_count = static_cast<int>(vertices.size());
+  result.K = K.front();
+  if (K.size() > 1) result.K_vertices = K;
+  result.vertex_count = static_cast<int>(vertices.size() * K.size());
   result.solve_count = 1;
 
   LmiBuilder lmi;
@@ -135,11 +154,15 @@ CertificationResult CheckTheorem1Once(const DesignSpec& spec, const Eigen::RowVe
   const LmiExpr P = v.P;
   const MatrixXd Cx = vertices.front().scaled.C_x;
   if (with_constraints) {
-    v.con_u = SymmetricBlockMatrix({{LmiExpr(MatrixXd::Constant(1, 1, -u_max * u_max / beta))},
-                                    {LmiExpr(MatrixXd(Ks.transpose())), -P}});
+    for (const auto& Kj : Ks)
+      v.con_u.push_back(
+          SymmetricBlockMatrix({{LmiExpr(MatrixXd::Constant(1, 1, -u_max * u_max / beta))},
+                                {LmiExpr(MatrixXd(Kj.transpose())), -P}}));
     v.con_x = SymmetricBlockMatrix({{LmiExpr(MatrixXd::Constant(1, 1, -x_max * x_max / beta))},
                                     {LmiExpr(MatrixXd(Cx.transpose())), -P}});
-    lmi.AddLmi(v.con_u, LmiRelation::kNegativeDefinite, "u_max");
+    for (size_t j = 0; j < v.con_u.size(); ++j)
+      lmi.AddLmi(v.con_u[j], LmiRelation::kNegativeDefinite,
+                 v.con_u.size() == 1 ? "u_max" : "u_max[" + std::to_string(j) + "]");
     lmi.AddLmi(v.con_x, LmiRelation::kNegativeDefinite, "x_max");
   }
   lmi.Minimize(te);
@@ -147,9 +170,11 @@ CertificationResult CheckTheorem1Once(const DesignSpec& spec, const Eigen::RowVe
   result.iterations = sol.sdp.iterations;
   result.solve_time_s = sol.sdp.solve_time_s;
   const std::string sdp_info = SdpInfo(sol);
-  const std::string where = "gamma = " + FormatG(gamma) + ", tau_bar = " + FormatG(spec.tau_bar_s) +
-                            " s, " + std::to_string(vertices.size()) + " vertices" +
-                            (with_constraints ? "" : ", without (16)");
+  const std::string where =
+      "gamma = " + FormatG(gamma) + ", tau_bar = " + FormatG(spec.tau_bar_s) + " s, " +
+      std::to_string(vertices.size()) + " vertices" +
+      (K.size() == 1 ? "" : " x " + std::to_string(K.size()) + " gain vertices") +
+      (with_constraints ? "" : ", without (16)");
   if (sol.sdp.y.size() == 0) {
     result.status = SynthesisStatus::kNumericalTrouble;
     result.message = "no point computed (" + where + "): " + sdp_info;
@@ -170,7 +195,9 @@ CertificationResult CheckTheorem1Once(const DesignSpec& spec, const Eigen::RowVe
   if (delayed) check.PositiveDefinite("Z", result.Z);
   for (size_t i = 0; i < v.phis.size(); ++i) check.VertexLmi(i, sol.Value(v.phis[i]), margin);
   if (with_constraints) {
-    check.NegativeDefinite("u_max", sol.Value(v.con_u));
+    for (size_t j = 0; j < v.con_u.size(); ++j)
+      check.NegativeDefinite(v.con_u.size() == 1 ? "u_max" : "u_max[" + std::to_string(j) + "]",
+                             sol.Value(v.con_u[j]));
     check.NegativeDefinite("x_max", sol.Value(v.con_x));
   }
   const double worst_phi = check.worst_phi();
@@ -198,6 +225,11 @@ CertificationResult CheckTheorem1Once(const DesignSpec& spec, const Eigen::RowVe
 
 CertificationResult CheckTheorem1(const DesignSpec& spec, const Eigen::RowVector4d& K, double gamma,
                                   bool with_constraints, const SdpOptions& options) {
+  return CheckTheorem1(spec, GainVertices{K}, gamma, with_constraints, options);
+}
+
+CertificationResult CheckTheorem1(const DesignSpec& spec, const GainVertices& K, double gamma,
+                                  bool with_constraints, const SdpOptions& options) {
   // DSDP's conditioning degrades with the safeguard box |y| ≤ y_bound (it stops early with an
   // indefinite Schur matrix), while a certificate usually has modest entries: try the box
   // 1e3, then 1e5, then options.y_bound, and keep the first certified answer (else the last).
@@ -222,19 +254,25 @@ CertificationResult CheckTheorem1(const DesignSpec& spec, const Eigen::RowVector
 
 CertificationResult CertifyGain(const DesignSpec& spec, const Eigen::RowVector4d& K,
                                 bool with_constraints, double rel_tol) {
+  return CertifyGain(spec, GainVertices{K}, with_constraints, rel_tol);
+}
+
+CertificationResult CertifyGain(const DesignSpec& spec, const GainVertices& K,
+                                bool with_constraints, double rel_tol) {
   Validate(spec);
-  RequireFiniteGain(K);
+  RequireFiniteGains(K);
   RequirePositive("rel_tol", rel_tol);
   const std::vector<Vertex> vertices = EnumerateVertices(spec);
-  const Eigen::RowVector4d Ks = ScaleGain(K, spec);
+  const GainVertices Ks = ScaleGains(K, spec);
   if (const std::string why = UnstableDelayFreeVertex(vertices, K); !why.empty()) {
     CertificationResult r;
     r.status = SynthesisStatus::kInfeasible;
     r.message = "no gamma certifies this gain: " + why;
     r.tau_bar = spec.tau_bar_s;
     r.with_constraints = with_constraints;
-    r.K = K;
-    r.vertex_count = static_cast<int>(vertices.size());
+    r.K = K.front();
+    if (K.size() > 1) r.K_vertices = K;
+    r.vertex_count = static_cast<int>(vertices.size() * K.size());
     return r;
   }
 

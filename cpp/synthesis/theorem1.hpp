@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "synthesis/design_spec.hpp"
 #include "synthesis/sdp_solver.hpp"
@@ -22,6 +23,8 @@ struct CertificationResult {
   double tau_bar = std::nan("");  ///< τ̄ [s]
   bool with_constraints = true;   ///< whether (16) (|u| ≤ u_max, |x| ≤ x_max) was imposed
   Eigen::RowVector4d K = Eigen::RowVector4d::Constant(std::nan(""));  ///< the analysed gain
+  /// For a scheduled gain: every vertex gain (K is then the first); empty for a constant gain.
+  GainVertices K_vertices;
   Eigen::Matrix4d P = Eigen::Matrix4d::Constant(std::nan(""));
   Eigen::Matrix4d Z = Eigen::Matrix4d::Constant(std::nan(""));
   Eigen::Matrix4d N1 = Eigen::Matrix4d::Constant(std::nan(""));
@@ -53,6 +56,15 @@ struct CertificationResult {
 CertificationResult CheckTheorem1(const DesignSpec& spec, const Eigen::RowVector4d& K, double gamma,
                                   bool with_constraints = true, const SdpOptions& options = {});
 
+/// Theorem 1 for a scheduled gain (lpv.md §2–3): one common (P, Z, N1, N2) with Φ_ij ≺ 0 at every
+/// plant vertex i and gain vertex j, and (16) for every K_j. Φ is affine in the delayed gain
+/// K(σ(t − τ)) and the plant matrices are multi-affine in (ρ(t), θ), so the vertex test covers
+/// every σ(t − τ) in the hull of the K_j together with every ρ(t) of the box, whatever their rates
+/// and however they are related: any measured scheduling signal within [0, 1] is covered.
+/// vertex_count is plant vertices × gain vertices. Throws as CheckTheorem1.
+CertificationResult CheckTheorem1(const DesignSpec& spec, const GainVertices& K, double gamma,
+                                  bool with_constraints = true, const SdpOptions& options = {});
+
 /// The smallest γ that Theorem 1 certifies for K (within rel_tol): one SDP minimising γ² subject
 /// to (15) alone gives γ_lb (a lower bound when DSDP verifies its optimum; otherwise the scan
 /// starts at γ_lb/2); with constraints, a scan upwards to 100·γ_lb to the first certified γ is
@@ -60,6 +72,10 @@ CertificationResult CheckTheorem1(const DesignSpec& spec, const Eigen::RowVector
 /// Returns the certified result (kFeasible, smallest γ), or kInfeasible with a message saying
 /// whether (15) itself or the constraints (16) fail. Timings and counts are summed.
 CertificationResult CertifyGain(const DesignSpec& spec, const Eigen::RowVector4d& K,
+                                bool with_constraints = true, double rel_tol = 1e-3);
+
+/// CertifyGain of a scheduled gain (the vertex form of CheckTheorem1 above).
+CertificationResult CertifyGain(const DesignSpec& spec, const GainVertices& K,
                                 bool with_constraints = true, double rel_tol = 1e-3);
 
 }  // namespace activeseat

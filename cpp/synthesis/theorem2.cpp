@@ -46,10 +46,12 @@ enum class Theorem2Problem {
   kGammaBound,  // γ² = g free: min g s.t. Φ̄_i(g) ≺ 0, without (33)
 };
 
-// Theorem 2 at (γ, ε) for kMargin and kTargetGain; for kGammaBound γ is unused (pass 1).
+// Theorem 2 at (γ, ε) for kMargin and kTargetGain; for kGammaBound γ is unused (pass 1). With
+// several targets (a scheduled gain) there is one Ỹ_j per target and Φ̄_ij at every vertex i and
+// gain j, with the common (X, Z̄, N̄1, N̄2); μ bounds every X-weighted distance.
 SynthesisResult SolveTheorem2Impl(const PlantParams& plant, const DesignSpec& spec, double gamma,
-                                  double epsilon, const Eigen::RowVector4d* target,
-                                  const SdpOptions& options,
+                                  double epsilon, const GainVertices* target,
+                                  const std::vector<double>& weights, const SdpOptions& options,
                                   Theorem2Problem problem = Theorem2Problem::kMargin) {
   Validate(plant);
   Validate(spec);
@@ -71,23 +73,27 @@ SynthesisResult SolveTheorem2Impl(const PlantParams& plant, const DesignSpec& sp
   const double margin = kTheorem2StrictMargin;
 
   const std::vector<Vertex> vertices = EnumerateVertices(spec);
+  const int gains = target != nullptr ? static_cast<int>(target->size()) : 1;
+  if (gains < 1) throw ConfigError("target_gain", "has no gain vertex");
 
   SynthesisResult result;
   result.gamma = gamma;
   result.epsilon = epsilon;
   result.tau_bar = tau;
-  result.vertex_count = static_cast<int>(vertices.size());
+  result.vertex_count = static_cast<int>(vertices.size()) * gains;
   result.solve_count = 1;
 
   LmiBuilder lmi;
   lmi.SetDefaultStrictMargin(margin);
   const LmiVar X = lmi.Symmetric(n, "X");
   const LmiVar Zb = lmi.Symmetric(n, "Zbar");
-  const LmiVar Y = lmi.Full(1, n, "Y");
+  std::vector<LmiVar> Ys = {lmi.Full(1, n, "Y")};
+  for (int j = 1; j < gains; ++j) Ys.push_back(lmi.Full(1, n, "Y" + std::to_string(j)));
+  const LmiVar& Y = Ys.front();
   const LmiVar N1 = lmi.Full(n, n, "N1bar");
   const LmiVar N2 = lmi.Full(n, n, "N2bar");
   const LmiVar t = lmi.Scalar(free_gamma ? "gamma2" : "t");
-  const LmiExpr Xe = X, Ze = Zb, Ye = Y, N1e = N1, N2e = N2, te = t;
+  const LmiExpr Xe = X, Ze = Zb, N1e = N1, N2e = N2, te = t;
   // −γ²I of the w-block: a constant, or −g·I with g = γ² the decision variable t.
   const LmiExpr minus_g2 =
       free_gamma ? LmiExpr(-(te * Eye(nw))) : LmiExpr(MatrixXd(-gamma * gamma * Eye(nw)));
@@ -96,65 +102,85 @@ SynthesisResult SolveTheorem2Impl(const PlantParams& plant, const DesignSpec& sp
   if (delayed) lmi.AddLmi(Ze, LmiRelation::kPositiveDefinite, "Zbar");
 
   std::vector<LmiExpr> phis;
-  for (size_t i = 0; i < vertices.size(); ++i) {
-    const AugmentedSystem& s = vertices[i].scaled;
-    const MatrixXd A = s.A, B = s.B, E = s.E, C = s.C, D = s.D, F = s.F;
-    LmiExpr phi;
-    if (delayed) {
-      const LmiExpr r11 = A * Xe + Xe * MatrixXd(A.transpose()) + N1e + N1e.Transpose();
-      const LmiExpr r21 = Ye.Transpose() * MatrixXd(B.transpose()) - N1e.Transpose() + N2e;
-      const LmiExpr r22 = -(N2e + N2e.Transpose());
-      const LmiExpr r33 = minus_g2;
-      const LmiExpr r44 = tau * (epsilon * epsilon * Ze - 2.0 * epsilon * Xe);
-      phi = SymmetricBlockMatrix({
-          {r11},
-          {r21, r22},
-          {LmiExpr(MatrixXd(E.transpose())), LmiExpr::Zero(nw, n), r33},
-          {tau * N1e.Transpose(), tau * N2e.Transpose(), LmiExpr::Zero(n, nw), r44},
-          {tau * (A * Xe), tau * (B * Ye), LmiExpr(MatrixXd(tau * E)), LmiExpr::Zero(n, n),
-           -tau * Ze},
-          {C * Xe, D * Ye, LmiExpr(F), LmiExpr::Zero(nz, n), LmiExpr::Zero(nz, n),
-           LmiExpr(MatrixXd(-Eye(nz)))},
-      });
-    } else {
-      // τ̄ = 0: x(t − τ) = x(t); bounded-real lemma of A + BK with Y = K X.
-      const LmiExpr r11 =
-          A * Xe + Xe * MatrixXd(A.transpose()) + B * Ye + Ye.Transpose() * MatrixXd(B.transpose());
-      phi = SymmetricBlockMatrix({
-          {r11},
-          {LmiExpr(MatrixXd(E.transpose())), minus_g2},
-          {C * Xe + D * Ye, LmiExpr(F), LmiExpr(MatrixXd(-Eye(nz)))},
-      });
+  for (size_t i = 0; i < vertices.size(); ++i)
+    for (int j = 0; j < gains; ++j) {
+      const LmiExpr Ye = Ys[j];
+      const AugmentedSystem& s = vertices[i].scaled;
+      const MatrixXd A = s.A, B = s.B, E = s.E, C = s.C, D = s.D, F = s.F;
+      LmiExpr phi;
+      if (delayed) {
+        const LmiExpr r11 = A * Xe + Xe * MatrixXd(A.transpose()) + N1e + N1e.Transpose();
+        const LmiExpr r21 = Ye.Transpose() * MatrixXd(B.transpose()) - N1e.Transpose() + N2e;
+        const LmiExpr r22 = -(N2e + N2e.Transpose());
+        const LmiExpr r33 = minus_g2;
+        const LmiExpr r44 = tau * (epsilon * epsilon * Ze - 2.0 * epsilon * Xe);
+        phi = SymmetricBlockMatrix({
+            {r11},
+            {r21, r22},
+            {LmiExpr(MatrixXd(E.transpose())), LmiExpr::Zero(nw, n), r33},
+            {tau * N1e.Transpose(), tau * N2e.Transpose(), LmiExpr::Zero(n, nw), r44},
+            {tau * (A * Xe), tau * (B * Ye), LmiExpr(MatrixXd(tau * E)), LmiExpr::Zero(n, n),
+             -tau * Ze},
+            {C * Xe, D * Ye, LmiExpr(F), LmiExpr::Zero(nz, n), LmiExpr::Zero(nz, n),
+             LmiExpr(MatrixXd(-Eye(nz)))},
+        });
+      } else {
+        // τ̄ = 0: x(t − τ) = x(t); bounded-real lemma of A + BK with Y = K X.
+        const LmiExpr r11 = A * Xe + Xe * MatrixXd(A.transpose()) + B * Ye +
+                            Ye.Transpose() * MatrixXd(B.transpose());
+        phi = SymmetricBlockMatrix({
+            {r11},
+            {LmiExpr(MatrixXd(E.transpose())), minus_g2},
+            {C * Xe + D * Ye, LmiExpr(F), LmiExpr(MatrixXd(-Eye(nz)))},
+        });
+      }
+      const int size = phi.rows();
+      const std::string name = gains == 1
+                                   ? "phi[" + std::to_string(i) + "]"
+                                   : "phi[" + std::to_string(i) + "," + std::to_string(j) + "]";
+      if (problem == Theorem2Problem::kMargin) {
+        lmi.AddLmi(phi - te * Eye(size), LmiRelation::kNegativeSemidefinite, name);
+      } else {
+        lmi.AddLmi(phi, LmiRelation::kNegativeDefinite, name);
+      }
+      phis.push_back(phi);
     }
-    const int size = phi.rows();
-    if (problem == Theorem2Problem::kMargin) {
-      lmi.AddLmi(phi - te * Eye(size), LmiRelation::kNegativeSemidefinite,
-                 "phi[" + std::to_string(i) + "]");
-    } else {
-      lmi.AddLmi(phi, LmiRelation::kNegativeDefinite, "phi[" + std::to_string(i) + "]");
-    }
-    phis.push_back(phi);
-  }
   // (33): |u| ≤ u_max and |x| ≤ x_max for ‖w̃‖₂² ≤ w_max, β = γ² w_max.
   const MatrixXd Cx = vertices.front().scaled.C_x;  // 1×n, C_x S
-  const LmiExpr con_u = SymmetricBlockMatrix(
-      {{-Xe}, {sqrt_beta * Ye, LmiExpr(MatrixXd::Constant(1, 1, -u_max * u_max))}});
+  std::vector<LmiExpr> con_u;
+  for (const LmiVar& Yj : Ys)
+    con_u.push_back(SymmetricBlockMatrix(
+        {{-Xe}, {sqrt_beta * LmiExpr(Yj), LmiExpr(MatrixXd::Constant(1, 1, -u_max * u_max))}}));
+  auto con_u_name = [&](int j) {
+    return gains == 1 ? std::string("u_max") : "u_max[" + std::to_string(j) + "]";
+  };
   const LmiExpr con_x = SymmetricBlockMatrix(
       {{-Xe}, {sqrt_beta * (Cx * Xe), LmiExpr(MatrixXd::Constant(1, 1, -x_max * x_max))}});
   if (!free_gamma) {
-    lmi.AddLmi(con_u, LmiRelation::kNegativeDefinite, "u_max");
+    for (int j = 0; j < gains; ++j)
+      lmi.AddLmi(con_u[j], LmiRelation::kNegativeDefinite, con_u_name(j));
     lmi.AddLmi(con_x, LmiRelation::kNegativeDefinite, "x_max");
   }
-  LmiExpr con_target;
   if (target == nullptr) {
     lmi.Minimize(te);
   } else {
-    // (K̃ − K̃_t) X (K̃ − K̃_t)ᵀ ≤ μ as [[μ, Ỹ − K̃_t X], [*, X]] ⪰ 0; t is unused (fixed by t = 0).
-    for (int i = 0; i < 4; ++i)
-      RequireFinite("target_gain[" + std::to_string(i) + "]", (*target)(i));
-    const MatrixXd Kt = ScaleGain(*target, spec);
-    con_target = SymmetricBlockMatrix({{te}, {(Ye - Kt * Xe).Transpose(), Xe}});
-    lmi.AddLmi(con_target, LmiRelation::kPositiveSemidefinite, "target");
+    // (K̃_j − K̃_tj) X (K̃_j − K̃_tj)ᵀ ≤ μ_j as [[μ_j, Ỹ_j − K̃_tj X], [*, X]] ⪰ 0; one target:
+    // μ_0 = t; several: t ≥ Σ_j w_j μ_j, so the weights trade one vertex's distance for another's.
+    LmiExpr weighted_sum = LmiExpr::Scalar(0.0);
+    for (int j = 0; j < gains; ++j) {
+      const std::string field =
+          gains == 1 ? std::string("target_gain") : "target_gain[" + std::to_string(j) + "]";
+      for (int i = 0; i < 4; ++i)
+        RequireFinite(field + "[" + std::to_string(i) + "]", (*target)[j](i));
+      const MatrixXd Kt = ScaleGain((*target)[j], spec);
+      const LmiExpr mu = gains == 1 ? te : LmiExpr(lmi.Scalar("mu" + std::to_string(j)));
+      weighted_sum = weighted_sum + (weights.empty() ? 1.0 : weights[j]) * mu;
+      const LmiExpr con_target =
+          SymmetricBlockMatrix({{mu}, {(LmiExpr(Ys[j]) - Kt * Xe).Transpose(), Xe}});
+      lmi.AddLmi(con_target, LmiRelation::kPositiveSemidefinite,
+                 gains == 1 ? std::string("target") : "target[" + std::to_string(j) + "]");
+    }
+    if (gains > 1) lmi.AddLmi(te - weighted_sum, LmiRelation::kPositiveSemidefinite, "target_sum");
     lmi.Minimize(te);
   }
 
@@ -170,6 +196,8 @@ SynthesisResult SolveTheorem2Impl(const PlantParams& plant, const DesignSpec& sp
 
   result.X = sol.Value(X);
   result.Y = sol.Value(Y);
+  std::vector<Eigen::RowVector4d> Y_values;
+  for (const LmiVar& Yj : Ys) Y_values.push_back(sol.Value(Yj));
   if (delayed) {
     result.Zbar = sol.Value(Zb);
     result.N1bar = sol.Value(N1);
@@ -187,7 +215,7 @@ SynthesisResult SolveTheorem2Impl(const PlantParams& plant, const DesignSpec& sp
   if (delayed) check.PositiveDefinite("Zbar", result.Zbar);
   for (size_t i = 0; i < phis.size(); ++i) check.VertexLmi(i, sol.Value(phis[i]), margin);
   if (!free_gamma) {
-    check.NegativeDefinite("u_max", sol.Value(con_u));
+    for (int j = 0; j < gains; ++j) check.NegativeDefinite(con_u_name(j), sol.Value(con_u[j]));
     check.NegativeDefinite("x_max", sol.Value(con_x));
   }
   if (target != nullptr) result.margins.push_back({"target", sol.Value(te)(0, 0)});
@@ -203,9 +231,14 @@ SynthesisResult SolveTheorem2Impl(const PlantParams& plant, const DesignSpec& sp
     result.gamma_lower_bound = g_low > 0.0 ? std::sqrt(g_low) : std::nan("");
   }
 
-  if (result.X.allFinite() && result.Y.allFinite() && MinSymmetricEigenvalue(Xs) > 0.0) {
+  bool y_finite = true;
+  for (const auto& Yv : Y_values) y_finite = y_finite && Yv.allFinite();
+  if (result.X.allFinite() && y_finite && MinSymmetricEigenvalue(Xs) > 0.0) {
     const Eigen::RowVector4d K_scaled = result.Y * Xs.inverse();
     result.K = UnscaleGain(K_scaled, spec);
+    if (gains > 1)
+      for (const auto& Yv : Y_values)
+        result.K_vertices.push_back(UnscaleGain(Yv * Xs.inverse(), spec));
   } else {
     check.Fail();
   }
@@ -215,7 +248,8 @@ SynthesisResult SolveTheorem2Impl(const PlantParams& plant, const DesignSpec& sp
   const std::string where =
       (free_gamma ? "gamma free (min gamma^2 without (33))" : "gamma = " + FormatG(gamma)) +
       ", epsilon = " + FormatG(epsilon) + ", tau_bar = " + FormatG(tau) + " s, " +
-      std::to_string(vertices.size()) + " vertices";
+      std::to_string(vertices.size()) + " vertices" +
+      (gains == 1 ? "" : " x " + std::to_string(gains) + " gain vertices");
   if (ok) {
     result.status = SynthesisStatus::kFeasible;
     result.message = "feasible (" + where + "): max eig of phi = " + FormatG(worst_phi) +
@@ -256,19 +290,34 @@ SynthesisResult SolveTheorem2Impl(const PlantParams& plant, const DesignSpec& sp
 
 SynthesisResult SolveTheorem2(const PlantParams& plant, const DesignSpec& spec, double gamma,
                               double epsilon, const SdpOptions& options) {
-  return SolveTheorem2Impl(plant, spec, gamma, epsilon, nullptr, options);
+  return SolveTheorem2Impl(plant, spec, gamma, epsilon, nullptr, {}, options);
 }
 
 SynthesisResult SolveTheorem2TargetGain(const PlantParams& plant, const DesignSpec& spec,
                                         double gamma, double epsilon,
                                         const Eigen::RowVector4d& target_gain,
                                         const SdpOptions& options) {
-  return SolveTheorem2Impl(plant, spec, gamma, epsilon, &target_gain, options);
+  const GainVertices targets = {target_gain};
+  return SolveTheorem2Impl(plant, spec, gamma, epsilon, &targets, {}, options);
+}
+
+SynthesisResult SolveTheorem2ScheduledTargetGain(const PlantParams& plant, const DesignSpec& spec,
+                                                 double gamma, double epsilon,
+                                                 const GainVertices& target_gains,
+                                                 const std::vector<double>& target_weights,
+                                                 const SdpOptions& options) {
+  if (!target_weights.empty() && target_weights.size() != target_gains.size())
+    throw ConfigError("target_weights", "has " + std::to_string(target_weights.size()) +
+                                            " entries for " + std::to_string(target_gains.size()) +
+                                            " target gains");
+  for (std::size_t j = 0; j < target_weights.size(); ++j)
+    RequirePositive("target_weights[" + std::to_string(j) + "]", target_weights[j]);
+  return SolveTheorem2Impl(plant, spec, gamma, epsilon, &target_gains, target_weights, options);
 }
 
 SynthesisResult Theorem2GammaBound(const PlantParams& plant, const DesignSpec& spec, double epsilon,
                                    const SdpOptions& options) {
-  return SolveTheorem2Impl(plant, spec, 1.0, epsilon, nullptr, options,
+  return SolveTheorem2Impl(plant, spec, 1.0, epsilon, nullptr, {}, options,
                            Theorem2Problem::kGammaBound);
 }
 

@@ -40,6 +40,21 @@ SynthesisResult SolveTheorem2TargetGain(const PlantParams& plant, const DesignSp
                                         const Eigen::RowVector4d& target_gain,
                                         const SdpOptions& options = {});
 
+/// The scheduled second pass (issue 13, lpv.md §1–3): a gain K(σ) = Σ_j λ_j(σ)·K_j with one
+/// Ỹ_j per target K_tj and one common (X, Z̄, N̄1, N̄2), so K_j = Ỹ_j X⁻¹ and, since Ỹ(σ) is affine
+/// in σ with X constant, K(σ) = Ỹ(σ)X⁻¹ is the same convex combination of the K_j. Φ̄_ij ≺ 0 at
+/// every vertex i and gain vertex j and (33) for every Ỹ_j: the delayed term B_i·Ỹ(σ(t − τ))
+/// enters Φ̄ affinely, and the vertex test covers every pair (ρ(t), σ(t − τ)) of the box (lpv.md
+/// §3), for any scheduling signal within [0, 1]. Minimises Σ_j w_j·μ_j with μ_j ≥ (K̃_j − K̃_tj)
+/// X (K̃_j − K̃_tj)ᵀ (`target_weights` w_j > 0, all 1 when empty): a larger w_j keeps K_j closer
+/// to its target. The result's K is K_0 and K_vertices holds every K_j. With one target it is
+/// SolveTheorem2TargetGain.
+SynthesisResult SolveTheorem2ScheduledTargetGain(const PlantParams& plant, const DesignSpec& spec,
+                                                 double gamma, double epsilon,
+                                                 const GainVertices& target_gains,
+                                                 const std::vector<double>& target_weights = {},
+                                                 const SdpOptions& options = {});
+
 /// The γ bound of Theorem 2 at ε: one SDP with g = γ² a decision variable, minimise g subject to
 /// Φ̄_i(g) ≺ 0 at every vertex and X, Z̄ ≻ 0, *without* the constraints (33) (their β = γ²w_max
 /// makes them non-convex in γ). Since (33) only removes points, √g_min ≤ γ_min(ε). The result's

@@ -39,6 +39,7 @@ AdaptiveWeightedSignals = _core.AdaptiveWeightedSignals
 AccelerationSource = _core.AccelerationSource
 ControlStatus = _core.ControlStatus
 FilterVariant = _core.FilterVariant
+GainSchedule = _core.GainSchedule
 RhoForm = _core.RhoForm
 
 __version__ = _core.__version__
@@ -54,6 +55,7 @@ __all__ = [
     "DeformationFeedbackController",
     "DeformationFeedbackParams",
     "FilterVariant",
+    "GainSchedule",
     "PassiveController",
     "PlantParams",
     "RhoForm",

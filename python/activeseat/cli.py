@@ -33,6 +33,36 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_certify(args: argparse.Namespace) -> int:
+
+    from activeseat import _core, synthesis
+    from activeseat.params import load_params
+
+    path = Path(args.file)
+    if not path.is_file():
+        raise ValueError(f"certify: controller file '{path}' does not exist")
+    f = _core.load_controller_file(str(path))
+    before = _core.certificate_mismatch(f)
+    plant = load_params(args.params or f.provenance.params_file or "paper_nominal")
+    K = synthesis.law_gains(f.controller)
+    levels = _core.certify_levels(plant, f.design_spec, list(K), args.full_box)
+    post = None
+    if not args.no_posterior:
+        post = synthesis.level3_check(
+            K, plant, f.design_spec, levels.level1, levels.level2 if args.full_box else None
+        )
+    _core.set_certificate(f, levels, post)
+    out = Path(args.out) if args.out else path
+    _core.save_controller_file(f, out)
+    print(f"{path}: {'was bound' if not before else 'was not bound: ' + before}")
+    print(
+        f"re-certified ({len(K)} gain vertex{'es' if len(K) > 1 else ''}): highest "
+        f"Theorem-1 level {f.certificate.highest_level}; level 3 "
+        f"{f.certificate.level3.status if f.certificate.level3 else 'not run'}; wrote {out}"
+    )
+    return 0 if f.certificate.highest_level >= 1 else 1
+
+
 def _cmd_campaign(args: argparse.Namespace) -> int:
     from activeseat import campaign
 
@@ -196,6 +226,21 @@ def main(argv: list[str] | None = None) -> int:
     rep.add_argument("--quick", action="store_true", help="short run (for tests)")
     rep.add_argument("--no-progress", action="store_true", help="no progress bar")
     rep.set_defaults(func=_cmd_reproduce)
+    cert = sub.add_parser(
+        "certify",
+        help="re-run the certification of a controller file's law and rewrite its certificate",
+        description="Certifies the gain (or scheduled gain) in FILE for its design spec: levels "
+        "1 and 2 (Theorem 1) and level 3 (a posteriori checks), then writes the certificate bound "
+        "to the law by its digest. Exit status 1 if level 1 is not reached.",
+    )
+    cert.add_argument("file", help="controller file (TOML)")
+    cert.add_argument("--params", help="plant (default: the file's provenance.params_file)")
+    cert.add_argument("--out", help="write here instead of rewriting FILE")
+    cert.add_argument(
+        "--full-box", action=argparse.BooleanOptionalAction, default=True, help="attempt level 2"
+    )
+    cert.add_argument("--no-posterior", action="store_true", help="skip level 3")
+    cert.set_defaults(func=_cmd_certify)
     camp = sub.add_parser(
         "campaign",
         help="run (or resume) a robustness study over plant, delay, excitation and controllers",

@@ -25,13 +25,20 @@ DEFAULT_MAX_DISPLACEMENT_M = 0.010
 
 @dataclass(frozen=True)
 class TransmissibilityCurve:
-    """Steady-state transmissibility T(f) = output/input amplitude ratio at each drive frequency."""
+    """Steady-state transmissibility T(f) = output/input amplitude ratio at each drive frequency.
+
+    ``response`` is the ratio on the fundamental (lock-in at the drive frequency); ``rms_ratio``
+    is the ratio of the total r.m.s. values over the same window, which also counts the
+    harmonics a nonlinear seat (friction, hysteresis, end stops) adds. Where the two differ, the
+    output is distorted."""
 
     frequency: np.ndarray  #: drive frequencies [Hz]
     response: np.ndarray  #: complex T(f) (lock-in over whole periods after settling)
     output: str  #: the output signal, e.g. "driver_acceleration"
     input: str  #: the input signal, "platform_acceleration"
     label: str = ""
+    #: r.m.s.(output)/r.m.s.(input) over the lock-in window [-] (None if not measured)
+    rms_ratio: np.ndarray | None = None
 
     @property
     def magnitude(self) -> np.ndarray:
@@ -130,12 +137,19 @@ def stepped_sine_transmissibility(
         r = metrics.stepped_sine_ratio(
             res.platform_acceleration, res.outputs[output], timepts=res.time, f=f, t0=t0, t1=t1
         )
-        return complex(r.ratio)
+        win = (res.time >= t0) & (res.time < t1)
+        rms_in = float(np.sqrt(np.mean(res.platform_acceleration[win] ** 2)))
+        rms_out = float(np.sqrt(np.mean(res.outputs[output][win] ** 2)))
+        return complex(r.ratio), rms_out / rms_in
 
     n_workers = workers if workers is not None else min(len(freqs), os.cpu_count() or 1)
     with ThreadPoolExecutor(max_workers=max(1, n_workers)) as pool:
-        response = np.array(list(pool.map(one, freqs)), dtype=complex)
-    return TransmissibilityCurve(freqs, response, output, "platform_acceleration", label)
+        pairs = list(pool.map(one, freqs))
+    response = np.array([p[0] for p in pairs], dtype=complex)
+    rms_ratio = np.array([p[1] for p in pairs], dtype=float)
+    return TransmissibilityCurve(
+        freqs, response, output, "platform_acceleration", label, rms_ratio=rms_ratio
+    )
 
 
 @dataclass(frozen=True)

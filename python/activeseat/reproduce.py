@@ -34,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-from activeseat import __version__, _core, excitation, metrics, synthesis
+from activeseat import __version__, _core, excitation, metrics, stroke_report, synthesis
 from activeseat.experiments import (
     DEFAULT_ACCELERATION_M_PER_S2,
     DEFAULT_MAX_DISPLACEMENT_M,
@@ -44,6 +44,7 @@ from activeseat.experiments import (
 )
 from activeseat.params import PlantParams, load_params, passive_damper_baseline, scaled_plant
 from activeseat.sim import SimulationOptions, simulate
+from activeseat.stroke_study import StrokeCase, StrokeSettings, run_stroke_study
 
 #: The reduction band of the paper's headline figure [Hz] (math.md §7).
 BAND_HZ = (2.5, 3.0)
@@ -63,8 +64,10 @@ REST_S = 5.0
 #: sensor noise 1.5–5 %.
 SETTLE_RATIO = 0.1
 
-ACTIVE = "active (adaptive ρ)"
+ACTIVE = "active (scheduled K(σ), new default)"
+CONSTANT_K = "paper's constant-K adaptive"
 FIXED = "fixed weight (ρ ≡ 1)"
+FIXED_MIN = "fixed weight (ρ ≡ ρ_min)"
 SKYHOOK = f"skyhook {SKYHOOK_N_S_PER_M:g} N·s/m"
 DAMPER = f"{DAMPER_N_S_PER_M:g} N·s/m damper"
 SEAT = "conventional passive seat"
@@ -94,6 +97,7 @@ class ReproduceSettings:
     delay_frequencies_hz: tuple[float, ...] = (2.5, 2.75, 3.0)
     certify_full_box: bool = True
     seed: int = 1
+    stroke: StrokeSettings = field(default_factory=StrokeSettings)
 
     @classmethod
     def quick(cls) -> ReproduceSettings:
@@ -105,19 +109,23 @@ class ReproduceSettings:
             delays_s=(0.0, 0.01, 0.04, 0.06, 0.1),
             delay_frequencies_hz=(2.75,),
             certify_full_box=False,
+            stroke=StrokeSettings.quick(),
         )
 
 
 # ---- controllers ---------------------------------------------------------------------------
 
 
-def default_controller_file(params="paper_nominal", *, certify_full_box=True):
+def default_controller_file(params="paper_nominal", *, certify_full_box=True, mode="scheduled"):
     """Synthesise the shipped default design for ``params`` and return its ``ControllerFile``
-    (isolation spec and mode, levels 1–2, level-3 checks over the full box, the plant's f_c as
-    friction feed-forward): what ``tools/make_default_controller.py`` writes to
-    ``data/controllers/default.toml``."""
+    (isolation spec; ``mode`` "scheduled", the deformation-scheduled law K(σ) of issue 13, or
+    "isolation", the paper's constant-K law; levels 1–2, level-3 checks over the full box, the
+    plant's f_c as friction feed-forward): what ``tools/make_default_controller.py`` writes to
+    ``data/controllers/default.toml`` (scheduled) and ``constant_k.toml`` (isolation)."""
     plant = params if isinstance(params, PlantParams) else load_params(params)
-    options = synthesis.DesignOptions(certify_full_box=certify_full_box)
+    options = synthesis.DesignOptions(
+        mode=getattr(synthesis.DesignMode, mode), certify_full_box=certify_full_box
+    )
     design = synthesis.synthesize(plant, None, options, posterior=True, progress=False)
     if not design.ok:
         raise RuntimeError(f"default design failed: {design.design.message}")
@@ -147,6 +155,57 @@ def check_sample_time(f, sample_time_s: float, origin: str = "controller") -> No
         )
 
 
+#: The runtime fields a baseline design takes from the controller it is compared with (the
+#: synthesis does not set them): friction feed-forward, rate filter, sensor and limits.
+RUNTIME_FIELDS = (
+    "friction_compensation_V",
+    "friction_compensation_velocity_m_per_s",
+    "rate_filter_hz",
+    "acceleration_source",
+    "slew_rate_V_per_s",
+    "u_max_V",
+)
+
+
+def _copy_runtime_fields(src, dst) -> None:
+    for name in RUNTIME_FIELDS:
+        setattr(dst, name, getattr(src, name))
+
+
+def constant_k_controller_file(f, params):
+    """The paper's constant-K adaptive design for the comparison: ``f`` itself if its law is
+    constant-K, otherwise the isolation mode of ``DesignController`` on ``f``'s spec (the same
+    target at σ = 1, one gain), with ``f``'s runtime fields (feed-forward, limits)."""
+    if f.controller.gain_schedule == _core.GainSchedule.constant:
+        return f
+    plant = params if isinstance(params, PlantParams) else load_params(params)
+    o = f.design.options
+    options = synthesis.DesignOptions(
+        mode=synthesis.DesignMode.isolation,
+        gamma_rel_tol=o.gamma_rel_tol,
+        delta=o.delta,
+        second_pass_epsilon=o.second_pass_epsilon,
+        skyhook_N_s_per_m=o.skyhook_N_s_per_m,
+        damping_cancellation_N_s_per_m=o.damping_cancellation_N_s_per_m,
+        certify_full_box=False,
+    )
+    design = _core.design_controller(plant, f.design_spec, options)
+    if not design.ok:
+        raise RuntimeError(f"constant-K design failed: {design.message}")
+    paper = _core.make_controller_file(design, f.controller.sample_time_s, None)
+    _copy_runtime_fields(f.controller, paper.controller)
+    return paper
+
+
+def rho_min_config(paper_cfg):
+    """The paper's constant-K law with ρ frozen at its minimum a_ρ: the deformation weight held
+    in its "stroke" state all the time."""
+    cfg = copy.deepcopy(paper_cfg)
+    cfg.adaptive_rho = False
+    cfg.fixed_rho = cfg.a_rho
+    return cfg
+
+
 def fixed_weight_controller_file(f, params):
     """The fixed-weight baseline (ρ ≡ 1) of the same synthesis as controller file ``f``: the
     design of ``DesignController`` on ``f``'s spec with a_ρ = 1 (and the same design options),
@@ -154,8 +213,11 @@ def fixed_weight_controller_file(f, params):
     plant = params if isinstance(params, PlantParams) else load_params(params)
     spec = synthesis.fixed_weight_spec(f.design_spec)
     o = f.design.options
+    scheduled = o.mode == synthesis.DesignMode.scheduled
     options = synthesis.DesignOptions(
-        mode=o.mode,
+        # The ρ ≡ 1 baseline is a constant-K law: a scheduled design's baseline is its isolation
+        # mode (the same target at σ = 1).
+        mode=synthesis.DesignMode.isolation if scheduled else o.mode,
         gamma_rel_tol=o.gamma_rel_tol,
         delta=o.delta,
         second_pass_epsilon=o.second_pass_epsilon,
@@ -170,15 +232,7 @@ def fixed_weight_controller_file(f, params):
     cfg = fixed.controller
     cfg.adaptive_rho = False
     cfg.fixed_rho = 1.0
-    for name in (
-        "friction_compensation_V",
-        "friction_compensation_velocity_m_per_s",
-        "rate_filter_hz",
-        "acceleration_source",
-        "slew_rate_V_per_s",
-        "u_max_V",
-    ):
-        setattr(cfg, name, getattr(f.controller, name))
+    _copy_runtime_fields(f.controller, cfg)
     return fixed
 
 
@@ -315,23 +369,26 @@ def run_cases(cases: list[Case], fn: Callable[[Case], object]) -> dict[str, obje
 def delay_sweep(
     f, plant: PlantParams, settings: ReproduceSettings, curves_seat, limits: dict, tick
 ) -> dict:
-    """For each delay τ: the Theorem-1 certificate of the gain on the level-1 box with τ̄ = τ,
+    """For each delay τ: the Theorem-1 certificate of the law's gain (every gain vertex of a
+    scheduled law) on the level-1 box with τ̄ = τ,
     the exact-delay rightmost root over every vertex of the full box, and, in the nonlinear
     plant with a constant delay τ, the reduction in the band (stepped sine) and a random run
     (1 m/s² r.m.s.) followed by rest, which tells whether the loop still settles."""
-    K = np.asarray(f.controller.K, dtype=float)
+    Kv = synthesis.law_gains(f.controller)  # [K] or, scheduled, [K, K_stroke]
     base = f.design_spec
     rows = []
     cfg = f.controller
     for tau in settings.delays_s:
         spec = copy.deepcopy(base)
         spec.tau_bar_s = tau
-        cert = _core.certify_gain(_core.rho_robust_box(spec, plant), K, True, 1e-2)
+        cert = _core.certify_gain(_core.rho_robust_box(spec, plant), list(Kv), True, 1e-2)
+        # Exact delay, every gain vertex frozen (the scheduled law at σ = 1 and σ = 0).
         roots = [
             _core.delay_rightmost_root(
                 np.asarray(v.system.A), np.asarray(v.system.B).reshape(4, 1) @ K.reshape(1, 4), tau
             ).real
             for v in _core.enumerate_vertices(_core.full_box(spec, plant))
+            for K in Kv
         ]
         opts = SimulationOptions()
         opts.delay.tau_s = tau
@@ -392,7 +449,7 @@ def run_reproduce(
     perturbed = load_params("paper_perturbed")
     seat_plant = load_params("passive_seat")
 
-    n_tasks = 8 + len(settings.random_levels_m_per_s2) + len(settings.delays_s)
+    n_tasks = 9 + len(settings.random_levels_m_per_s2) + len(settings.delays_s)
     bar = _progress_bar(n_tasks, progress)
 
     def tick(stage: str = "") -> None:
@@ -413,6 +470,7 @@ def run_reproduce(
         out.mkdir(parents=True, exist_ok=True)
         _core.save_controller_file(f, str(out / "controller.toml"))
         fixed = fixed_weight_controller_file(f, nominal)
+        paper = constant_k_controller_file(f, nominal)
         t_design = time.perf_counter() - t0
         tick("design")
         limits = {
@@ -556,6 +614,38 @@ def run_reproduce(
             }
         tick("EM classes")
 
+        # Stroke safety (issue 13): every design on random levels, EM classes and shocks.
+        stroke_cases = [
+            StrokeCase(SEAT, seat_plant),
+            StrokeCase(DAMPER, passive_damper_baseline(nominal, DAMPER_N_S_PER_M)),
+            StrokeCase(SKYHOOK, nominal, _skyhook(sky)),
+            StrokeCase(FIXED, nominal, _adaptive(fixed.controller)),
+            StrokeCase(FIXED_MIN, nominal, _adaptive(rho_min_config(paper.controller))),
+            StrokeCase(CONSTANT_K, nominal, _adaptive(paper.controller)),
+            StrokeCase(ACTIVE, nominal, _adaptive(f.controller)),
+        ]
+        t_stroke = time.perf_counter()
+        study = run_stroke_study(stroke_cases, settings.stroke)
+        paper_curve = stepped_sine_transmissibility(
+            nominal, freqs, controller_factory=_adaptive(paper.controller), label=CONSTANT_K
+        )
+        stroke_rows = stroke_report.stroke_headline(
+            study, new=ACTIVE, seat=SEAT, constant_k=CONSTANT_K, fixed=FIXED, curves=curves
+        )
+        stroke = {
+            **study.as_json(),
+            "headline": stroke_rows,
+            "noise": stroke_report.noise_table(study, study.designs),
+            "constant_k_K": list(paper.controller.K),
+            "transmissibility_rms_ratio": {
+                k: np.asarray(c.rms_ratio).tolist()
+                for k, c in {**curves, CONSTANT_K: paper_curve}.items()
+            },
+            "time_s": time.perf_counter() - t_stroke,
+        }
+        stroke["report_md"] = stroke_report.report_section(study, stroke_rows, stroke["noise"])
+        tick("stroke safety")
+
         # Beyond the paper 3: half-sine shock.
         shock = excitation.half_sine_shock(
             SHOCK_PEAK_M_PER_S2, pulse_duration_s=SHOCK_PULSE_S, duration_s=3.0
@@ -581,12 +671,14 @@ def run_reproduce(
                 "runs": {k: v[1] for k, v in shock_runs.items()},
             },
             "delay_sweep": delays,
+            "stroke_safety": stroke,
             "timing_s": {"design": t_design},
         }
         results["headline"] = headline(results)
         figures = reproduce_report.plots(
             out, results, curves, vertex_curves, worst, runs, pert_curves, shock_runs
         )
+        figures.append(stroke_report.pareto_figure(study, out))
         tick("figures")
     finally:
         if bar is not None:
@@ -721,6 +813,7 @@ def headline(results: dict) -> list[dict]:
         f"SEAT {ad['seat']:.3f} vs {fx['seat']:.3f}",
         ad["within_stroke_limit"] and not fx["within_stroke_limit"],
     )
+    rows += results.get("stroke_safety", {}).get("headline", [])
     return rows
 
 

@@ -458,6 +458,9 @@ def report(results: dict) -> str:
         "",
         "![delay](delay_sweep.png)",
         "",
+        results["stroke_safety"]["report_md"] if "stroke_safety" in results else "",
+        "![stroke Pareto](stroke_pareto.png)",
+        "",
         f"Elapsed: {results['timing_s']['total']:.1f} s (design "
         f"{results['timing_s']['design']:.1f} s).",
         "",

@@ -115,31 +115,56 @@ class Design:
         return f"{d.message}\n{self.certification.summary()}\ndesign time {d.total_time_s:.2f} s"
 
 
+def _gain_vertices(K) -> np.ndarray:
+    """``K`` as an (n, 4) array of vertex gains: one row for a constant gain, two rows
+    (K at σ = 1, K_stroke at σ = 0) for the scheduled law."""
+    K = np.asarray(K, dtype=float)
+    K = K.reshape(1, -1) if K.ndim == 1 else K
+    if K.ndim != 2 or K.shape[1] != 4 or K.shape[0] not in (1, 2):
+        raise ValueError(f"K has shape {K.shape} (must be 4 gains, or 2 x 4 for a scheduled gain)")
+    return K
+
+
+def law_gains(controller) -> np.ndarray:
+    """The vertex gains of a runtime law (``AdaptiveWeightedConfig``) as an (n, 4) array: [K]
+    for the constant-K law, [K, K_stroke] (σ = 1 and σ = 0) for a scheduled one."""
+    gains = [list(controller.K)]
+    if controller.gain_schedule != _core.GainSchedule.constant:
+        gains.append(list(controller.K_stroke))
+    return np.asarray(gains, dtype=float)
+
+
 def level3_check(K, plant: PlantParams, spec: DesignSpec, level1, level2, tau_grid_points=11):
     """The level-3 a posteriori checks (``check_posterior``) of gain ``K`` at every vertex of the
     full box of ``spec``, against the γ of the highest Theorem-1 level reached (``level1``,
-    ``level2``: CertificationResult or None) at the vertices that level covers."""
+    ``level2``: CertificationResult or None) at the vertices that level covers. A scheduled gain
+    (``K`` of shape (2, 4)) is checked frozen on a grid of 9 σ values in [0, 1]
+    (``check_posterior_scheduled``)."""
+    Kv = _gain_vertices(K)
     opts = _core.PosteriorCheckOptions(tau_grid_points=tau_grid_points)
     if level2 is not None and level2.certified:
         opts.gamma = level2.gamma  # every vertex of the full box is covered
     elif level1.certified:
         opts.gamma = level1.gamma
         opts.certified_spec = _core.rho_robust_box(spec, plant)
-    return _core.check_posterior(np.asarray(K, dtype=float), _core.full_box(spec, plant), opts)
+    box = _core.full_box(spec, plant)
+    if Kv.shape[0] == 1:
+        return _core.check_posterior(Kv[0], box, opts)
+    return _core.check_posterior_scheduled(list(Kv), box, opts)
 
 
 def certify(
     K, params="paper_nominal", spec: DesignSpec | None = None, *, full_box=True, posterior=True
 ) -> Certification:
-    """Certify the gain ``K`` (physical units [V/m, V·s/m, V·s²/m, V/m]) for the weights of
-    ``spec`` (default ``default_spec(params)``): level 1, level 2 (if ``full_box``) and the level-3
-    a posteriori checks (if ``posterior``)."""
+    """Certify the gain ``K`` (physical units [V/m, V·s/m, V·s²/m, V/m]; shape (4,), or (2, 4)
+    for the scheduled law's [K, K_stroke]) for the weights of ``spec`` (default
+    ``default_spec(params)``): level 1, level 2 (if ``full_box``) and the level-3 a posteriori
+    checks (if ``posterior``)."""
     plant = _plant(params)
     spec = spec if spec is not None else default_spec(plant)
-    K = np.asarray(K, dtype=float).ravel()
-    if K.shape != (4,):
-        raise ValueError(f"K has shape {K.shape} (must be 4 gains)")
-    levels = _core.certify_levels(plant, spec, K, full_box)
+    Kv = _gain_vertices(K)
+    K = Kv[0] if Kv.shape[0] == 1 else Kv
+    levels = _core.certify_levels(plant, spec, list(Kv), full_box)
     level2 = levels.level2 if full_box else None
     post = level3_check(K, plant, spec, levels.level1, level2) if posterior else None
     return Certification(K, levels.level1, level2, post)
@@ -179,12 +204,19 @@ def synthesize(
         level2 = d.certification.level2 if options.certify_full_box else None
         post = None
         if posterior and d.ok:
-            post = level3_check(d.K, plant, spec, d.certification.level1, level2)
+            post = level3_check(
+                np.asarray(d.gain_vertices()).reshape(-1, 4),
+                plant,
+                spec,
+                d.certification.level1,
+                level2,
+            )
             tick("posterior", 0, 0)
     finally:
         if bar is not None:
             bar.close()
-    return Design(d, Certification(np.asarray(d.K).ravel(), d.certification.level1, level2, post))
+    K = np.asarray(d.gain_vertices()).reshape(-1, 4) if d.scheduled else np.asarray(d.K).ravel()
+    return Design(d, Certification(K, d.certification.level1, level2, post))
 
 
 def closed_loop_transmissibility(K, system, f_hz, tau_s: float = 0.0) -> np.ndarray:

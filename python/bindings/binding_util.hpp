@@ -28,4 +28,13 @@ void DefKeywordInit(py::class_<T, Extra...>& cls) {
           "Construct with defaults; keywords set fields by name.");
 }
 
+/// Adds `__copy__` and `__deepcopy__` to a bound plain struct (a value copy of the C++ struct), so
+/// `copy.deepcopy` works on it.
+template <class T, class... Extra>
+void DefCopy(py::class_<T, Extra...>& cls) {
+  cls.def("__copy__", [](const T& v) { return v; });
+  cls.def(
+      "__deepcopy__", [](const T& v, const py::dict&) { return v; }, py::arg("memo"));
+}
+
 }  // namespace activeseat::bindings

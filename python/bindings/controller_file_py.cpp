@@ -50,6 +50,7 @@ void DefineControllerFile(py::module_& m) {
   AS_FIELD(ds, ControllerDesignSummary, second_pass_gamma);
   AS_FIELD(ds, ControllerDesignSummary, second_pass_epsilon);
   AS_FIELD(ds, ControllerDesignSummary, target_gain);
+  AS_FIELD(ds, ControllerDesignSummary, target_gain_stroke);
 
   py::class_<CertificationLevelSummary> ls(m, "CertificationLevelSummary",
                                            "One Theorem 1 certification level of a file.");
@@ -91,6 +92,7 @@ void DefineControllerFile(py::module_& m) {
   DefKeywordInit(cs);
   cs.def(py::init<>());
   AS_FIELD(cs, CertificateSummary, highest_level);
+  AS_FIELD(cs, CertificateSummary, digest);
   AS_FIELD(cs, CertificateSummary, level1);
   AS_FIELD(cs, CertificateSummary, level2);
   AS_FIELD(cs, CertificateSummary, level3);
@@ -136,6 +138,18 @@ void DefineControllerFile(py::module_& m) {
       },
       py::arg("file"), py::arg("path"),
       "Write a controller file atomically (temporary file and rename).");
+  m.def(
+      "set_certificate",
+      [](ControllerFile& f, const CertificationLevels& levels,
+         const PosteriorCheckResult* posterior) { SetCertificate(f, levels, posterior); },
+      py::arg("file"), py::arg("levels"), py::arg("posterior") = py::none(),
+      "Replace the certificate section of `file` and bind it to its current law (digest).");
+  m.def("certificate_digest", &CertificateDigest, py::arg("file"),
+        "The digest that binds a certificate to the law and spec of `file`.");
+  m.def("certificate_mismatch", &CertificateMismatch, py::arg("file"),
+        "Why the certificate of `file` does not cover its law ('' if it does).");
+  m.def("certified_level", &CertifiedLevel, py::arg("file"),
+        "certificate.highest_level if the certificate is bound to the law, else 0.");
   m.def("validate_controller_file", py::overload_cast<const ControllerFile&>(&Validate),
         py::arg("file"), "Raise ValueError naming the first invalid key.");
 }

@@ -74,6 +74,7 @@ void DefineDesign(py::module_& m) {
   AS_RO(sr, SynthesisResult, epsilon);
   AS_RO(sr, SynthesisResult, tau_bar);
   AS_RO(sr, SynthesisResult, K);
+  AS_RO(sr, SynthesisResult, K_vertices);
   AS_RO(sr, SynthesisResult, X);
   AS_RO(sr, SynthesisResult, Zbar);
   AS_RO(sr, SynthesisResult, Y);
@@ -97,6 +98,7 @@ void DefineDesign(py::module_& m) {
   AS_RO(cr, CertificationResult, tau_bar);
   AS_RO(cr, CertificationResult, with_constraints);
   AS_RO(cr, CertificationResult, K);
+  AS_RO(cr, CertificationResult, K_vertices);
   AS_RO(cr, CertificationResult, P);
   AS_RO(cr, CertificationResult, Z);
   AS_RO(cr, CertificationResult, N1);
@@ -114,7 +116,8 @@ void DefineDesign(py::module_& m) {
   py::enum_<DesignMode>(m, "DesignMode", "What the second pass of the design optimises.")
       .value("gamma_optimal", DesignMode::kGammaOptimal)
       .value("isolation", DesignMode::kIsolation)
-      .value("minimum_gain", DesignMode::kMinimumGain);
+      .value("minimum_gain", DesignMode::kMinimumGain)
+      .value("scheduled", DesignMode::kScheduled);
 
   py::class_<DesignOptions> dopt(m, "DesignOptions", "Options of design_controller().");
   DefKeywordInit(dopt);
@@ -125,6 +128,13 @@ void DefineDesign(py::module_& m) {
   AS_RW(dopt, DesignOptions, skyhook_N_s_per_m);
   AS_RW(dopt, DesignOptions, damping_cancellation_N_s_per_m);
   AS_RW(dopt, DesignOptions, certify_full_box);
+  AS_RW(dopt, DesignOptions, stroke_stiffness_N_per_m);
+  AS_RW(dopt, DesignOptions, stroke_damping_N_s_per_m);
+  AS_RW(dopt, DesignOptions, comfort_target_weight);
+  AS_RW(dopt, DesignOptions, gain_schedule);
+  AS_RW(dopt, DesignOptions, schedule_width_m);
+  AS_RW(dopt, DesignOptions, schedule_exponent);
+  AS_RW(dopt, DesignOptions, stopping_deceleration_m_per_s2);
 
   py::class_<CertificationLevels> cl(m, "CertificationLevels",
                                      "Theorem 1 over the rho-robust box (1) and the full box (2).");
@@ -141,6 +151,10 @@ void DefineDesign(py::module_& m) {
   AS_RO(cd, ControllerDesign, second_pass);
   AS_RO(cd, ControllerDesign, K);
   AS_RO(cd, ControllerDesign, target_gain);
+  AS_RO(cd, ControllerDesign, K_stroke);
+  AS_RO(cd, ControllerDesign, target_gain_stroke);
+  cd.def_property_readonly("scheduled", &ControllerDesign::scheduled);
+  cd.def("gain_vertices", &ControllerDesign::gain_vertices);
   AS_RO(cd, ControllerDesign, certification);
   AS_RO(cd, ControllerDesign, total_time_s);
   cd.def_property_readonly("ok", &ControllerDesign::ok);
@@ -154,6 +168,13 @@ void DefineDesign(py::module_& m) {
         py::arg("gamma"), py::arg("epsilon"), py::arg("target_gain"),
         py::arg("options") = SdpOptions{}, release,
         "Second pass: the point of (32)-(33) with gain closest to target_gain (X-weighted).");
+  m.def("solve_theorem2_scheduled_target_gain", &SolveTheorem2ScheduledTargetGain, py::arg("plant"),
+        py::arg("spec"), py::arg("gamma"), py::arg("epsilon"), py::arg("target_gains"),
+        py::arg("target_weights") = std::vector<double>{}, py::arg("options") = SdpOptions{},
+        release, "Scheduled second pass: one Y_j per target gain, a common X (issue 13).");
+  m.def("stroke_target_increment", &StrokeTargetIncrement, py::arg("plant"),
+        py::arg("options") = DesignOptions{},
+        "Delta K_t of the scheduled mode's sigma = 0 target [V/m, V s/m, V s^2/m, V/m].");
   py::enum_<GammaSearchMethod>(m, "GammaSearchMethod", "How minimize_gamma searches gamma.")
       .value("bound_then_verify", GammaSearchMethod::kBoundThenVerify)
       .value("scan_bisection", GammaSearchMethod::kScanBisection);
@@ -166,15 +187,34 @@ void DefineDesign(py::module_& m) {
   m.def("maximize_tau_bar", &MaximizeTauBar, py::arg("plant"), py::arg("spec"), py::arg("gamma"),
         py::arg("rel_tol") = 1e-2, py::arg("tau_limit_s") = 1.0, release,
         "tau_bar_max of Theorem 2 at a fixed gamma (bisection; feasible for some epsilon).");
-  m.def("check_theorem1", &CheckTheorem1, py::arg("spec"), py::arg("K"), py::arg("gamma"),
-        py::arg("with_constraints") = true, py::arg("options") = SdpOptions{}, release,
+  using K1 = const Eigen::RowVector4d&;
+  using KV = const GainVertices&;
+  m.def("check_theorem1",
+        py::overload_cast<const DesignSpec&, K1, double, bool, const SdpOptions&>(&CheckTheorem1),
+        py::arg("spec"), py::arg("K"), py::arg("gamma"), py::arg("with_constraints") = true,
+        py::arg("options") = SdpOptions{}, release,
         "Theorem 1 (math.md §3.3) for the fixed gain K at the given gamma.");
-  m.def("certify_gain", &CertifyGain, py::arg("spec"), py::arg("K"),
-        py::arg("with_constraints") = true, py::arg("rel_tol") = 1e-3, release,
+  m.def("check_theorem1",
+        py::overload_cast<const DesignSpec&, KV, double, bool, const SdpOptions&>(&CheckTheorem1),
+        py::arg("spec"), py::arg("K"), py::arg("gamma"), py::arg("with_constraints") = true,
+        py::arg("options") = SdpOptions{}, release,
+        "Theorem 1 for a scheduled gain: K is the list of its vertex gains.");
+  m.def("certify_gain", py::overload_cast<const DesignSpec&, K1, bool, double>(&CertifyGain),
+        py::arg("spec"), py::arg("K"), py::arg("with_constraints") = true,
+        py::arg("rel_tol") = 1e-3, release,
         "The smallest gamma Theorem 1 certifies for K over the box of `spec`.");
-  m.def("certify_levels", &CertifyLevels, py::arg("plant"), py::arg("spec"), py::arg("K"),
-        py::arg("certify_full_box") = true, release,
-        "Certification levels 1 (rho-robust box) and 2 (full box) of K.");
+  m.def("certify_gain", py::overload_cast<const DesignSpec&, KV, bool, double>(&CertifyGain),
+        py::arg("spec"), py::arg("K"), py::arg("with_constraints") = true,
+        py::arg("rel_tol") = 1e-3, release,
+        "CertifyGain of a scheduled gain (K: the list of its vertex gains).");
+  m.def("certify_levels",
+        py::overload_cast<const PlantParams&, const DesignSpec&, K1, bool>(&CertifyLevels),
+        py::arg("plant"), py::arg("spec"), py::arg("K"), py::arg("certify_full_box") = true,
+        release, "Certification levels 1 (rho-robust box) and 2 (full box) of K.");
+  m.def("certify_levels",
+        py::overload_cast<const PlantParams&, const DesignSpec&, KV, bool>(&CertifyLevels),
+        py::arg("plant"), py::arg("spec"), py::arg("K"), py::arg("certify_full_box") = true,
+        release, "Certification levels 1 and 2 of a scheduled gain (its vertex gains).");
   m.def(
       "design_controller",
       [](const PlantParams& plant, const DesignSpec& spec, const DesignOptions& options,

@@ -1,6 +1,8 @@
 // The activeseat._core extension: one Define<Area> function per binding file.
 #include <pybind11/pybind11.h>
 
+#include "common/version.hpp"
+
 namespace py = pybind11;
 
 namespace activeseat::bindings {
@@ -19,7 +21,7 @@ void DefineBatch(py::module_& m);
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "activeseat C++ core (plant, excitation, simulator, metrics, synthesis, runtime)";
-  m.attr("__version__") = ACTIVESEAT_VERSION;
+  m.attr("__version__") = activeseat::Version();
   activeseat::bindings::DefinePlant(m);
   activeseat::bindings::DefineExcitation(m);
   activeseat::bindings::DefineSim(m);

@@ -106,9 +106,7 @@ void DefinePlant(py::module_& m) {
   AS_FIELD(pp, PlantParams, actuator);
   pp.def("to_toml", &PlantParamsToToml, "TOML text that parse_plant_params reads back.");
   pp.def("__repr__", [](const PlantParams& p) { return "<PlantParams '" + p.name + "'>"; });
-  pp.def("__copy__", [](const PlantParams& p) { return p; });
-  pp.def(
-      "__deepcopy__", [](const PlantParams& p, py::dict) { return p; }, py::arg("memo"));
+  DefCopy(pp);
 
   m.def("validate_plant_params", py::overload_cast<const PlantParams&>(&Validate),
         py::arg("params"), "Raises ValueError naming the first invalid field.");

@@ -12,6 +12,7 @@
 #include "synthesis/augmented_system.hpp"
 #include "synthesis/design_spec.hpp"
 #include "synthesis/posterior_check.hpp"
+#include "synthesis/scheduled_posterior.hpp"
 
 namespace py = pybind11;
 
@@ -71,9 +72,7 @@ void DefineDesignSpec(py::module_& m) {
     py::class_<DesignSpec> ds(m, "DesignSpec",
                               "Design data of Theorems 1–2 (math.md §2–3; defaults §5, full box).");
     DefKeywordInit(ds);
-    ds.def("__copy__", [](const DesignSpec& s) { return s; });
-    ds.def(
-        "__deepcopy__", [](const DesignSpec& s, py::dict) { return s; }, py::arg("memo"));
+    DefCopy(ds);
     AS_FIELD(ds, DesignSpec, omega_c_rad_per_s);
     AS_FIELD(ds, DesignSpec, k1);
     AS_FIELD(ds, DesignSpec, k2);
@@ -278,6 +277,20 @@ void DefinePosterior(py::module_& m) {
       py::arg("K"), py::arg("spec") = DesignSpec{}, py::arg("options") = PosteriorCheckOptions{},
       "A posteriori checks of u = K x at every vertex of the box of `spec`: stability on the τ "
       "grid, ‖T_zw̃‖∞ with the exact delay vs γ, worst-case |u|, |x| vs u_max, x_max.");
+  m.def("frozen_gain", &FrozenGain, py::arg("K_vertices"), py::arg("sigma"),
+        "K(σ) = σ·K0 + (1 − σ)·K1 of a two-vertex schedule.");
+  m.def(
+      "check_posterior_scheduled",
+      [](const GainVertices& K, const DesignSpec& spec, const PosteriorCheckOptions& o,
+         std::vector<double> sigma_grid, const std::vector<double>& rho_grid) {
+        py::gil_scoped_release release;
+        return CheckPosteriorScheduled(K, spec, o, std::move(sigma_grid), rho_grid);
+      },
+      py::arg("K_vertices"), py::arg("spec") = DesignSpec{},
+      py::arg("options") = PosteriorCheckOptions{}, py::arg("sigma_grid") = std::vector<double>{},
+      py::arg("rho_grid") = std::vector<double>{},
+      "check_posterior of the frozen gain K(σ) on a σ grid (default 9 points) and optionally a "
+      "frozen ρ grid, merged.");
 }
 
 }  // namespace activeseat::bindings

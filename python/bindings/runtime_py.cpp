@@ -55,6 +55,15 @@ void DefineRuntime(py::module_& m) {
     py::enum_<FilterVariant>(m, "FilterVariant", "How ρ enters G1 (math.md §2.2).")
         .value("A", FilterVariant::kA)
         .value("B", FilterVariant::kB);
+  py::enum_<GainSchedule>(m, "GainSchedule",
+                          "What schedules K(σ) = σ·K + (1 − σ)·K_stroke (issue 13).")
+      .value("constant", GainSchedule::kConstant)
+      .value("stopping_point", GainSchedule::kStoppingPoint)
+      .value("deformation", GainSchedule::kDeformation);
+  m.def("stopping_point", &StoppingPoint, py::arg("x_m"), py::arg("xdot_m_per_s"),
+        py::arg("a_p_m_per_s2"), "Predicted stopping point x + ẋ|ẋ|/(2 a_p) [m].");
+  m.def("stroke_schedule", &StrokeSchedule, py::arg("s_m"), py::arg("width_m"), py::arg("exponent"),
+        "The gain schedule σ = exp(−(|s|/b_σ)^p) ∈ (0, 1].");
   py::enum_<AccelerationSource>(m, "AccelerationSource", "Accelerometer that feeds x3.")
       .value("driver", AccelerationSource::kDriver)
       .value("seat", AccelerationSource::kSeat);
@@ -64,6 +73,7 @@ void DefineRuntime(py::module_& m) {
                       "Configuration of AdaptiveWeightedController (see the C++ header). K is "
                       "assigned as a whole: cfg.K = [K1, K2, K3, K4].");
   DefKeywordInit(cfg);
+  DefCopy(cfg);
   cfg.def_readwrite("K", &Cfg::K)
       .def_readwrite("sample_time_s", &Cfg::sample_time_s)
       .def_readwrite("omega_c_rad_per_s", &Cfg::omega_c_rad_per_s)
@@ -77,6 +87,11 @@ void DefineRuntime(py::module_& m) {
       .def_readwrite("b_rho_m", &Cfg::b_rho_m)
       .def_readwrite("adaptive_rho", &Cfg::adaptive_rho)
       .def_readwrite("fixed_rho", &Cfg::fixed_rho)
+      .def_readwrite("gain_schedule", &Cfg::gain_schedule)
+      .def_readwrite("K_stroke", &Cfg::K_stroke)
+      .def_readwrite("schedule_width_m", &Cfg::schedule_width_m)
+      .def_readwrite("schedule_exponent", &Cfg::schedule_exponent)
+      .def_readwrite("stopping_deceleration_m_per_s2", &Cfg::stopping_deceleration_m_per_s2)
       .def_readwrite("rate_filter_hz", &Cfg::rate_filter_hz)
       .def_readwrite("acceleration_source", &Cfg::acceleration_source)
       .def_readwrite("friction_compensation_V", &Cfg::friction_compensation_V)
@@ -96,6 +111,8 @@ void DefineRuntime(py::module_& m) {
       .def_readonly("deformation_rate_m_per_s", &Sig::deformation_rate_m_per_s)
       .def_readonly("acceleration_m_per_s2", &Sig::acceleration_m_per_s2)
       .def_readonly("rho", &Sig::rho)
+      .def_readonly("schedule_signal_m", &Sig::schedule_signal_m)
+      .def_readonly("sigma", &Sig::sigma)
       .def_readonly("x3_m_per_s2", &Sig::x3_m_per_s2)
       .def_readonly("x4_m", &Sig::x4_m)
       .def_readonly("command_unsaturated_V", &Sig::command_unsaturated_V)

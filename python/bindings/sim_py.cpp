@@ -125,9 +125,7 @@ void DefineSim(py::module_& m) {
       .def_readwrite("seed", &SensorNoise::seed);
 
   py::class_<SimulationOptions> so(m, "SimulationOptions", "Options of simulate().");
-  so.def("__copy__", [](const SimulationOptions& o) { return o; });
-  so.def(
-      "__deepcopy__", [](const SimulationOptions& o, py::dict) { return o; }, py::arg("memo"));
+  DefCopy(so);
   DefKeywordInit(so);
   so.def_readwrite("sample_time_s", &SimulationOptions::sample_time_s)
       .def_readwrite("t_end_s", &SimulationOptions::t_end_s)

@@ -14,6 +14,8 @@
 #include "runtime/adaptive_weighted_controller.hpp"
 #include "runtime/deformation_feedback_controller.hpp"
 #include "runtime/rate_filter.hpp"
+#include "synthesis/controller_file.hpp"
+#include "synthesis/design_spec.hpp"
 
 namespace activeseat {
 namespace {

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "common/config_error.hpp"
+#include "common/version.hpp"
 #include "plant/plant_params.hpp"
 #include "runtime/adaptive_weighted_controller.hpp"
 #include "synthesis/controller_design.hpp"
@@ -203,7 +204,7 @@ TEST(ControllerFile, MadeFromTheDesignCarriesItsValues) {
   EXPECT_EQ(f.certificate.level3->vertex_count, static_cast<int>(Posterior().vertices.size()));
   EXPECT_EQ(f.certificate.level3->max_hinf, Posterior().max_hinf);
   EXPECT_EQ(f.certificate.level3->tau_grid_points, 3);
-  EXPECT_EQ(f.provenance.activeseat_version, ACTIVESEAT_VERSION);
+  EXPECT_EQ(f.provenance.activeseat_version, std::string(Version()));
   EXPECT_EQ(f.provenance.created_utc.size(), 20u);  // YYYY-MM-DDTHH:MM:SSZ
 }
 
@@ -232,7 +233,7 @@ TEST(ControllerFile, RoundTripIsExact) {
 
 TEST(ControllerFile, HeaderCommentSummarisesTheDesign) {
   const std::string text = ControllerFileToToml(MadeFile());
-  EXPECT_EQ(text.rfind("# activeseat controller file, format version 1", 0), 0u);
+  EXPECT_EQ(text.rfind("# activeseat controller file, format version 2", 0), 0u);
   EXPECT_NE(text.find("# Design: mode gamma_optimal"), std::string::npos);
   EXPECT_NE(text.find("highest level 1"), std::string::npos);
   EXPECT_NE(text.find("level 3 (a posteriori"), std::string::npos);
@@ -389,8 +390,10 @@ TEST_F(ControllerFileErrors, ControllerMustMatchTheCertifiedDesign) {
 }
 
 TEST_F(ControllerFileErrors, UnsupportedFormatVersion) {
-  ExpectError(ReplaceKey(text_, "", "format_version", "format_version = 2"), "format_version",
-              {"= 2", "unsupported"});
+  ExpectError(ReplaceKey(text_, "", "format_version", "format_version = 3"), "format_version",
+              {"= 3", "unsupported"});
+  ExpectError(ReplaceKey(text_, "", "format_version", "format_version = 0"), "format_version",
+              {"= 0", "unsupported"});
   // Reported as a version problem even when the rest of the file is of another schema.
   ExpectError("format_version = 3\n[whatever]\nx = 1\n", "format_version", {"unsupported"});
   ExpectError(ReplaceKey(text_, "", "format_version", "format_version = \"1\""), "format_version",

@@ -253,7 +253,16 @@ class PyDiscreteLaw:
             p3 = c.k2 * c.omega_c_rad_per_s * (rho if variant_a else 1.0)
             self.x3 += (1 - math.exp(-p3 * T)) * (target3 - self.x3)
             self.x4 += (1 - math.exp(-c.k4 * c.omega_c_rad_per_s * T)) * (target4 - self.x4)
-        K = c.K
+        K = list(c.K)
+        if c.gain_schedule != aseat.GainSchedule.constant:
+            # K(σ) = σ·K + (1 − σ)·K_stroke, σ = exp(−(|s|/b)^p) of the predicted stopping
+            # point s = x + ẋ|ẋ|/(2a_p), or of x.
+            s = x
+            if c.gain_schedule == aseat.GainSchedule.stopping_point:
+                s = x + self.v * abs(self.v) / (2 * c.stopping_deceleration_m_per_s2)
+            sigma = math.exp(-((abs(s) / c.schedule_width_m) ** c.schedule_exponent))
+            self.sigma = sigma
+            K = [sigma * K[i] + (1 - sigma) * c.K_stroke[i] for i in range(4)]
         u = K[0] * x + K[1] * self.v + K[2] * self.x3 + K[3] * self.x4
         u = min(max(u, -c.u_max_V), c.u_max_V) * self.alpha
         if math.isfinite(c.slew_rate_V_per_s):
@@ -269,8 +278,22 @@ class PyDiscreteLaw:
         {},
         {"filter_variant": "B", "rho_form": "rational", "slew_rate_V_per_s": 300.0},
         {"adaptive_rho": False, "fixed_rho": 0.5, "rate_filter_hz": 30.0, "u_max_V": 2.0},
+        {
+            "gain_schedule": "stopping_point",
+            "K_stroke": [-60.0, -30.0, -0.5, 0.01],
+            "schedule_width_m": 0.02,
+            "schedule_exponent": 3.0,
+            "stopping_deceleration_m_per_s2": 2.0,
+        },
+        {"gain_schedule": "deformation", "K_stroke": [-100.0, -40.0, 0.0, 0.0]},
     ],
-    ids=["default", "variant-B-rational-slew", "fixed-rho-saturating"],
+    ids=[
+        "default",
+        "variant-B-rational-slew",
+        "fixed-rho-saturating",
+        "scheduled-stopping-point",
+        "scheduled-deformation",
+    ],
 )
 def test_cpp_matches_python_twin_sample_by_sample(kw):
     kw = dict(kw)
@@ -278,6 +301,8 @@ def test_cpp_matches_python_twin_sample_by_sample(kw):
         kw["filter_variant"] = aseat.FilterVariant.__members__[kw["filter_variant"]]
     if "rho_form" in kw:
         kw["rho_form"] = aseat.RhoForm.__members__[kw["rho_form"]]
+    if "gain_schedule" in kw:
+        kw["gain_schedule"] = aseat.GainSchedule.__members__[kw["gain_schedule"]]
     cfg = config(**kw)
     cpp = aseat.AdaptiveWeightedController(cfg)
     py = PyDiscreteLaw(cfg)
@@ -287,7 +312,7 @@ def test_cpp_matches_python_twin_sample_by_sample(kw):
     x_b = 0.01 * np.sin(2 * math.pi * 1.3 * t)
     x = 0.03 * np.sin(2 * math.pi * 0.7 * t) + 0.002 * rng.standard_normal(n)
     a_d = 2.0 * np.sin(2 * math.pi * 2.9 * t) + 0.3 * rng.standard_normal(n)
-    worst, rho_seen, saturated = 0.0, [], 0
+    worst, rho_seen, saturated, sigma_seen = 0.0, [], 0, []
     for k in range(n):
         s = aseat.SensorSignals(
             time_s=t[k],
@@ -302,12 +327,17 @@ def test_cpp_matches_python_twin_sample_by_sample(kw):
         worst = max(worst, abs(out.command_V - u_py))
         assert abs(out.rho - rho_py) < 1e-14
         rho_seen.append(rho_py)
+        if cfg.gain_schedule != aseat.GainSchedule.constant:
+            assert abs(cpp.signals.sigma - py.sigma) < 1e-12
+            sigma_seen.append(py.sigma)
         saturated += out.status == aseat.ControlStatus.saturated
     assert worst < 1e-12, worst
     if cfg.adaptive_rho:
         assert min(rho_seen) < 0.5  # the weight did vary
     if "u_max_V" in kw or "slew_rate_V_per_s" in kw:
         assert saturated > 0  # the limits were exercised
+    if sigma_seen:
+        assert min(sigma_seen) < 0.1 and max(sigma_seen) > 0.9  # the schedule went both ways
 
 
 def test_python_api_and_errors():
