@@ -4,11 +4,13 @@
 
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
@@ -16,27 +18,9 @@
 #include "device/daemon_config.hpp"
 #include "device/log_ring.hpp"
 #include "device/rt_loop.hpp"
+#include "device/telemetry_file.hpp"
 
 namespace activeseat {
-
-/// One column of the telemetry file: its io.py name, SI unit and value of a record.
-struct TelemetryColumn {
-  const char* name;
-  const char* unit;
-  double (*value)(const LogRecord& r, double period_s);
-};
-
-/// The columns, in file order: time ((cycle + Σ missed cycles)·T_s, s: the cycle's slot, so
-/// periods skipped by an overrun leave a gap instead of compressing the time axis), deformation
-/// (x_s − x_b), platform_displacement, seat_displacement, seat_acceleration, driver_acceleration,
-/// command (the command sent, V; 0 with the drive disabled), then the loop's bookkeeping (cycle,
-/// sequence, timestamps [ns], latency_ns, exec_ns, missed_cycles, read_status, write_status, status
-/// bits, drive_enable, dac_counts), the supervisor's (supervisor_state, faults, latched_faults,
-/// ramp_gain) and the controller's (controller_command, controller_status, rho,
-/// controller_deformation_rate, controller_acceleration, controller_x3, controller_x4,
-/// controller_command_unsaturated, controller_enable_gain). Enum columns hold the C++ enum values
-/// (docs/rig.md lists them).
-const std::vector<TelemetryColumn>& TelemetryColumns();
 
 /// Loop statistics computed by the writer from every record it drained (so they can be read from
 /// any thread), plus the ring's overflow count.
@@ -72,17 +56,16 @@ struct TelemetryFileStatus {
 };
 
 /// Drains a LogRing<LogRecord> on a writer thread, all the time (records are counted into the
-/// statistics even when no file is open); while a file is open every drained record is written
-/// to it. Never silently lossy: ring overflows are counted (stats, status, the file's metadata
-/// `log_overflows`), and a failed write (full disk, ...) marks the file failed (status ok =
-/// false, `error`; metadata complete = false, write_error, rows_dropped; one line on the error
-/// stream; log_failed() stays true). Existing files are never overwritten (Open refuses them). HDF5
-/// files: root attribute `metadata` (JSON),
-/// `/signals/<column>` float64 datasets (chunked, extendible, with a `unit` attribute), flushed
-/// every flush_interval_s; the metadata attribute is rewritten at Close with the final counts and
-/// the event list. CSV files: the rows go to `<path>.part` while logging; Close writes `<path>`
-/// with the `# key = <JSON>` metadata lines (final counts and events included), the header row
-/// and the rows, and removes the part file. Not RT code: the RT thread only pushes to the ring.
+/// statistics even when no file is open); while a file is open every drained record goes to it
+/// (a TelemetryFile: rows buffered in memory and flushed every flush_interval_s, or sooner once
+/// 16384 rows wait, each flush leaving the file loadable with `records` = its rows). Never
+/// silently lossy: ring overflows are counted (stats, status, the file's metadata
+/// `log_overflows`); a failed or refused write (full disk, low space, EFBIG, ...) marks the file
+/// failed (status ok = false, `error`; metadata complete = false, write_error, rows_dropped; one
+/// line on the error stream; log_failed() stays true). Events: at most 256 per file (each cut to
+/// 512 bytes; the rest counted in `events_dropped`). Locks: file operations (I/O) hold their own
+/// mutex; status, stats and AddEvent never wait for the disk. Not RT code: the RT thread only
+/// pushes to the ring.
 class TelemetryWriter {
  public:
   /// `ring` must outlive the writer. `period_s` is the loop period (the time column).
@@ -115,6 +98,8 @@ class TelemetryWriter {
   /// closed); log_error() is the first failure's message.
   bool log_failed() const;
   std::string log_error() const;
+  /// Permissions and space reserve of the files opened from now on.
+  void SetFileOptions(const TelemetryFileOptions& options);
   /// Where write failures are reported (one line each; default stderr).
   void SetErrorStream(std::FILE* errors);
 
@@ -122,27 +107,45 @@ class TelemetryWriter {
   bool latest(LogRecord* out) const;
 
  private:
-  struct File;
+  struct File {
+    std::unique_ptr<TelemetryFile> f;
+    nlohmann::json meta;         // the metadata at open
+    std::uint64_t appended = 0;  // rows drained into the file (written or buffered)
+    std::uint64_t overflows_at_open = 0;
+    std::string error;  // the reported failure
+    bool reported = false;
+    std::chrono::steady_clock::time_point last_flush;
+  };
   void Loop();
-  void DrainLocked();  // requires mu_
-  void CloseLocked(TelemetryFileStatus* st);
-  void AddEventLocked(const std::string& text);
-  void FailLocked(const std::string& what);  // marks the open file failed (first failure only)
+  void DrainLocked();                         // requires file_mu_
+  void CountLocked(const LogRecord& r);       // requires mu_
+  void CloseLocked(TelemetryFileStatus* st);  // requires file_mu_
+  nlohmann::json MetaLocked() const;          // requires file_mu_
+  void ReportFailureLocked();                 // requires file_mu_
+  void UpdateStatusLocked();                  // requires file_mu_
 
   LogRing<LogRecord>& ring_;
   const double period_s_;
   const double flush_interval_s_;
-  mutable std::mutex mu_;
+  // Lock order: file_mu_, then mu_ or events_mu_.
+  std::mutex file_mu_;     // file_, last_, options_ (held during file I/O)
+  mutable std::mutex mu_;  // stats, status snapshot, failure flag (never held during I/O)
+  mutable std::mutex events_mu_;
   std::condition_variable cv_;
   std::thread thread_;
   bool running_ = false;
   bool stop_ = false;
   std::unique_ptr<File> file_;
+  TelemetryFileOptions options_;
   TelemetryFileStatus last_;
+  TelemetryFileStatus status_;
+  std::uint64_t status_overflow_base_ = 0;  // ring overflows at the open file's Open
   bool failed_ = false;
   std::string error_;
   std::FILE* errors_ = stderr;
   std::vector<std::string> events_;  // of the open file
+  std::uint64_t events_dropped_ = 0;
+  bool events_open_ = false;
   TelemetryStats stats_;
   std::vector<std::uint64_t> fine_hist_;  // 1 µs bins of latency_ns
   bool have_latest_ = false;

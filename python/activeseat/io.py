@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import json
 import math
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -102,6 +103,12 @@ SCHEMAS: dict[str, dict[str, tuple[str, ...]]] = {
         "any_of": ("platform_acceleration", "command", "actuator_force"),
     },
 }
+
+
+class IncompleteLogWarning(UserWarning):
+    """A rig log that its writer did not close: a ``.part`` file left by a daemon that was killed,
+    or a file whose metadata says ``complete: false`` (full disk, crash). The rows up to the
+    writer's last flush are loaded; the metadata key ``records`` says how many are valid."""
 
 
 @dataclass
@@ -205,7 +212,7 @@ def _read_csv(path: Path) -> RigLog:
                 raise ValueError(f"{path}:{lineno}: metadata value is not JSON ({exc})") from None
     data = pd.read_csv(path, comment="#")
     data.columns = [str(c).strip() for c in data.columns]
-    return _finish(data, metadata, path)
+    return _finish(_valid_rows(data, metadata, path), metadata, path)
 
 
 def _read_hdf5(path: Path) -> RigLog:
@@ -237,7 +244,26 @@ def _read_hdf5(path: Path) -> RigLog:
     lengths = {len(v) for v in columns.values()}
     if len(lengths) > 1:
         raise ValueError(f"{path}: the /signals datasets have different lengths {sorted(lengths)}")
-    return _finish(pd.DataFrame(columns), metadata, path)
+    return _finish(_valid_rows(pd.DataFrame(columns), metadata, path), metadata, path)
+
+
+def _valid_rows(data: pd.DataFrame, metadata: dict[str, Any], path: Path) -> pd.DataFrame:
+    """The rows of an incomplete log (metadata ``complete: false``) that its metadata says are
+    valid (``records``): rows past it belong to a flush that was cut short (a warning says so)."""
+    if metadata.get("complete") is not False:
+        return data
+    records = metadata.get("records")
+    if isinstance(records, bool) or not isinstance(records, int) or records < 0:
+        return data
+    reason = metadata.get("write_error") or "the writer did not close it"
+    warnings.warn(
+        f"{path}: incomplete log ({reason}); {min(records, len(data))} valid rows",
+        IncompleteLogWarning,
+        stacklevel=4,
+    )
+    if records < len(data):
+        data = data.iloc[:records].reset_index(drop=True)
+    return data
 
 
 def rig_logs_dir() -> Path:
@@ -261,13 +287,25 @@ def load_log(path: str | Path) -> RigLog:
     the columns plus the metadata; ``data, meta = load_log(path)`` also works. A bare file name
     that is not an existing file but one of :func:`shipped_logs` loads the shipped log. Raises
     ValueError for an unknown format or schema, missing or unknown columns, wrong units or
-    non-numeric data. NaN values and bad time bases are left for the fits to report."""
+    non-numeric data. NaN values and bad time bases are left for the fits to report.
+
+    A ``<name>.part`` file (the CSV log of a daemon that was killed before ``stop_log``) and a
+    log whose metadata says ``complete: false`` load with an :class:`IncompleteLogWarning`: the
+    rows up to the daemon's last flush, as many as the metadata's ``records``."""
     path = Path(path)
     if not path.is_file() and path.parent == Path(".") and path.name in shipped_logs():
         path = rig_logs_dir() / path.name
     if not path.is_file():
         raise ValueError(f"log file not found: {path}")
     suffix = path.suffix.lower()
+    if suffix == ".part":
+        suffix = Path(path.stem).suffix.lower()
+        warnings.warn(
+            f"{path}: a part file (its writer was stopped before closing it); loading it as "
+            f"'{suffix or '?'}'",
+            IncompleteLogWarning,
+            stacklevel=2,
+        )
     if suffix == ".csv":
         return _read_csv(path)
     if suffix in (".h5", ".hdf5"):

@@ -422,8 +422,8 @@ TEST_P(DeviceTelemetryFullDisk, AWriteFailureIsReportedNotCountedAsWritten) {
   const LogFormat format = GetParam();
   const std::string path = TempPath(format == LogFormat::kCsv ? "full.csv" : "full.h5");
   const std::string err_path = TempPath("full_err.txt");
-  const int rc =
-      InChildWithFileSizeLimit(64 * 1024, [&] { return WriteOnAFullDisk(path, format, err_path); });
+  const int rc = InChildWithFileSizeLimit(512 * 1024,
+                                          [&] { return WriteOnAFullDisk(path, format, err_path); });
   EXPECT_EQ(rc, 0) << "bits: 1 ok, 2 no error, 4 all rows counted, 8 not sticky, 16 none dropped";
   std::ifstream in(err_path);
   std::string line;
@@ -461,8 +461,8 @@ TEST(DeviceTelemetry, AnExistingFileIsNeverOverwritten) {
     EXPECT_EQ(line, "precious");
     std::remove(path.c_str());
   }
-  // A CSV log whose path appears while it is open: Close keeps the newcomer (the rows stay in
-  // the part file) and reports the failure.
+  // A CSV log whose path appears while it is open: Close keeps the newcomer and links the rows
+  // to the next free name instead (issue 18, item 3).
   const std::string path = TempPath("race.csv");
   LogRing<LogRecord> ring(16);
   TelemetryWriter w(ring, 0.002, 10000, 0.05);
@@ -472,13 +472,21 @@ TEST(DeviceTelemetry, AnExistingFileIsNeverOverwritten) {
   ASSERT_TRUE(ring.push(MakeRecord(0)));
   { std::ofstream(path) << "newcomer\n"; }
   const TelemetryFileStatus st = w.Close();
-  EXPECT_FALSE(st.ok);
+  EXPECT_TRUE(st.ok) << st.error;
+  const std::string moved = TempPath("race-1.csv");
+  EXPECT_EQ(st.path, moved);
+  EXPECT_EQ(st.records, 1u);
   std::ifstream in(path);
   std::string line;
   std::getline(in, line);
   EXPECT_EQ(line, "newcomer");
+  const Hdf5Contents c = ReadCsv(moved);
+  EXPECT_EQ(c.meta["records"], 1);
+  EXPECT_EQ(c.meta["complete"], true);
+  struct stat sb {};
+  EXPECT_NE(::lstat((path + ".part").c_str(), &sb), 0);  // nothing left in the part file
   std::fclose(err);
-  for (const std::string& p : {path, path + ".part", path + ".tmp"}) std::remove(p.c_str());
+  for (const std::string& p : {path, path + ".part", moved}) std::remove(p.c_str());
 }
 
 TEST(DeviceTelemetry, MetadataLargerThan64KiBIsWrittenAndReadable) {
@@ -492,7 +500,7 @@ TEST(DeviceTelemetry, MetadataLargerThan64KiBIsWrittenAndReadable) {
     recs.push_back(MakeRecord(i));
     ASSERT_TRUE(ring.push(recs.back()));
   }
-  constexpr int kEvents = 2000;  // ~200 KiB of events, added to the metadata at Close
+  constexpr int kEvents = 2000;  // ~200 KiB of events: the first 256 are kept (docs/rig.md)
   for (int i = 0; i < kEvents; ++i)
     w.AddEvent("event " + std::to_string(i) + " " + std::string(80, 'e'));
   const TelemetryFileStatus st = w.Close();
@@ -500,9 +508,9 @@ TEST(DeviceTelemetry, MetadataLargerThan64KiBIsWrittenAndReadable) {
   const Hdf5Contents c = ReadHdf5(path);
   ExpectEqualsRecords(c, recs, 0.002);
   EXPECT_EQ(c.meta["controller_file"], big);
-  ASSERT_EQ(c.meta["events"].size(), static_cast<std::size_t>(kEvents));
-  EXPECT_NE(c.meta["events"][kEvents - 1].get<std::string>().find("event 1999 "),
-            std::string::npos);
+  ASSERT_EQ(c.meta["events"].size(), 256u);
+  EXPECT_NE(c.meta["events"][255].get<std::string>().find("event 255 "), std::string::npos);
+  EXPECT_EQ(c.meta["events_dropped"], kEvents - 256);
   EXPECT_EQ(c.meta["complete"], true);
   // No temporary attribute left behind.
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
