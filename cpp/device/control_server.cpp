@@ -14,6 +14,8 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <vector>
 
 #include "common/config_error.hpp"
@@ -37,14 +39,27 @@ sockaddr_un Address(const std::string& path) {
 }
 
 struct Client {
+  std::uint64_t id = 0;
   int fd = -1;
   PeerCredentials peer;
   std::string in;
   std::string out;
-  bool closing = false;  // close once `out` is sent
+  bool closing = false;   // close once `out` is sent
+  bool eof = false;       // the peer shut down its side: serve what is queued, then close
+  bool busy = false;      // a request is at the worker
+  bool reserved = false;  // on a reserved slot: urgent commands only
+  std::chrono::steady_clock::time_point last_request;
 };
 
 constexpr std::size_t kMaxPendingOut = 1 << 20;
+constexpr double kReservedIdleS = 2.0;
+
+// The "cmd" of a request line if it is a JSON object with a string cmd, else "".
+std::string CommandOf(const std::string& line) {
+  const json req = json::parse(line, nullptr, /*allow_exceptions=*/false);
+  if (!req.is_object() || !req.contains("cmd") || !req["cmd"].is_string()) return "";
+  return req["cmd"].get<std::string>();
+}
 
 }  // namespace
 
@@ -53,36 +68,45 @@ bool PeerAllowed(const ControlSettings& s, uid_t owner, const PeerCredentials& p
   if (s.allow_owner && p.uid == owner) return true;
   for (auto u : s.allowed_uids)
     if (static_cast<std::int64_t>(p.uid) == u) return true;
-  if (s.allowed_gids.empty()) return false;
-  for (gid_t pg : PeerGroups(p.uid, p.gid))
-    for (auto g : s.allowed_gids)
+  for (auto g : s.allowed_gids) {
+    if (static_cast<std::int64_t>(p.gid) == g) return true;
+    for (gid_t pg : p.groups)
       if (static_cast<std::int64_t>(pg) == g) return true;
+  }
   return false;
 }
 
-std::vector<gid_t> PeerGroups(uid_t uid, gid_t gid) {
-  std::vector<gid_t> groups{gid};
-  long bufsize = ::sysconf(_SC_GETPW_R_SIZE_MAX);
-  std::vector<char> buf(static_cast<std::size_t>(bufsize > 0 ? bufsize : 16384));
-  passwd pw{};
-  passwd* found = nullptr;
-  while (::getpwuid_r(uid, &pw, buf.data(), buf.size(), &found) == ERANGE && buf.size() < 1 << 20)
-    buf.resize(buf.size() * 2);
-  if (!found) return groups;  // no account: the primary gid only
-  int n = 32;
-  std::vector<gid_t> list;
-  for (int tries = 0; tries < 8; ++tries) {
-    list.resize(static_cast<std::size_t>(n));
-    int m = n;
-    if (::getgrouplist(pw.pw_name, gid, list.data(), &m) >= 0) {
-      list.resize(static_cast<std::size_t>(m));
-      for (gid_t g : list)
-        if (std::find(groups.begin(), groups.end(), g) == groups.end()) groups.push_back(g);
-      break;
+bool ReadPeerCredentials(int fd, PeerCredentials* out) {
+  ucred cred{};
+  socklen_t len = sizeof cred;
+  if (::getsockopt(fd, SOL_SOCKET, SO_PEERCRED, &cred, &len) != 0) return false;
+  out->pid = cred.pid;
+  out->uid = cred.uid;
+  out->gid = cred.gid;
+  out->groups.clear();
+#ifdef SO_PEERGROUPS
+  std::vector<gid_t> g(64);
+  for (int tries = 0; tries < 4; ++tries) {
+    socklen_t glen = static_cast<socklen_t>(g.size() * sizeof(gid_t));
+    if (::getsockopt(fd, SOL_SOCKET, SO_PEERGROUPS, g.data(), &glen) == 0) {
+      g.resize(glen / sizeof(gid_t));
+      out->groups = g;
+      return true;
     }
-    n = std::max(m, 2 * n);
+    if (errno != ERANGE) break;
+    g.resize(std::max<std::size_t>(glen / sizeof(gid_t) + 1, g.size() * 2));
   }
-  return groups;
+#endif
+  // Older kernels: the Groups line of the peer's /proc status (the process's own groups).
+  std::ifstream in("/proc/" + std::to_string(cred.pid) + "/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("Groups:", 0) == 0) {
+      std::istringstream ss(line.substr(7));
+      unsigned long v;
+      while (ss >> v) out->groups.push_back(static_cast<gid_t>(v));
+    }
+  return true;
 }
 
 std::string HandleRequestLine(ControlHandler& handler, const std::string& line,
@@ -144,7 +168,31 @@ void ControlServer::Start() {
   }
   ::chmod(path.c_str(), 0660);
   wake_fd_ = ::eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
+  done_fd_ = ::eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
+  {
+    std::lock_guard<std::mutex> lk(work_mu_);
+    work_stop_ = false;
+    jobs_.clear();
+    done_.clear();
+  }
+  worker_ = std::thread([this] { Work(); });
   thread_ = std::thread([this] { Loop(); });
+}
+
+void ControlServer::Work() {
+  std::unique_lock<std::mutex> lk(work_mu_);
+  for (;;) {
+    work_cv_.wait(lk, [this] { return work_stop_ || !jobs_.empty(); });
+    if (work_stop_) return;
+    Job job = std::move(jobs_.front());
+    jobs_.pop_front();
+    lk.unlock();
+    Done d{job.client, HandleRequestLine(handler_, job.line, job.peer)};
+    lk.lock();
+    done_.push_back(std::move(d));
+    const std::uint64_t one = 1;
+    [[maybe_unused]] ssize_t n = ::write(done_fd_, &one, sizeof one);
+  }
 }
 
 void ControlServer::Stop() {
@@ -152,6 +200,18 @@ void ControlServer::Stop() {
     const std::uint64_t one = 1;
     [[maybe_unused]] ssize_t n = ::write(wake_fd_, &one, sizeof one);
     thread_.join();
+  }
+  if (worker_.joinable()) {
+    {
+      std::lock_guard<std::mutex> lk(work_mu_);
+      work_stop_ = true;
+    }
+    work_cv_.notify_all();
+    worker_.join();
+  }
+  if (done_fd_ >= 0) {
+    ::close(done_fd_);
+    done_fd_ = -1;
   }
   if (listen_fd_ >= 0) {
     ::close(listen_fd_);
@@ -165,8 +225,10 @@ void ControlServer::Stop() {
 }
 
 void ControlServer::Loop() {
+  using SteadyClock = std::chrono::steady_clock;
   std::vector<std::unique_ptr<Client>> clients;
   std::vector<pollfd> fds;
+  std::uint64_t next_id = 1;
   auto flush = [](Client& c) {
     while (!c.out.empty()) {
       const ssize_t n = ::send(c.fd, c.out.data(), c.out.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
@@ -178,31 +240,83 @@ void ControlServer::Loop() {
     }
     return !c.closing;
   };
+  auto refuse = [](int fd, const std::string& code, const std::string& message) {
+    const std::string line = ErrorLine(nullptr, code, message) + "\n";
+    [[maybe_unused]] ssize_t n = ::send(fd, line.data(), line.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+    ::close(fd);
+  };
+  // One complete line of `c`, if any (the line is removed from c.in); a line that is too long
+  // closes the connection.
+  auto next_line = [](Client& c, std::string* line) {
+    const std::size_t nl = c.in.find('\n');
+    if (nl == std::string::npos) {
+      if (c.in.size() > kMaxRequestLineBytes) {
+        c.out += ErrorLine(nullptr, "bad_request", "request line longer than 65536 bytes") + "\n";
+        c.closing = true;
+      }
+      return false;
+    }
+    if (nl > kMaxRequestLineBytes) {
+      c.out += ErrorLine(nullptr, "bad_request", "request line longer than 65536 bytes") + "\n";
+      c.closing = true;
+      return false;
+    }
+    *line = c.in.substr(0, nl);
+    c.in.erase(0, nl + 1);
+    if (!line->empty() && line->back() == '\r') line->pop_back();
+    return true;
+  };
+  const auto idle = std::chrono::duration<double>(settings_.idle_timeout_s);
+  const auto reserved_idle =
+      std::chrono::duration<double>(std::min(settings_.idle_timeout_s, kReservedIdleS));
   // After an accept error other than "no connection pending" (EMFILE, ENFILE, ENOBUFS, ...) the
   // listening socket stays readable: it is left out of the poll set for kAcceptBackoff.
-  using SteadyClock = std::chrono::steady_clock;
   constexpr auto kAcceptBackoff = std::chrono::milliseconds(100);
   SteadyClock::time_point backoff_until{};
+  bool more = false;  // a client has a complete line waiting: poll without blocking
   for (;;) {
-    const auto now = SteadyClock::now();
+    auto now = SteadyClock::now();
     const bool backoff = now < backoff_until;
     fds.clear();
     fds.push_back({wake_fd_, POLLIN, 0});
+    fds.push_back({done_fd_, POLLIN, 0});
     fds.push_back({listen_fd_, static_cast<short>(backoff ? 0 : POLLIN), 0});
-    for (auto& c : clients)
-      fds.push_back({c->fd, static_cast<short>(POLLIN | (c->out.empty() ? 0 : POLLOUT)), 0});
-    const int timeout_ms =
-        backoff ? static_cast<int>(
-                      std::chrono::duration_cast<std::chrono::milliseconds>(backoff_until - now)
-                          .count()) +
-                      1
-                : -1;
+    double wait_s = 3600.0;
+    for (auto& c : clients) {
+      const bool read = !c->closing && !c->eof && c->in.size() < kMaxQueuedRequestBytes;
+      const short events = static_cast<short>((read ? POLLIN : 0) | (c->out.empty() ? 0 : POLLOUT));
+      fds.push_back({events ? c->fd : -1, events, 0});  // -1: not polled (no POLLHUP spin)
+      const auto limit = c->reserved ? reserved_idle : idle;
+      wait_s =
+          std::min(wait_s, std::chrono::duration<double>(c->last_request + limit - now).count());
+    }
+    if (backoff)
+      wait_s = std::min(wait_s, std::chrono::duration<double>(backoff_until - now).count());
+    const int timeout_ms = more ? 0 : static_cast<int>(std::max(0.0, wait_s) * 1000.0) + 1;
     if (::poll(fds.data(), fds.size(), timeout_ms) < 0) {
       if (errno == EINTR) continue;
       break;
     }
     if (fds[0].revents) break;
+    now = SteadyClock::now();
     if (fds[1].revents & POLLIN) {
+      std::uint64_t v;
+      [[maybe_unused]] ssize_t n = ::read(done_fd_, &v, sizeof v);
+      std::deque<Done> done;
+      {
+        std::lock_guard<std::mutex> lk(work_mu_);
+        done.swap(done_);
+      }
+      for (Done& d : done)
+        for (auto& c : clients)
+          if (c->id == d.client) {
+            c->out += d.reply + "\n";
+            c->busy = false;
+            c->last_request = now;
+          }
+    }
+    const std::size_t polled = clients.size();
+    if (fds[2].revents & POLLIN) {
       for (;;) {
         const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
         if (fd < 0) {
@@ -212,88 +326,115 @@ void ControlServer::Loop() {
         }
         auto c = std::make_unique<Client>();
         c->fd = fd;
-        ucred cred{};
-        socklen_t len = sizeof cred;
-        const bool have = ::getsockopt(fd, SOL_SOCKET, SO_PEERCRED, &cred, &len) == 0;
-        c->peer = {cred.pid, cred.uid, cred.gid};
+        c->id = next_id++;
+        c->last_request = now;
+        const bool have = ReadPeerCredentials(fd, &c->peer);
         if (!have || !PeerAllowed(settings_, owner_, c->peer)) {
           ++unauthorized_;
-          c->out = ErrorLine(nullptr, "unauthorized",
-                             "peer uid " + std::to_string(cred.uid) + " gid " +
-                                 std::to_string(cred.gid) + " is not allowed on this socket") +
-                   "\n";
-          c->closing = true;
-          flush(*c);
-          ::close(fd);
+          refuse(fd, "unauthorized",
+                 "peer uid " + std::to_string(c->peer.uid) + " gid " + std::to_string(c->peer.gid) +
+                     " is not allowed on this socket");
           continue;
         }
-        if (clients.size() >= kMaxControlClients) {
-          ++rejected_;
-          c->out = ErrorLine(nullptr, "rejected",
-                             "too many clients (" + std::to_string(kMaxControlClients) +
-                                 " connected); try again later") +
-                   "\n";
-          c->closing = true;
-          flush(*c);
-          ::close(fd);
-          continue;
+        std::size_t live = 0;
+        for (const auto& o : clients) live += o->fd >= 0 ? 1 : 0;
+        if (live >= kMaxControlClients + kReservedControlClients) {
+          // Every slot is taken: the connection idle for longest (preferably one without a
+          // request in progress) makes room, so idle connections cannot lock the operator out.
+          Client* victim = nullptr;
+          for (const auto& o : clients) {
+            if (o->fd < 0 || o->last_request >= now) continue;  // not the ones accepted now
+            if (!victim || (victim->busy && !o->busy) ||
+                (victim->busy == o->busy && o->last_request < victim->last_request))
+              victim = o.get();
+          }
+          if (!victim) {
+            ++rejected_;
+            refuse(fd, "rejected",
+                   "too many clients (" + std::to_string(live) + " connected); try again later");
+            continue;
+          }
+          ++evicted_;
+          refuse(victim->fd, "rejected",
+                 "closed to make room for a new connection (every slot was taken and this one "
+                 "was idle for longest)");
+          victim->fd = -1;
+          --live;
         }
+        c->reserved = live >= kMaxControlClients;
         clients.push_back(std::move(c));
       }
     }
     std::vector<bool> drop(clients.size(), false);
+    more = false;
     for (std::size_t i = 0; i < clients.size(); ++i) {
       Client& c = *clients[i];
-      const short ev = fds[i + 2].revents;
+      if (c.fd < 0) {  // evicted (its fd is closed already)
+        drop[i] = true;
+        continue;
+      }
+      // Clients accepted in this turn were not polled yet.
+      const short ev = i < polled ? fds[i + 3].revents : 0;
       if (ev & (POLLIN | POLLHUP | POLLERR)) {
         char buf[8192];
-        bool eof = false;
-        for (;;) {
+        while (c.in.size() < kMaxQueuedRequestBytes) {
           const ssize_t n = ::recv(c.fd, buf, sizeof buf, MSG_DONTWAIT);
           if (n > 0) {
             c.in.append(buf, static_cast<std::size_t>(n));
-            if (c.in.size() > 4 * kMaxRequestLineBytes) break;  // handle what we have first
             continue;
           }
-          if (n == 0)
-            eof = true;
-          else if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)
-            eof = true;
+          if (n == 0 || (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)) c.eof = true;
           break;
         }
-        std::size_t start = 0;
-        while (!c.closing) {
-          const std::size_t nl = c.in.find('\n', start);
-          if (nl == std::string::npos) break;
-          if (nl - start > kMaxRequestLineBytes) {
-            c.out +=
-                ErrorLine(nullptr, "bad_request", "request line longer than 65536 bytes") + "\n";
-            c.closing = true;
-            break;
-          }
-          std::string line = c.in.substr(start, nl - start);
-          if (!line.empty() && line.back() == '\r') line.pop_back();
-          start = nl + 1;
-          c.out += HandleRequestLine(handler_, line, c.peer) + "\n";
-        }
-        c.in.erase(0, start);
-        if (!c.closing && c.in.size() > kMaxRequestLineBytes) {
-          c.out += ErrorLine(nullptr, "bad_request", "request line longer than 65536 bytes") + "\n";
-          c.closing = true;
-        }
-        if (eof && !c.closing) c.closing = true;
       }
-      if (!flush(c) || c.out.size() > kMaxPendingOut) drop[i] = true;
-      if (c.closing && c.out.empty()) drop[i] = true;
+      // One request per client per turn (round-robin); none while one is at the worker.
+      std::string line;
+      if (!c.closing && !c.busy && next_line(c, &line)) {
+        c.last_request = now;
+        const std::string cmd = CommandOf(line);
+        if (cmd.empty() || handler_.Urgent(cmd)) {
+          c.out += HandleRequestLine(handler_, line, c.peer) + "\n";
+        } else if (c.reserved) {
+          const json req = json::parse(line, nullptr, false);
+          c.out += ErrorLine(req.is_object() && req.contains("id") ? req["id"] : json(nullptr),
+                             "rejected",
+                             "cmd = \"" + cmd + "\": every regular slot (" +
+                                 std::to_string(kMaxControlClients) +
+                                 ") is taken; this reserved connection serves only the urgent "
+                                 "commands (disarm, shutdown, status, stats)") +
+                   "\n";
+        } else {
+          c.busy = true;
+          {
+            std::lock_guard<std::mutex> lk(work_mu_);
+            jobs_.push_back({c.id, std::move(line), c.peer});
+          }
+          work_cv_.notify_one();
+        }
+      }
+      more = more || (!c.busy && !c.closing && c.in.find('\n') != std::string::npos);
+      if (!c.busy && !c.closing && c.eof && c.in.find('\n') == std::string::npos) c.closing = true;
+      const auto limit = c.reserved ? reserved_idle : idle;
+      if (!c.busy && !c.closing && now - c.last_request >= limit) {
+        ++idle_closed_;
+        c.out += ErrorLine(nullptr, "rejected",
+                           "idle for " + FormatValue(std::chrono::duration<double>(limit).count()) +
+                               " s without a request; closed") +
+                 "\n";
+        c.closing = true;
+      }
+      if (!flush(c) || c.out.size() > kMaxPendingOut) drop[i] = true;  // (a reply due is dropped)
+      if (c.closing && c.out.empty() && !c.busy) drop[i] = true;
     }
     for (std::size_t i = clients.size(); i-- > 0;) {
       if (drop[i]) {
-        ::close(clients[i]->fd);
+        if (clients[i]->fd >= 0) ::close(clients[i]->fd);
         clients.erase(clients.begin() + static_cast<long>(i));
       }
     }
   }
-  for (auto& c : clients) ::close(c->fd);
+  for (auto& c : clients)
+    if (c->fd >= 0) ::close(c->fd);
 }
 
 }  // namespace activeseat

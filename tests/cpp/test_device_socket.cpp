@@ -1,14 +1,18 @@
 // The control socket (device/control_server.hpp) with real AF_UNIX connections: framing, the
 // SO_PEERCRED rule, malformed requests rejected without reaching the handler, oversized lines, the
 // stale-socket rule, and a bounded fuzz run against the real daemon that must not crash it.
+#include <grp.h>
 #include <gtest/gtest.h>
 #include <poll.h>
 #include <pwd.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <fstream>
 #include <memory>
 #include <random>
@@ -26,8 +30,11 @@ namespace {
 
 using json = nlohmann::json;
 
+// In a directory of this test (0750): the server refuses a world-writable one such as /tmp.
 std::string SocketPath(const std::string& name) {
-  return "/tmp/as_sock_" + std::to_string(::getpid()) + "_" + name;
+  const std::string dir = "/tmp/as_sock_" + std::to_string(::getpid());
+  ::mkdir(dir.c_str(), 0750);
+  return dir + "/" + name;
 }
 
 // A client connection: send text, read reply lines.
@@ -241,38 +248,66 @@ TEST(DeviceSocket, ThePeerRuleAllowsListedUidsAndGids) {
   EXPECT_EQ(c.Request({{"cmd", "echo"}})["ok"], true);
 }
 
-TEST(DeviceSocket, ASupplementaryGroupOfTheAllowedGidIsAccepted) {
-  // Independent reference: /etc/group's member lists (a supplementary membership), read here.
-  std::ifstream in("/etc/group");
-  std::string line;
-  gid_t group = 0;
-  passwd* member = nullptr;
-  while (std::getline(in, line) && !member) {
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ':')) f.push_back(cell);
-    if (f.size() < 4 || f[3].empty()) continue;
-    const std::string user = f[3].substr(0, f[3].find(','));
-    passwd* pw = ::getpwnam(user.c_str());
-    const gid_t g = static_cast<gid_t>(std::stoul(f[2]));
-    if (pw && pw->pw_gid != g) {
-      group = g;
-      member = pw;
-    }
-  }
-  if (!member) GTEST_SKIP() << "no user with a supplementary group in /etc/group";
+TEST(DeviceSocket, TheGroupsOfThePeerProcessCountNotThoseOfItsAccount) {
   ControlSettings s;
   s.allow_owner = false;
   s.allow_root = false;
-  s.allowed_gids = {static_cast<std::int64_t>(group)};
-  const PeerCredentials p{1, member->pw_uid, member->pw_gid};
-  EXPECT_TRUE(PeerAllowed(s, 0, p)) << member->pw_name << " in group " << group;
-  // Not for another primary group of a uid without that membership (no account: 0x7ffffff0).
-  EXPECT_FALSE(PeerAllowed(s, 0, PeerCredentials{1, 0x7ffffff0u, member->pw_gid}));
+  s.allowed_gids = {4321};
+  EXPECT_TRUE(PeerAllowed(s, 0, PeerCredentials{1, 1000, 1000, {17, 4321}}));
+  EXPECT_TRUE(PeerAllowed(s, 0, PeerCredentials{1, 1000, 4321, {}}));  // the primary gid
+  // A uid whose account may list 4321 but whose process does not hold it: refused.
+  EXPECT_FALSE(PeerAllowed(s, 0, PeerCredentials{1, 1000, 1000, {17}}));
 }
 
-TEST(DeviceSocket, ClientsBeyondTheCapGetOneRejectedLineAndAreClosed) {
+TEST(DeviceSocket, ReadPeerCredentialsReportsTheProcessGroups) {
+  int sv[2];
+  ASSERT_EQ(::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv), 0);
+  PeerCredentials p;
+  ASSERT_TRUE(ReadPeerCredentials(sv[0], &p));
+  ::close(sv[0]);
+  ::close(sv[1]);
+  // Independent reference: getgroups(2) of this process.
+  std::vector<gid_t> mine(static_cast<std::size_t>(std::max(0, ::getgroups(0, nullptr))));
+  ASSERT_EQ(::getgroups(static_cast<int>(mine.size()), mine.data()), static_cast<int>(mine.size()));
+  std::sort(mine.begin(), mine.end());
+  std::sort(p.groups.begin(), p.groups.end());
+  EXPECT_EQ(p.pid, ::getpid());
+  EXPECT_EQ(p.uid, ::getuid());
+  EXPECT_EQ(p.groups, mine);
+}
+
+// A child process that drops to the supplementary groups `groups` (root only) connects to `path`
+// and sends one echo: 0 if it was served, 1 if refused, 2 on other errors.
+int ChildWithGroups(const std::string& path, const std::vector<gid_t>& groups) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (::setgroups(groups.size(), groups.data()) != 0) ::_exit(2);
+    Conn c(path);
+    if (!c.connected()) ::_exit(2);
+    c.Send("{\"cmd\":\"echo\"}\n");
+    const json r = json::parse(c.Line(), nullptr, false);
+    ::_exit(r.is_object() && r.value("ok", false) ? 0 : 1);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 3;
+}
+
+TEST(DeviceSocket, AllowedGidsAreCheckedAgainstThePeerProcessGroups) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root (setgroups in a child process)";
+  FakeHandler h;
+  ControlSettings s = Settings("groups");
+  s.allow_owner = false;
+  s.allow_root = false;
+  s.allowed_gids = {4321};
+  ControlServer server(s, h);
+  server.Start();
+  EXPECT_EQ(ChildWithGroups(server.path(), {4321}), 0);
+  EXPECT_EQ(ChildWithGroups(server.path(), {4322}), 1);
+  EXPECT_EQ(server.unauthorized(), 1u);
+}
+
+TEST(DeviceSocket, WhenEverySlotIsTakenTheLongestIdleConnectionMakesRoom) {
   FakeHandler h;
   ControlServer server(Settings("cap"), h);
   server.Start();
@@ -282,25 +317,59 @@ TEST(DeviceSocket, ClientsBeyondTheCapGetOneRejectedLineAndAreClosed) {
     ASSERT_TRUE(conns.back()->connected());
     ASSERT_EQ(conns.back()->Request({{"cmd", "echo"}})["ok"], true) << i;  // served
   }
+  // The reserved connections serve only urgent commands.
+  for (std::size_t i = 0; i < kReservedControlClients; ++i) {
+    conns.push_back(std::make_unique<Conn>(server.path()));
+    const json r = conns.back()->Request({{"cmd", "echo"}, {"id", 7}});
+    EXPECT_EQ(r["error"]["code"], "rejected") << r;
+    EXPECT_EQ(r["id"], 7);
+  }
+  usleep(20000);
+  // One more: the first connection (idle for longest) gets one "rejected" line and is closed.
   Conn extra(server.path());
   ASSERT_TRUE(extra.connected());
-  const json r = json::parse(extra.Line());
-  EXPECT_EQ(r["ok"], false);
-  EXPECT_EQ(r["error"]["code"], "rejected");
+  const json first = json::parse(conns.front()->Line());
+  EXPECT_EQ(first["error"]["code"], "rejected") << first;
   bool eof = false;
-  EXPECT_EQ(extra.Line(&eof), "");
+  EXPECT_EQ(conns.front()->Line(&eof), "");
   EXPECT_TRUE(eof);
-  EXPECT_EQ(server.rejected(), 1u);
-  // One leaves: a new client is served again.
-  conns.pop_back();
-  for (int i = 0; i < 100; ++i) {
-    Conn again(server.path());
-    again.Send(json({{"cmd", "echo"}}).dump() + "\n");
-    const json a = json::parse(again.Line(), nullptr, false);
-    if (a.is_object() && a["ok"] == true) return;
-    usleep(10000);  // the server may not have seen the close yet
+  EXPECT_EQ(server.evicted(), 1u);
+  EXPECT_EQ(server.rejected(), 0u);
+  // The new one is served (an urgent command; it holds a reserved slot).
+  EXPECT_EQ(extra.Request({{"cmd", ""}})["error"]["code"], "unknown_command");
+}
+
+// Sleeps `slow_s` in "slow" (a command that waits for a device); "urgent" returns at once.
+class SlowHandler : public ControlHandler {
+ public:
+  json Handle(const std::string& cmd, const json&, const PeerCredentials&) override {
+    if (cmd == "slow") std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    return {{"cmd", cmd}};
   }
-  ADD_FAILURE() << "no client served after one left";
+  bool Urgent(const std::string& cmd) const override { return cmd == "urgent"; }
+};
+
+TEST(DeviceSocket, QueuedSlowCommandsDoNotDelayAnUrgentOne) {
+  SlowHandler h;
+  ControlServer server(Settings("slow"), h);
+  server.Start();
+  Conn a(server.path()), b(server.path());
+  std::string burst;
+  for (int i = 0; i < 30; ++i) burst += "{\"cmd\":\"slow\"}\n";
+  a.Send(burst);  // 30 × 0.3 s = 9 s of work if done in a row
+  usleep(50000);
+  const auto t0 = std::chrono::steady_clock::now();
+  const json r = b.Request({{"cmd", "urgent"}});
+  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("urgent request behind 30 queued slow ones: %.1f ms\n", dt * 1e3);
+  EXPECT_EQ(r["result"]["cmd"], "urgent");
+  EXPECT_LE(dt, 1.0);
+  // Round-robin: b's slow request waits for at most the one of a's in progress.
+  const auto t1 = std::chrono::steady_clock::now();
+  EXPECT_EQ(b.Request({{"cmd", "slow"}})["result"]["cmd"], "slow");
+  const double dt1 = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  std::printf("b's slow request behind a's queue: %.2f s\n", dt1);
+  EXPECT_LE(dt1, 3.0);  // far less than a's 9 s
 }
 
 TEST(DeviceSocket, AStaleSocketIsReplacedButALiveOneIsRefused) {
@@ -347,7 +416,8 @@ TEST(DeviceSocket, FuzzedRequestsDoNotCrashOrStopTheDaemon) {
   ::mkdir(dir.c_str(), 0755);
   const std::string toml =
       "backend = \"sim\"\ncontroller_file = \"" + std::string(ACTIVESEAT_DATA_DIR) +
-      "/controllers/default.toml\"\n[rt]\npriority = 0\n[log]\ndir = \"" + dir + "\"\n";
+      "/controllers/default.toml\"\n[rt]\npriority = 0\n[control]\nsocket = \"" + dir +
+      "/activeseatd.sock\"\n[log]\ndir = \"" + dir + "\"\n";
   const DaemonConfig cfg = ParseDaemonConfig(toml, "fuzz.toml", dir);
   DaemonOptions opt;
   opt.prepare_realtime = false;
