@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <climits>
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -77,6 +78,11 @@ Daemon::Daemon(const DaemonConfig& config, const DaemonOptions& options)
   controller_text_ = cfg_.controller_text;
   wake_fd_ = ::eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
   writer_.SetErrorStream(opt_.events);
+  TelemetryFileOptions fo;
+  fo.mode = 0640;
+  fo.group = static_cast<gid_t>(cfg_.log.group);
+  fo.reserve_bytes = static_cast<std::uint64_t>(cfg_.log.reserve_bytes);
+  writer_.SetFileOptions(fo);
 }
 
 Daemon::~Daemon() {
@@ -150,7 +156,11 @@ int Daemon::Run(int signal_fd) {
     try {
       StartLog(json::object(), nullptr);
     } catch (const ControlError& e) {
-      std::fprintf(opt_.events, "activeseatd: error: autostart log: %s\n", e.what());
+      std::fprintf(opt_.events, "activeseatd: error: log.autostart: %s\n", e.what());
+      be.Shutdown();
+      writer_.Stop();
+      server_.Stop();
+      return kDaemonFailure;
     }
   }
   std::string msg;
@@ -232,6 +242,10 @@ void Daemon::Shutdown() {
 }
 
 // ---- Commands ---------------------------------------------------------------------------------
+
+bool Daemon::Urgent(const std::string& cmd) const {
+  return cmd == "status" || cmd == "stats" || cmd == "disarm" || cmd == "shutdown";
+}
 
 json Daemon::Handle(const std::string& cmd, const json& req, const PeerCredentials& peer) {
   if (cmd == "status") return Status();
@@ -403,6 +417,7 @@ json Daemon::Stats() {
 json Daemon::PostRequest(SupervisorRequest r, const char* what, const PeerCredentials& peer) {
   if (loop_done_.load() || shutdown_requested_.load())
     throw ControlError("rejected", std::string(what) + ": the daemon is shutting down");
+  std::lock_guard<std::mutex> lk(request_mu_);
   const std::uint64_t before = loop_->requests_taken();
   loop_->Request(r);
   const auto deadline =
@@ -430,10 +445,54 @@ json Daemon::PostRequest(SupervisorRequest r, const char* what, const PeerCreden
 
 // The text of a controller file: a regular file (a FIFO or device would block the server thread),
 // opened O_NONBLOCK, at most kMaxControllerFileBytes.
-std::string ReadControllerText(const std::string& path) {
+std::string NormalizePath(const std::string& path) {
+  std::vector<std::string> parts;
+  std::size_t i = 0;
+  while (i <= path.size()) {
+    const std::size_t j = std::min(path.find('/', i), path.size());
+    const std::string p = path.substr(i, j - i);
+    if (p == "..") {
+      if (!parts.empty()) parts.pop_back();
+    } else if (!p.empty() && p != ".") {
+      parts.push_back(p);
+    }
+    i = j + 1;
+  }
+  std::string out;
+  for (const auto& p : parts) out += "/" + p;
+  return out.empty() ? "/" : out;
+}
+
+std::string AllowedControllerPath(const std::string& dir, const std::string& request) {
+  const std::string shown = json(request).dump(-1, ' ', false, json::error_handler_t::replace);
+  if (request.empty() || request.find('\0') != std::string::npos || dir.empty())
+    throw ConfigError("path", "= " + shown + " (not allowed)");
+  const std::string base = NormalizePath(dir);
+  const std::string full = NormalizePath(request[0] == '/' ? request : dir + "/" + request);
+  if (full.size() <= base.size() + 1 || full.compare(0, base.size(), base) != 0 ||
+      (base != "/" && full[base.size()] != '/'))
+    throw ConfigError("path", "= " + shown + " (not allowed)");
+  return full;
+}
+
+std::string ReadControllerText(const std::string& path, const std::string& confined_to) {
   const std::string where = "= \"" + path + "\" (";
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) throw ConfigError("path", where + "cannot be opened: " + std::strerror(errno) + ")");
+  if (!confined_to.empty()) {
+    // Through symbolic links too: the file opened must lie inside the directory.
+    char real_dir[PATH_MAX], real_file[PATH_MAX];
+    const std::string link = "/proc/self/fd/" + std::to_string(fd);
+    const ssize_t n = ::readlink(link.c_str(), real_file, sizeof real_file - 1);
+    const bool have_dir = ::realpath(confined_to.c_str(), real_dir) != nullptr;
+    std::string f = n > 0 ? std::string(real_file, static_cast<std::size_t>(n)) : "";
+    std::string d = have_dir ? std::string(real_dir) : "";
+    if (d != "/") d += "/";
+    if (!have_dir || n <= 0 || f.compare(0, d.size(), d) != 0) {
+      ::close(fd);
+      throw ConfigError("path", where + "not allowed)");
+    }
+  }
   struct stat sb {};
   if (::fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode)) {
     ::close(fd);
@@ -478,7 +537,8 @@ json Daemon::LoadController(const json& req, const PeerCredentials& peer) {
   std::unique_ptr<AdaptiveWeightedController> next;
   std::string text;
   try {
-    text = ReadControllerText(path);
+    const std::string allowed = AllowedControllerPath(cfg_.control.controller_dir, path);
+    text = ReadControllerText(allowed, cfg_.control.controller_dir);
     const ControllerFile file = ParseControllerFile(text, path);
     const double T = file.controller.sample_time_s;
     if (std::fabs(T - cfg_.rt.period_s) > 1e-9 * cfg_.rt.period_s)
@@ -498,7 +558,7 @@ json Daemon::LoadController(const json& req, const PeerCredentials& peer) {
   }
   {
     std::lock_guard<std::mutex> lk(mu_);
-    controller_path_ = path;
+    controller_path_ = AllowedControllerPath(cfg_.control.controller_dir, path);
     controller_name_ = name;
     controller_text_ = text;
   }
@@ -525,9 +585,28 @@ std::string Daemon::LogMetadata() const {
   return m.dump();
 }
 
+// The file name of start_log: a name in [log].dir, never a path (docs/rig.md, "Threat model").
+std::string CheckLogName(const std::string& key, const std::string& name, LogFormat format) {
+  const std::string suffix = format == LogFormat::kCsv ? ".csv" : ".h5";
+  const std::string shown = json(name).dump(-1, ' ', false, json::error_handler_t::replace);
+  auto bad = [&](const std::string& why) {
+    return ControlError("invalid_argument", key + " = " + shown + " (" + why + ")");
+  };
+  if (name.empty()) throw bad("must not be empty");
+  if (name.find('\0') != std::string::npos) throw bad("contains a NUL byte");
+  if (name.find('/') != std::string::npos)
+    throw bad("a file name in [log].dir is required, not a path: no '/'");
+  if (name == "." || name == ".." || name[0] == '.') throw bad("must not start with '.'");
+  if (name.size() > 200) throw bad("longer than 200 bytes");
+  for (unsigned char ch : name)
+    if (ch < 0x20 || ch == 0x7f) throw bad("contains a control character");
+  if (!EndsWith(name, suffix) || name.size() == suffix.size())
+    throw bad("the name of a " + std::string(LogFormatName(format)) + " log ends in " + suffix);
+  return name;
+}
+
 json Daemon::StartLog(const json& req, const PeerCredentials* peer) {
   LogFormat format = cfg_.log.format;
-  std::string path;
   bool has_format = false;
   if (req.contains("format")) {
     if (!req["format"].is_string()) throw ControlError("bad_request", "\"format\" is not a string");
@@ -541,17 +620,20 @@ json Daemon::StartLog(const json& req, const PeerCredentials* peer) {
                          "format = \"" + f + "\" (must be \"hdf5\" or \"csv\")");
     has_format = true;
   }
-  if (req.contains("path")) {
-    if (!req["path"].is_string()) throw ControlError("bad_request", "\"path\" is not a string");
-    path = req["path"].get<std::string>();
-    if (path.empty()) throw ControlError("invalid_argument", "path = \"\" (must not be empty)");
-    if (!has_format) format = EndsWith(path, ".csv") ? LogFormat::kCsv : LogFormat::kHdf5;
+  // "name" (or its older spelling "path"): a file name inside [log].dir.
+  std::string key = req.contains("name") ? "name" : "path";
+  std::string name;
+  if (req.contains(key)) {
+    if (!req[key].is_string()) throw ControlError("bad_request", "\"" + key + "\" is not a string");
+    name = req[key].get<std::string>();
+    if (!has_format && EndsWith(name, ".csv")) format = LogFormat::kCsv;
+    name = CheckLogName(key, name, format);
   } else {
     // Unique: milliseconds and a counter (the writer refuses an existing path anyway).
-    path = cfg_.log.dir + "/activeseat-" + CompactUtc() + "-" +
-           std::to_string(log_counter.fetch_add(1) + 1) +
+    name = "activeseat-" + CompactUtc() + "-" + std::to_string(log_counter.fetch_add(1) + 1) +
            (format == LogFormat::kCsv ? ".csv" : ".h5");
   }
+  const std::string path = cfg_.log.dir + "/" + name;
   if (writer_.file_status().active)
     throw ControlError("rejected", "a log is already open: " + writer_.file_status().path);
   try {
@@ -560,7 +642,7 @@ json Daemon::StartLog(const json& req, const PeerCredentials* peer) {
     throw ControlError("invalid_argument", e.what());
   }
   Event(std::string("start_log ") + path + " (" + LogFormatName(format) + ")", peer);
-  return {{"path", path}};
+  return {{"path", path}, {"name", name}};
 }
 
 json Daemon::StopLog(const PeerCredentials* peer) {

@@ -42,8 +42,23 @@ enum DaemonExit : int {
 constexpr long kMaxControllerFileBytes = 1 << 20;
 
 /// The text of the controller file `path` for load_controller: ConfigError("path", ...) naming
-/// it unless it is a regular file of at most kMaxControllerFileBytes (a FIFO would block).
-std::string ReadControllerText(const std::string& path);
+/// it unless it is a regular file of at most kMaxControllerFileBytes (a FIFO would block). With
+/// `confined_to`, the file opened (symbolic links resolved) must lie inside that directory, else
+/// the error says only "not allowed".
+std::string ReadControllerText(const std::string& path, const std::string& confined_to = "");
+
+/// `path` with "." and ".." resolved lexically (absolute; "/" for an empty result).
+std::string NormalizePath(const std::string& path);
+
+/// The absolute path of `request` (relative to `dir`, or absolute) if it names a file inside
+/// `dir` (lexically); else ConfigError("path", "= \"...\" (not allowed)"), which says nothing
+/// about the file.
+std::string AllowedControllerPath(const std::string& dir, const std::string& request);
+
+/// The start_log file name `name` (request key `key`) for `format`: ControlError
+/// invalid_argument naming the key and the value unless it is a plain file name (no '/', no
+/// leading '.', no NUL or control characters, at most 200 bytes) ending in the format's suffix.
+std::string CheckLogName(const std::string& key, const std::string& name, LogFormat format);
 
 /// One daemon. The constructor builds every object (ConfigError on invalid settings); Run brings
 /// the backend up, starts the writer, the socket server and the RT thread, waits for SIGTERM or
@@ -65,6 +80,9 @@ class Daemon final : public ControlHandler {
 
   nlohmann::json Handle(const std::string& cmd, const nlohmann::json& request,
                         const PeerCredentials& peer) override;
+  /// status, stats, disarm and shutdown: answered on the server thread at once (and on a
+  /// reserved connection), whatever other clients do.
+  bool Urgent(const std::string& cmd) const override;
 
   const DaemonConfig& config() const noexcept { return cfg_; }
 
@@ -98,6 +116,7 @@ class Daemon final : public ControlHandler {
   std::atomic<bool> loop_done_{false};
   std::atomic<bool> shutdown_requested_{false};
   mutable std::mutex mu_;  // controller path/name/text
+  std::mutex request_mu_;  // one supervisor request in flight (the loop's mailbox holds one)
   std::string controller_path_;
   std::string controller_name_;
   std::string controller_text_;

@@ -2,6 +2,7 @@
 
 #include <arpa/inet.h>
 #include <toml++/toml.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
@@ -264,8 +265,10 @@ void ParseRt(Table t, RtSettings& r) {
   RequirePositive("rt.period_s", r.period_s);
   if (r.priority < 0 || r.priority > 99)
     throw ConfigError("rt.priority", "= " + std::to_string(r.priority) + " (must be in [0, 99])");
-  if (r.cpu < -1)
-    throw ConfigError("rt.cpu", "= " + std::to_string(r.cpu) + " (must be -1 or a CPU index)");
+  const long cpus = ::sysconf(_SC_NPROCESSORS_CONF);
+  if (r.cpu < -1 || (cpus > 0 && r.cpu >= cpus))
+    throw ConfigError("rt.cpu", "= " + std::to_string(r.cpu) + " (must be -1 or a CPU index, 0.." +
+                                    std::to_string(cpus - 1) + " on this machine)");
   if (std::isnan(r.paced_read_timeout_s))
     r.paced_read_timeout_s = 1.5 * r.period_s;
   else
@@ -291,15 +294,24 @@ void ParseLog(Table t, LogSettings& l, const std::string& base_dir) {
   }
   t.Get("autostart", l.autostart);
   t.Get("flush_interval_s", l.flush_interval_s);
+  t.Get("group", l.group);
+  t.Get("reserve_bytes", l.reserve_bytes);
   t.Finish();
   if (l.dir.empty()) throw ConfigError("log.dir", "= \"\" (must not be empty)");
   l.dir = Resolve(base_dir, l.dir);
-  RequirePositive("log.flush_interval_s", l.flush_interval_s);
+  RequireInRange("log.flush_interval_s", l.flush_interval_s, 1e-3, 60.0);
+  if (l.group < -1 || l.group > 0x7fffffff)
+    throw ConfigError("log.group", "= " + std::to_string(l.group) + " (must be -1 or a gid)");
+  if (l.reserve_bytes < 0 || l.reserve_bytes > (1LL << 30))
+    throw ConfigError("log.reserve_bytes",
+                      "= " + std::to_string(l.reserve_bytes) + " (must be in [0, 2^30])");
 }
 
 void ParseControl(Table t, ControlSettings& c, const LogSettings& log,
-                  const std::string& base_dir) {
+                  const std::string& controller_dir, const std::string& base_dir) {
   const bool has_socket = t.Get("socket", c.socket);
+  const bool has_dir = t.Get("controller_dir", c.controller_dir);
+  t.Get("idle_timeout_s", c.idle_timeout_s);
   t.Get("allowed_uids", c.allowed_uids);
   t.Get("allowed_gids", c.allowed_gids);
   t.Get("allow_owner", c.allow_owner);
@@ -308,6 +320,16 @@ void ParseControl(Table t, ControlSettings& c, const LogSettings& log,
   if (has_socket && c.socket.empty())
     throw ConfigError("control.socket", "= \"\" (must not be empty)");
   c.socket = has_socket ? Resolve(base_dir, c.socket) : log.dir + "/activeseatd.sock";
+  if (has_dir && c.controller_dir.empty())
+    throw ConfigError("control.controller_dir", "= \"\" (must not be empty)");
+  c.controller_dir = has_dir ? Resolve(base_dir, c.controller_dir) : controller_dir;
+  RequireInRange("control.idle_timeout_s", c.idle_timeout_s, 0.05, 86400.0);
+  for (auto u : c.allowed_uids)
+    if (u < 0 || u > 0x7fffffff)
+      throw ConfigError("control.allowed_uids", "= " + std::to_string(u) + " (not a uid)");
+  for (auto g : c.allowed_gids)
+    if (g < 0 || g > 0x7fffffff)
+      throw ConfigError("control.allowed_gids", "= " + std::to_string(g) + " (not a gid)");
   if (c.socket.size() >= 108)
     throw ConfigError("control.socket", "= \"" + c.socket + "\" (longer than 107 bytes)");
 }
@@ -397,7 +419,11 @@ DaemonConfig ParseDaemonConfig(const std::string& text, const std::string& origi
     d.supervisor.sample_time_s = d.rt.period_s;
     ParseSupervisor(t.Sub("supervisor"), d.supervisor, d.controller.controller.u_max_V);
     ParseLog(t.Sub("log"), d.log, base_dir);
-    ParseControl(t.Sub("control"), d.control, d.log, base_dir);
+    const auto slash = d.controller_path.rfind('/');
+    ParseControl(
+        t.Sub("control"), d.control, d.log,
+        slash == std::string::npos || slash == 0 ? "/" : d.controller_path.substr(0, slash),
+        base_dir);
 
     Table sim = t.Sub("sim");
     Table udp = t.Sub("udp");

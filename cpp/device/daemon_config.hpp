@@ -57,13 +57,20 @@
 //   log_ring_capacity = 65536          records of the RT → writer ring (>= 16)
 //
 //   [log]                              (optional)
-//   dir = "."                          directory of the telemetry files and default socket
+//   dir = "."                          directory of the telemetry files (start_log takes a file
+//                                      name in it, never a path)
 //   format = "hdf5" | "csv"            default format of start_log
-//   autostart = false                  start logging at daemon start
-//   flush_interval_s = 1.0             HDF5/CSV flush period of the writer [s], > 0
+//   autostart = false                  start logging at daemon start (exit 1 if it cannot)
+//   flush_interval_s = 1.0             HDF5/CSV flush period of the writer [s], in (0, 60]
+//   group = -1                         gid of the log files (mode 0640); -1 = the daemon's
+//   reserve_bytes = 262144             space reserved next to an open log for its last metadata
+//                                      write and kept free by every flush [bytes], 0..1 GiB
 //
 //   [control]                          (optional) the control socket (docs/rig.md, contract)
 //   socket = "..."                     path (default <log.dir>/activeseatd.sock)
+//   controller_dir = "..."             load_controller reads files only from here (default:
+//                                      the directory of controller_file)
+//   idle_timeout_s = 10                a connection without a request for this long is closed
 //   allowed_uids = [ ... ]             peer uids allowed besides root and the daemon's owner
 //   allowed_gids = [ ... ]             peer gids allowed
 //   allow_owner = true                 allow the daemon's own uid
@@ -112,12 +119,17 @@ struct LogSettings {
   std::string dir = ".";
   LogFormat format = LogFormat::kHdf5;
   bool autostart = false;
-  double flush_interval_s = 1.0;  ///< > 0
+  double flush_interval_s = 1.0;            ///< in (0, 60]
+  std::int64_t group = -1;                  ///< gid of the log files (-1: the daemon's group)
+  std::int64_t reserve_bytes = 256 * 1024;  ///< space kept free next to an open log [bytes]
 };
 
 /// [control].
 struct ControlSettings {
-  std::string socket;  ///< resolved path (default <log.dir>/activeseatd.sock)
+  std::string socket;            ///< resolved path (default <log.dir>/activeseatd.sock)
+  std::string controller_dir;    ///< load_controller reads only files in it (default: the
+                                 ///< directory of controller_file)
+  double idle_timeout_s = 10.0;  ///< a connection without a request for this long is closed
   std::vector<std::int64_t> allowed_uids;
   std::vector<std::int64_t> allowed_gids;
   bool allow_owner = true;

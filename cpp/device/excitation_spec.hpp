@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -23,9 +24,24 @@ namespace activeseat {
 ///   "EM<n>"                                   Iso7096Excitation of class EM1..EM9; default 60 s
 ///   "shock:<peak_m_per_s2>"                   HalfSineShockExcitation, peak of the main pulse
 ///                                             (signed); default 3 s
-/// Numbers must be finite; frequencies and amplitudes > 0 (the shock peak != 0), f0 < f1.
-/// Throws ConfigError("excitation", ...) naming the string, or ("duration_s", ...).
+/// Numbers must be finite; frequencies and amplitudes > 0 (the shock peak != 0), f0 < f1, and
+/// inside the platform limits below (PlatformLimits: frequency band, displacement and
+/// acceleration amplitude, duration). Throws ConfigError("excitation", ...) naming the string and
+/// the limit, or ("duration_s", ...).
 std::unique_ptr<Excitation> MakeExcitationFromSpec(const std::string& spec, double duration_s);
+
+/// What the rig's vibration platform can do (the limits start_excitation checks): the
+/// whole-body band of ISO 2631-1 / ISO 8041-1 (0.5–80 Hz; sines down to 0.1 Hz), the range of
+/// its displacement sensor (±50 mm, 100 mm span), 2 g of acceleration, and one hour (random:
+/// 10 min, as its signal is generated ahead; about 14 kB per second).
+struct PlatformLimits {
+  static constexpr double kMinFrequencyHz = 0.1;
+  static constexpr double kMaxFrequencyHz = 80.0;
+  static constexpr double kMaxDisplacementM = 0.05;
+  static constexpr double kMaxAccelerationMPerS2 = 19.62;
+  static constexpr double kMaxDurationS = 3600.0;
+  static constexpr double kMaxRandomDurationS = 600.0;
+};
 
 /// The platform motion of the daemon's sim backend: a base motion (the [sim] sine) plus at most one
 /// switched-in excitation e, x_b(t) = base(t) + w(t)·e(t − t0), with w = 1 until a stop and a
@@ -33,8 +49,10 @@ std::unique_ptr<Excitation> MakeExcitationFromSpec(const std::string& spec, doub
 /// ẋ = w'e + wė, ẍ = w''e + 2w'ė + wë), so stopping mid-record leaves no displacement jump.
 /// Start and Stop (control thread) publish an immutable segment with an atomic pointer; t0 and
 /// the stop instant lie in the future of the plant's clock, so the integrator (RT thread) sees the
-/// switch at a sample boundary. Every excitation and segment is kept until destruction (no free
-/// while the RT thread may read one). Evaluate is RT-safe.
+/// switch at a sample boundary. Old segments and excitations are freed by the next Start or Stop
+/// once the reader no longer holds them (one hazard pointer: Evaluate publishes the segment it
+/// reads), so memory stays flat over any number of start/stop cycles. Evaluate is RT-safe and
+/// has one reader thread (the plant's integrator); the other methods are serialised by a mutex.
 class PlatformMix final : public Excitation {
  public:
   explicit PlatformMix(std::unique_ptr<Excitation> base);
@@ -52,6 +70,8 @@ class PlatformMix final : public Excitation {
   /// The running excitation's name at plant time `t_s`, "" if none (ended, faded out or never
   /// started).
   std::string active_name(double t_s) const;
+  /// Excitations held in memory (at most two: the running one and one the reader may hold).
+  std::size_t held_excitations() const;
 
  private:
   struct Segment {
@@ -62,10 +82,14 @@ class PlatformMix final : public Excitation {
     double fade = 0.5;
     double end = INFINITY;  // t0 + e's duration, or stop + fade
   };
+  void ReclaimLocked();  // frees what neither head_ nor hazard_ holds
+
   std::unique_ptr<Excitation> base_;
+  mutable std::mutex mu_;
   std::vector<std::unique_ptr<Excitation>> kept_;
   std::vector<std::unique_ptr<Segment>> segments_;
   std::atomic<const Segment*> head_{nullptr};
+  mutable std::atomic<const Segment*> hazard_{nullptr};
 };
 
 }  // namespace activeseat

@@ -272,7 +272,11 @@ def main(argv: list[str] | None = None) -> int:
         rig_sub.add_parser(name, help=text)
     log = rig_sub.add_parser("log", help="start or stop telemetry logging")
     log.add_argument("what", choices=("start", "stop"))
-    log.add_argument("path", nargs="?", help="log file (.h5 or .csv; default: the daemon's)")
+    log.add_argument(
+        "path",
+        nargs="?",
+        help="log file name in the daemon's [log] dir (.h5 or .csv; default: chosen by it)",
+    )
     log.add_argument("--format", choices=("hdf5", "csv"), help="file format (default: suffix)")
     load = rig_sub.add_parser("load-controller", help="load a controller file (while idle)")
     load.add_argument("path", help="controller TOML file")

@@ -185,13 +185,19 @@ class RigClient:
         idle)."""
         return self.request("load_controller", path=str(Path(path).resolve()))
 
-    def start_log(self, path: str | os.PathLike | None = None, format: str | None = None) -> dict:
-        """Starts telemetry logging (HDF5 or CSV + metadata); returns ``{"path"}``."""
+    def start_log(self, name: str | None = None, format: str | None = None) -> dict:
+        """Starts telemetry logging (HDF5 or CSV + metadata) into the daemon's ``[log] dir``;
+        returns ``{"path", "name"}``.
+
+        ``name`` is a file *name* in that folder (no directory part; ending in ``.h5`` or
+        ``.csv``, which also picks the format unless ``format`` is given); None lets the daemon
+        choose a unique one. A path is refused by the daemon (RigRequestError
+        ``invalid_argument``). The daemon never overwrites a file."""
         if format is not None and format not in ("hdf5", "csv"):
             raise ValueError(f"format = {format!r} (must be 'hdf5' or 'csv')")
-        return self.request(
-            "start_log", path=None if path is None else str(Path(path).resolve()), format=format
-        )
+        if name is not None and not isinstance(name, str):
+            raise TypeError(f"name = {name!r} (must be a file name string)")
+        return self.request("start_log", name=name, format=format)
 
     def stop_log(self) -> dict:
         """Stops logging; the file is complete when this returns: ``{"path", "records",

@@ -117,8 +117,9 @@ bool WaitState(Client& c, const std::string& state) {
 std::string SimConfig(const std::string& dir, const std::string& extra = "") {
   return "backend = \"sim\"\ncontroller_file = \"" + kController +
          "\"\n[sim]\nsine_hz = 2\nsine_amplitude_m = 0.004\n[rt]\npriority = 0\n"
-         "allow_non_rt = true\n[log]\ndir = \"" +
-         dir + "\"\n" + extra;
+         "allow_non_rt = true\n[control]\nsocket = \"" +
+         dir + "/activeseatd.sock\"\ncontroller_dir = \"" + dir + "\"\n[log]\ndir = \"" + dir +
+         "\"\n" + extra;
 }
 
 struct Columns {
@@ -254,8 +255,8 @@ TEST(DeviceDaemon, StatusStatsAndTheSupervisorCommands) {
     return sum;
   };
   const std::uint64_t before = histogram_sum(stats);
-  const std::string csv = TempDir("stats") + "/h.csv";
-  ASSERT_EQ(c.Call({{"cmd", "start_log"}, {"path", csv}})["ok"], true);
+  const std::string csv = dir + "/h.csv";
+  ASSERT_EQ(c.Call({{"cmd", "start_log"}, {"path", "h.csv"}})["ok"], true);
   usleep(200000);
   ASSERT_EQ(c.Cmd("stop_log")["ok"], true);
   const std::uint64_t after = histogram_sum(c.Cmd("stats"));
@@ -343,7 +344,7 @@ TEST(DeviceDaemon, StartAndStopLogWriteACompleteFile) {
   EXPECT_EQ(c.Call({{"cmd", "start_log"}, {"format", "xml"}})["error"]["code"], "invalid_argument");
   EXPECT_EQ(c.Call({{"cmd", "start_log"}, {"path", dir + "/no/such/dir/x.h5"}})["error"]["code"],
             "invalid_argument");
-  const json s = c.Call({{"cmd", "start_log"}, {"path", dir + "/a.csv"}});
+  const json s = c.Call({{"cmd", "start_log"}, {"path", "a.csv"}});
   ASSERT_EQ(s["ok"], true) << s;
   EXPECT_EQ(s["result"]["path"], dir + "/a.csv");
   EXPECT_EQ(c.Cmd("start_log")["error"]["code"], "rejected");  // one at a time
@@ -378,7 +379,7 @@ TEST(DeviceDaemon, StartAndStopLogWriteACompleteFile) {
   EXPECT_EQ(stop["result"].value("ok", true), true);
   EXPECT_EQ(c.Cmd("status")["result"]["logging"]["ok"], true);
   // An existing path is refused, naming it; the file is untouched.
-  const json again = c.Call({{"cmd", "start_log"}, {"path", dir + "/a.csv"}});
+  const json again = c.Call({{"cmd", "start_log"}, {"path", "a.csv"}});
   EXPECT_EQ(again["error"]["code"], "invalid_argument") << again;
   EXPECT_NE(again["error"]["message"].get<std::string>().find(dir + "/a.csv"), std::string::npos);
   EXPECT_EQ(c.Cmd("status")["result"]["logging"]["active"], false);
@@ -426,7 +427,7 @@ TEST(DeviceDaemon, ShutdownWhileDisarmingStillRampsDownToIdle) {
   InProcess d(SimConfig(dir, "[supervisor]\nramp_s = 0.4\n"));
   Client c(d.cfg().control.socket);
   ASSERT_TRUE(c.ok());
-  ASSERT_EQ(c.Call({{"cmd", "start_log"}, {"path", dir + "/l.h5"}})["ok"], true);
+  ASSERT_EQ(c.Call({{"cmd", "start_log"}, {"path", "l.h5"}})["ok"], true);
   ASSERT_EQ(c.Cmd("arm")["ok"], true);
   EXPECT_TRUE(WaitState(c, "running"));
   const json dis = c.Cmd("disarm");
@@ -586,7 +587,8 @@ std::string UdpConfig(const std::string& dir, int port, const std::string& extra
                       const std::string& rt_extra = "") {
   return "backend = \"udp\"\ncontroller_file = \"" + kController +
          "\"\n[udp]\nbox_port = " + std::to_string(port) + "\n[rt]\npriority = 0\n" + rt_extra +
-         "[log]\ndir = \"" + dir + "\"\nautostart = true\nflush_interval_s = 0.2\n" + extra;
+         "[control]\nsocket = \"" + dir + "/activeseatd.sock\"\n[log]\ndir = \"" + dir +
+         "\"\nautostart = true\nflush_interval_s = 0.2\n" + extra;
 }
 
 std::string OnlyLog(const std::string& dir) {
@@ -804,7 +806,9 @@ TEST(DeviceDaemonProcess, SigkillOfTheDaemonDropsTheRigToSafeOutputWithinNFrames
 TEST(DeviceDaemonProcess, ALogOnAFullDiskIsReportedAndTheExitStatusIs4) {
   const std::string dir = TempDir("fulldisk");
   const std::string cfg = dir + "/sim.toml";
-  WriteFile(cfg, SimConfig(dir, "autostart = true\nflush_interval_s = 0.1\n"));
+  WriteFile(cfg,
+            SimConfig(dir, "autostart = true\nflush_interval_s = 0.1\nreserve_bytes = 65536\n"));
+  // (The space reserve, a file of its own, must fit the limit.)
   // Files may not grow beyond 200 KiB (SIGXFSZ ignored: writes fail with EFBIG, as on ENOSPC).
   Process d("/bin/sh", {"-c", "trap '' XFSZ; ulimit -f 200; exec " + std::string(ACTIVESEATD) +
                                   " --config " + cfg + " --cycles 1500"});
@@ -827,10 +831,10 @@ TEST(DeviceDaemon, StopLogOfAFailedLogReplies_io_error) {
   const std::string dir = TempDir("stoplog_fail");
   const std::string sub = dir + "/logs";
   ::mkdir(sub.c_str(), 0755);
-  InProcess d(SimConfig(dir));
+  InProcess d(SimConfig(sub));
   Client c(d.cfg().control.socket);
   ASSERT_TRUE(c.ok());
-  ASSERT_EQ(c.Call({{"cmd", "start_log"}, {"path", sub + "/x.csv"}})["ok"], true);
+  ASSERT_EQ(c.Call({{"cmd", "start_log"}, {"path", "x.csv"}})["ok"], true);
   usleep(100000);
   ASSERT_EQ(std::system(("rm -rf " + sub).c_str()), 0);
   const json r = c.Cmd("stop_log");
@@ -879,7 +883,7 @@ TEST(DeviceDaemon, StartExcitationMovesTheSimulatedPlatformAndStopFadesItOut) {
   InProcess d(toml);
   Client c(d.cfg().control.socket);
   ASSERT_TRUE(c.ok());
-  ASSERT_EQ(c.Call({{"cmd", "start_log"}, {"path", dir + "/exc.h5"}})["ok"], true);
+  ASSERT_EQ(c.Call({{"cmd", "start_log"}, {"path", "exc.h5"}})["ok"], true);
   EXPECT_EQ(c.Cmd("status")["result"]["excitation"]["active"], false);
   const json bad = c.Call({{"cmd", "start_excitation"}, {"excitation", "sine:2"}});
   EXPECT_EQ(bad["error"]["code"], "invalid_argument");

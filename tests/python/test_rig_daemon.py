@@ -186,7 +186,8 @@ def test_rig_client_drives_the_real_daemon(tmp_path):
         with pytest.raises(rig.RigRequestError) as bad:
             client.start_excitation("sine:2")
         assert bad.value.code == "invalid_argument"
-        path = client.start_log(tmp_path / "run.h5")["path"]
+        path = client.start_log("run.h5")["path"]
+        assert path == str(tmp_path / "run.h5")
         assert client.arm()["state"] == "armed"
         client.wait_for("running")
         assert client.start_excitation("sine:2:1.0", duration_s=5.0)["name"] == "sine:2:1.0"
