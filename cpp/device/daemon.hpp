@@ -15,6 +15,7 @@
 #include "device/control_server.hpp"
 #include "device/controller_slot.hpp"
 #include "device/daemon_config.hpp"
+#include "device/file_policy.hpp"
 #include "device/rt_loop.hpp"
 #include "device/rt_setup.hpp"
 #include "device/telemetry_writer.hpp"
@@ -37,28 +38,6 @@ enum DaemonExit : int {
   kDaemonRefusedNonRt = 3,  ///< real hardware without SCHED_FIFO/mlockall and no --allow-non-rt
   kDaemonLogFailed = 4,     ///< ran and shut down, but a telemetry log write failed (incomplete)
 };
-
-/// Largest controller file load_controller reads [bytes].
-constexpr long kMaxControllerFileBytes = 1 << 20;
-
-/// The text of the controller file `path` for load_controller: ConfigError("path", ...) naming
-/// it unless it is a regular file of at most kMaxControllerFileBytes (a FIFO would block). With
-/// `confined_to`, the file opened (symbolic links resolved) must lie inside that directory, else
-/// the error says only "not allowed".
-std::string ReadControllerText(const std::string& path, const std::string& confined_to = "");
-
-/// `path` with "." and ".." resolved lexically (absolute; "/" for an empty result).
-std::string NormalizePath(const std::string& path);
-
-/// The absolute path of `request` (relative to `dir`, or absolute) if it names a file inside
-/// `dir` (lexically); else ConfigError("path", "= \"...\" (not allowed)"), which says nothing
-/// about the file.
-std::string AllowedControllerPath(const std::string& dir, const std::string& request);
-
-/// The start_log file name `name` (request key `key`) for `format`: ControlError
-/// invalid_argument naming the key and the value unless it is a plain file name (no '/', no
-/// leading '.', no NUL or control characters, at most 200 bytes) ending in the format's suffix.
-std::string CheckLogName(const std::string& key, const std::string& name, LogFormat format);
 
 /// One daemon. The constructor builds every object (ConfigError on invalid settings); Run brings
 /// the backend up, starts the writer, the socket server and the RT thread, waits for SIGTERM or

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "common/config_error.hpp"
+#include "device/file_policy.hpp"
 #include "plant/plant_params.hpp"
 
 namespace activeseat {
@@ -176,14 +177,6 @@ class Table {
 std::string Resolve(const std::string& base_dir, const std::string& p) {
   if (p.empty() || p[0] == '/' || base_dir.empty()) return p;
   return base_dir + "/" + p;
-}
-
-std::string ReadFile(const std::string& path, const std::string& field) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(field, "= \"" + path + "\" (cannot be opened)");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
 }
 
 const char* const kChannelTables[kNumSensorChannels] = {
@@ -401,7 +394,8 @@ DaemonConfig ParseDaemonConfig(const std::string& text, const std::string& origi
     if (!t.Get("controller_file", d.controller_path))
       throw ConfigError("controller_file", "missing (path of the controller file to run)");
     d.controller_path = Resolve(base_dir, d.controller_path);
-    d.controller_text = ReadFile(d.controller_path, "controller_file");
+    d.controller_text =
+        ReadRegularFile(d.controller_path, "controller_file", kMaxControllerFileBytes);
     Prefixed("controller_file: ",
              [&] { d.controller = ParseControllerFile(d.controller_text, d.controller_path); });
 
@@ -466,13 +460,11 @@ DaemonConfig ParseDaemonConfig(const std::string& text, const std::string& origi
 }
 
 DaemonConfig LoadDaemonConfig(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path, "cannot be opened");
-  std::ostringstream os;
-  os << in.rdbuf();
+  // A regular file of at most 1 MiB (a FIFO or /dev/zero as the config is refused, not read).
+  const std::string text = ReadRegularFile(path, "config", kMaxControllerFileBytes);
   const auto slash = path.rfind('/');
   const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash);
-  return ParseDaemonConfig(os.str(), path, dir.empty() ? "/" : dir);
+  return ParseDaemonConfig(text, path, dir.empty() ? "/" : dir);
 }
 
 bool DrivesRealHardware(const DaemonConfig& c) {

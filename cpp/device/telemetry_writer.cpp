@@ -23,9 +23,6 @@ namespace {
 
 using json = nlohmann::json;
 
-double D(std::uint64_t v) { return static_cast<double>(v); }
-double D(std::int64_t v) { return static_cast<double>(v); }
-
 constexpr std::size_t kFineBins = 20000;  // 1 µs bins up to 20 ms, the last one open-ended
 // Rows buffered in memory before a flush is forced (whatever flush_interval_s says).
 constexpr std::uint64_t kMaxBufferedRows = 16384;
