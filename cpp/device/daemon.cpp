@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <climits>
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -74,6 +75,11 @@ Daemon::Daemon(const DaemonConfig& config, const DaemonOptions& options)
   controller_text_ = cfg_.controller_text;
   wake_fd_ = ::eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
   writer_.SetErrorStream(opt_.events);
+  TelemetryFileOptions fo;
+  fo.mode = 0640;
+  fo.group = static_cast<gid_t>(cfg_.log.group);
+  fo.reserve_bytes = static_cast<std::uint64_t>(cfg_.log.reserve_bytes);
+  writer_.SetFileOptions(fo);
 }
 
 Daemon::~Daemon() {
@@ -147,7 +153,11 @@ int Daemon::Run(int signal_fd) {
     try {
       StartLog(json::object(), nullptr);
     } catch (const ControlError& e) {
-      std::fprintf(opt_.events, "activeseatd: error: autostart log: %s\n", e.what());
+      std::fprintf(opt_.events, "activeseatd: error: log.autostart: %s\n", e.what());
+      be.Shutdown();
+      writer_.Stop();
+      server_.Stop();
+      return kDaemonFailure;
     }
   }
   std::string msg;
@@ -229,6 +239,10 @@ void Daemon::Shutdown() {
 }
 
 // ---- Commands ---------------------------------------------------------------------------------
+
+bool Daemon::Urgent(const std::string& cmd) const {
+  return cmd == "status" || cmd == "stats" || cmd == "disarm" || cmd == "shutdown";
+}
 
 json Daemon::Handle(const std::string& cmd, const json& req, const PeerCredentials& peer) {
   if (cmd == "status") return Status();
@@ -400,6 +414,7 @@ json Daemon::Stats() {
 json Daemon::PostRequest(SupervisorRequest r, const char* what, const PeerCredentials& peer) {
   if (loop_done_.load() || shutdown_requested_.load())
     throw ControlError("rejected", std::string(what) + ": the daemon is shutting down");
+  std::lock_guard<std::mutex> lk(request_mu_);
   const std::uint64_t before = loop_->requests_taken();
   loop_->Request(r);
   const auto deadline =
@@ -425,44 +440,6 @@ json Daemon::PostRequest(SupervisorRequest r, const char* what, const PeerCreden
   return {{"state", SupervisorStateName(s)}};
 }
 
-// The text of a controller file: a regular file (a FIFO or device would block the server thread),
-// opened O_NONBLOCK, at most kMaxControllerFileBytes.
-std::string ReadControllerText(const std::string& path) {
-  const std::string where = "= \"" + path + "\" (";
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) throw ConfigError("path", where + "cannot be opened: " + std::strerror(errno) + ")");
-  struct stat sb {};
-  if (::fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode)) {
-    ::close(fd);
-    throw ConfigError("path", where + "not a regular file)");
-  }
-  if (sb.st_size > kMaxControllerFileBytes) {
-    ::close(fd);
-    throw ConfigError("path",
-                      where + "larger than " + std::to_string(kMaxControllerFileBytes) + " bytes)");
-  }
-  std::string text;
-  char buf[65536];
-  for (;;) {
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const int e = errno;
-      ::close(fd);
-      throw ConfigError("path", where + "read failed: " + std::strerror(e) + ")");
-    }
-    if (n == 0) break;
-    text.append(buf, static_cast<std::size_t>(n));
-    if (text.size() > static_cast<std::size_t>(kMaxControllerFileBytes)) {
-      ::close(fd);
-      throw ConfigError(
-          "path", where + "larger than " + std::to_string(kMaxControllerFileBytes) + " bytes)");
-    }
-  }
-  ::close(fd);
-  return text;
-}
-
 json Daemon::LoadController(const json& req, const PeerCredentials& peer) {
   if (!req.contains("path") || !req["path"].is_string())
     throw ControlError("bad_request", "\"path\" is missing or not a string");
@@ -475,7 +452,8 @@ json Daemon::LoadController(const json& req, const PeerCredentials& peer) {
   std::unique_ptr<AdaptiveWeightedController> next;
   std::string text;
   try {
-    text = ReadControllerText(path);
+    const std::string allowed = AllowedControllerPath(cfg_.control.controller_dir, path);
+    text = ReadControllerText(allowed, cfg_.control.controller_dir);
     const ControllerFile file = ParseControllerFile(text, path);
     const double T = file.controller.sample_time_s;
     if (std::fabs(T - cfg_.rt.period_s) > 1e-9 * cfg_.rt.period_s)
@@ -495,7 +473,7 @@ json Daemon::LoadController(const json& req, const PeerCredentials& peer) {
   }
   {
     std::lock_guard<std::mutex> lk(mu_);
-    controller_path_ = path;
+    controller_path_ = AllowedControllerPath(cfg_.control.controller_dir, path);
     controller_name_ = name;
     controller_text_ = text;
   }
@@ -524,7 +502,6 @@ std::string Daemon::LogMetadata() const {
 
 json Daemon::StartLog(const json& req, const PeerCredentials* peer) {
   LogFormat format = cfg_.log.format;
-  std::string path;
   bool has_format = false;
   if (req.contains("format")) {
     if (!req["format"].is_string()) throw ControlError("bad_request", "\"format\" is not a string");
@@ -538,17 +515,20 @@ json Daemon::StartLog(const json& req, const PeerCredentials* peer) {
                          "format = \"" + f + "\" (must be \"hdf5\" or \"csv\")");
     has_format = true;
   }
-  if (req.contains("path")) {
-    if (!req["path"].is_string()) throw ControlError("bad_request", "\"path\" is not a string");
-    path = req["path"].get<std::string>();
-    if (path.empty()) throw ControlError("invalid_argument", "path = \"\" (must not be empty)");
-    if (!has_format) format = EndsWith(path, ".csv") ? LogFormat::kCsv : LogFormat::kHdf5;
+  // "name" (or its older spelling "path"): a file name inside [log].dir.
+  std::string key = req.contains("name") ? "name" : "path";
+  std::string name;
+  if (req.contains(key)) {
+    if (!req[key].is_string()) throw ControlError("bad_request", "\"" + key + "\" is not a string");
+    name = req[key].get<std::string>();
+    if (!has_format && EndsWith(name, ".csv")) format = LogFormat::kCsv;
+    name = CheckLogName(key, name, format);
   } else {
     // Unique: milliseconds and a counter (the writer refuses an existing path anyway).
-    path = cfg_.log.dir + "/activeseat-" + CompactUtc() + "-" +
-           std::to_string(log_counter.fetch_add(1) + 1) +
+    name = "activeseat-" + CompactUtc() + "-" + std::to_string(log_counter.fetch_add(1) + 1) +
            (format == LogFormat::kCsv ? ".csv" : ".h5");
   }
+  const std::string path = cfg_.log.dir + "/" + name;
   if (writer_.file_status().active)
     throw ControlError("rejected", "a log is already open: " + writer_.file_status().path);
   try {
@@ -557,7 +537,7 @@ json Daemon::StartLog(const json& req, const PeerCredentials* peer) {
     throw ControlError("invalid_argument", e.what());
   }
   Event(std::string("start_log ") + path + " (" + LogFormatName(format) + ")", peer);
-  return {{"path", path}};
+  return {{"path", path}, {"name", name}};
 }
 
 json Daemon::StopLog(const PeerCredentials* peer) {

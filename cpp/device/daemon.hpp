@@ -15,6 +15,7 @@
 #include "device/control_server.hpp"
 #include "device/controller_slot.hpp"
 #include "device/daemon_config.hpp"
+#include "device/file_policy.hpp"
 #include "device/rt_loop.hpp"
 #include "device/rt_setup.hpp"
 #include "device/telemetry_writer.hpp"
@@ -38,13 +39,6 @@ enum DaemonExit : int {
   kDaemonLogFailed = 4,     ///< ran and shut down, but a telemetry log write failed (incomplete)
 };
 
-/// Largest controller file load_controller reads [bytes].
-constexpr long kMaxControllerFileBytes = 1 << 20;
-
-/// The text of the controller file `path` for load_controller: ConfigError("path", ...) naming
-/// it unless it is a regular file of at most kMaxControllerFileBytes (a FIFO would block).
-std::string ReadControllerText(const std::string& path);
-
 /// One daemon. The constructor builds every object (ConfigError on invalid settings); Run brings
 /// the backend up, starts the writer, the socket server and the RT thread, waits for SIGTERM or
 /// SIGINT (on `signal_fd`, a signalfd; -1 = none), a `shutdown` command, RequestShutdown or the
@@ -65,6 +59,9 @@ class Daemon final : public ControlHandler {
 
   nlohmann::json Handle(const std::string& cmd, const nlohmann::json& request,
                         const PeerCredentials& peer) override;
+  /// status, stats, disarm and shutdown: answered on the server thread at once (and on a
+  /// reserved connection), whatever other clients do.
+  bool Urgent(const std::string& cmd) const override;
 
   const DaemonConfig& config() const noexcept { return cfg_; }
 
@@ -98,6 +95,7 @@ class Daemon final : public ControlHandler {
   std::atomic<bool> loop_done_{false};
   std::atomic<bool> shutdown_requested_{false};
   mutable std::mutex mu_;  // controller path/name/text
+  std::mutex request_mu_;  // one supervisor request in flight (the loop's mailbox holds one)
   std::string controller_path_;
   std::string controller_name_;
   std::string controller_text_;

@@ -2,6 +2,7 @@
 
 #include <arpa/inet.h>
 #include <toml++/toml.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
@@ -10,6 +11,7 @@
 #include <sstream>
 
 #include "common/config_error.hpp"
+#include "device/file_policy.hpp"
 #include "plant/plant_params.hpp"
 
 namespace activeseat {
@@ -177,14 +179,6 @@ std::string Resolve(const std::string& base_dir, const std::string& p) {
   return base_dir + "/" + p;
 }
 
-std::string ReadFile(const std::string& path, const std::string& field) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(field, "= \"" + path + "\" (cannot be opened)");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
 const char* const kChannelTables[kNumSensorChannels] = {
     "platform_displacement", "seat_displacement", "seat_acceleration", "driver_acceleration"};
 
@@ -264,8 +258,10 @@ void ParseRt(Table t, RtSettings& r) {
   RequirePositive("rt.period_s", r.period_s);
   if (r.priority < 0 || r.priority > 99)
     throw ConfigError("rt.priority", "= " + std::to_string(r.priority) + " (must be in [0, 99])");
-  if (r.cpu < -1)
-    throw ConfigError("rt.cpu", "= " + std::to_string(r.cpu) + " (must be -1 or a CPU index)");
+  const long cpus = ::sysconf(_SC_NPROCESSORS_CONF);
+  if (r.cpu < -1 || (cpus > 0 && r.cpu >= cpus))
+    throw ConfigError("rt.cpu", "= " + std::to_string(r.cpu) + " (must be -1 or a CPU index, 0.." +
+                                    std::to_string(cpus - 1) + " on this machine)");
   if (std::isnan(r.paced_read_timeout_s))
     r.paced_read_timeout_s = 1.5 * r.period_s;
   else
@@ -291,15 +287,24 @@ void ParseLog(Table t, LogSettings& l, const std::string& base_dir) {
   }
   t.Get("autostart", l.autostart);
   t.Get("flush_interval_s", l.flush_interval_s);
+  t.Get("group", l.group);
+  t.Get("reserve_bytes", l.reserve_bytes);
   t.Finish();
   if (l.dir.empty()) throw ConfigError("log.dir", "= \"\" (must not be empty)");
   l.dir = Resolve(base_dir, l.dir);
-  RequirePositive("log.flush_interval_s", l.flush_interval_s);
+  RequireInRange("log.flush_interval_s", l.flush_interval_s, 1e-3, 60.0);
+  if (l.group < -1 || l.group > 0x7fffffff)
+    throw ConfigError("log.group", "= " + std::to_string(l.group) + " (must be -1 or a gid)");
+  if (l.reserve_bytes < 0 || l.reserve_bytes > (1LL << 30))
+    throw ConfigError("log.reserve_bytes",
+                      "= " + std::to_string(l.reserve_bytes) + " (must be in [0, 2^30])");
 }
 
 void ParseControl(Table t, ControlSettings& c, const LogSettings& log,
-                  const std::string& base_dir) {
+                  const std::string& controller_dir, const std::string& base_dir) {
   const bool has_socket = t.Get("socket", c.socket);
+  const bool has_dir = t.Get("controller_dir", c.controller_dir);
+  t.Get("idle_timeout_s", c.idle_timeout_s);
   t.Get("allowed_uids", c.allowed_uids);
   t.Get("allowed_gids", c.allowed_gids);
   t.Get("allow_owner", c.allow_owner);
@@ -308,6 +313,16 @@ void ParseControl(Table t, ControlSettings& c, const LogSettings& log,
   if (has_socket && c.socket.empty())
     throw ConfigError("control.socket", "= \"\" (must not be empty)");
   c.socket = has_socket ? Resolve(base_dir, c.socket) : log.dir + "/activeseatd.sock";
+  if (has_dir && c.controller_dir.empty())
+    throw ConfigError("control.controller_dir", "= \"\" (must not be empty)");
+  c.controller_dir = has_dir ? Resolve(base_dir, c.controller_dir) : controller_dir;
+  RequireInRange("control.idle_timeout_s", c.idle_timeout_s, 0.05, 86400.0);
+  for (auto u : c.allowed_uids)
+    if (u < 0 || u > 0x7fffffff)
+      throw ConfigError("control.allowed_uids", "= " + std::to_string(u) + " (not a uid)");
+  for (auto g : c.allowed_gids)
+    if (g < 0 || g > 0x7fffffff)
+      throw ConfigError("control.allowed_gids", "= " + std::to_string(g) + " (not a gid)");
   if (c.socket.size() >= 108)
     throw ConfigError("control.socket", "= \"" + c.socket + "\" (longer than 107 bytes)");
 }
@@ -379,7 +394,8 @@ DaemonConfig ParseDaemonConfig(const std::string& text, const std::string& origi
     if (!t.Get("controller_file", d.controller_path))
       throw ConfigError("controller_file", "missing (path of the controller file to run)");
     d.controller_path = Resolve(base_dir, d.controller_path);
-    d.controller_text = ReadFile(d.controller_path, "controller_file");
+    d.controller_text =
+        ReadRegularFile(d.controller_path, "controller_file", kMaxControllerFileBytes);
     Prefixed("controller_file: ",
              [&] { d.controller = ParseControllerFile(d.controller_text, d.controller_path); });
 
@@ -397,7 +413,11 @@ DaemonConfig ParseDaemonConfig(const std::string& text, const std::string& origi
     d.supervisor.sample_time_s = d.rt.period_s;
     ParseSupervisor(t.Sub("supervisor"), d.supervisor, d.controller.controller.u_max_V);
     ParseLog(t.Sub("log"), d.log, base_dir);
-    ParseControl(t.Sub("control"), d.control, d.log, base_dir);
+    const auto slash = d.controller_path.rfind('/');
+    ParseControl(
+        t.Sub("control"), d.control, d.log,
+        slash == std::string::npos || slash == 0 ? "/" : d.controller_path.substr(0, slash),
+        base_dir);
 
     Table sim = t.Sub("sim");
     Table udp = t.Sub("udp");
@@ -440,13 +460,11 @@ DaemonConfig ParseDaemonConfig(const std::string& text, const std::string& origi
 }
 
 DaemonConfig LoadDaemonConfig(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path, "cannot be opened");
-  std::ostringstream os;
-  os << in.rdbuf();
+  // A regular file of at most 1 MiB (a FIFO or /dev/zero as the config is refused, not read).
+  const std::string text = ReadRegularFile(path, "config", kMaxControllerFileBytes);
   const auto slash = path.rfind('/');
   const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash);
-  return ParseDaemonConfig(os.str(), path, dir.empty() ? "/" : dir);
+  return ParseDaemonConfig(text, path, dir.empty() ? "/" : dir);
 }
 
 bool DrivesRealHardware(const DaemonConfig& c) {
