@@ -26,6 +26,7 @@
 #include "ident/fit_options.hpp"
 #include "ident/fit_parameter.hpp"
 #include "ident/fit_result.hpp"
+#include "ident/solver_log.hpp"
 
 namespace activeseat::ident_detail {
 
@@ -205,12 +206,79 @@ bool EvaluateModel(const Model& model, const std::vector<FitParameter>& params,
   return true;
 }
 
+/// Durbin–Watson statistic and lag-l autocorrelations (l = 0..max_lag) of residuals r stacked
+/// by records of `sizes`, pooled within records.
+struct ResidualCorrelation {
+  double durbin_watson = NAN;
+  std::vector<double> rho;  // rho[l], rho[0] = 1
+};
+
+inline ResidualCorrelation CorrelationOf(const std::vector<double>& r, const std::vector<int>& sizes,
+                                         int max_lag) {
+  ResidualCorrelation out;
+  double ss = 0.0, diff = 0.0;
+  std::vector<double> acov(max_lag + 1, 0.0);
+  int row = 0;
+  for (int n : sizes) {
+    for (int k = 0; k < n; ++k) {
+      ss += r[row + k] * r[row + k];
+      if (k > 0) diff += (r[row + k] - r[row + k - 1]) * (r[row + k] - r[row + k - 1]);
+      for (int l = 0; l <= max_lag && l <= k; ++l) acov[l] += r[row + k] * r[row + k - l];
+    }
+    row += n;
+  }
+  if (!(ss > 0.0)) return out;
+  out.durbin_watson = diff / ss;
+  for (double a : acov) out.rho.push_back(a / ss);
+  return out;
+}
+
+/// The automatic HAC lag of FitOptions::hac_lag.
+inline int AutomaticHacLag(const std::vector<double>& rho, int shortest) {
+  const int nw = static_cast<int>(std::floor(4.0 * std::pow(shortest / 100.0, 2.0 / 9.0)));
+  int first = static_cast<int>(rho.size());
+  for (std::size_t l = 1; l < rho.size(); ++l)
+    if (std::abs(rho[l]) < 0.1) {
+      first = static_cast<int>(l);
+      break;
+    }
+  return std::max(1, std::min(std::max(2 * first, nw), std::max(1, shortest / 10)));
+}
+
+/// Newey–West sandwich covariance of the free parameters (physical units) from the Jacobian
+/// `jac` (physical units) and residuals `r`, stacked by records of `sizes`.
+inline Eigen::MatrixXd SandwichCovariance(const Eigen::MatrixXd& jac, const std::vector<double>& r,
+                                          const std::vector<int>& sizes, int lag) {
+  const int nf = static_cast<int>(jac.cols());
+  Eigen::VectorXd norms = jac.colwise().norm();
+  for (int j = 0; j < nf; ++j)
+    if (!(norms(j) > 0.0)) norms(j) = 1.0;
+  const Eigen::MatrixXd jn = jac * norms.cwiseInverse().asDiagonal();
+  const Eigen::MatrixXd bread = (jn.transpose() * jn).ldlt().solve(Eigen::MatrixXd::Identity(nf, nf));
+  Eigen::MatrixXd meat = Eigen::MatrixXd::Zero(nf, nf);
+  int row = 0;
+  for (int n : sizes) {
+    Eigen::MatrixXd g(n, nf);
+    for (int k = 0; k < n; ++k) g.row(k) = jn.row(row + k) * r[row + k];
+    meat += g.transpose() * g;
+    for (int l = 1; l <= lag && l < n; ++l) {
+      const double w = 1.0 - static_cast<double>(l) / (lag + 1);
+      const Eigen::MatrixXd c = g.bottomRows(n - l).transpose() * g.topRows(n - l);
+      meat += w * (c + c.transpose());
+    }
+    row += n;
+  }
+  const Eigen::MatrixXd cn = bread * meat * bread;
+  return norms.cwiseInverse().asDiagonal() * cn * norms.cwiseInverse().asDiagonal();
+}
+
 /// Multi-start Levenberg–Marquardt fit of `model` (and metrics on `validation`, may be null),
 /// with bounds, the robust loss, ceres::Covariance and the identifiability check.
 template <class Model>
 FitResult RunFit(const Model& model, const Model* validation, std::vector<FitParameter> params,
                  const FitOptions& options, const std::string& model_name) {
   const auto t0 = std::chrono::steady_clock::now();
+  const SolverLogCapture solver_log;
   FitResult res;
   res.model = model_name;
   const std::vector<int> free = FreeIndices(params);
@@ -302,6 +370,7 @@ FitResult RunFit(const Model& model, const Model* validation, std::vector<FitPar
       res.iterations = static_cast<int>(summary.iterations.size()) - 1;
     } else if (!usable) {
       last_failure = summary.message;
+      ++res.failed_starts;
     }
     if (options.progress) options.progress(s + 1, num, best_cost);
   }
@@ -319,6 +388,11 @@ FitResult RunFit(const Model& model, const Model* validation, std::vector<FitPar
   }
 
   auto finish = [&](FitResult& r) {
+    r.solver_log = solver_log.Lines();
+    if (r.classic_std_errors.empty()) r.classic_std_errors = r.std_errors;
+    if (r.failed_starts > 0 && r.status != FitStatus::kFailed)
+      r.message += " (" + std::to_string(r.failed_starts) + " of " +
+                   std::to_string(r.num_starts) + " starts failed)";
     r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return r;
   };
@@ -344,6 +418,16 @@ FitResult RunFit(const Model& model, const Model* validation, std::vector<FitPar
   res.fit_r2 = fm.r2;
   const double sigma2 = fm.sum_sq / std::max(1, total - nf);
   res.residual_std = std::sqrt(sigma2);
+  std::vector<int> sizes;
+  int shortest = total;
+  for (int b = 0; b < model.NumBlocks(); ++b) {
+    sizes.push_back(model.BlockSize(b));
+    shortest = std::min(shortest, model.BlockSize(b));
+  }
+  const ResidualCorrelation rc_res = CorrelationOf(r, sizes, std::max(1, shortest / 10));
+  res.durbin_watson = rc_res.durbin_watson;
+  res.residual_lag1 = rc_res.rho.size() > 1 ? rc_res.rho[1] : NAN;
+  res.residuals_autocorrelated = std::abs(res.residual_lag1) > 0.5;
   res.validation_nrmse = NAN;
   res.validation_r2 = NAN;
   if (validation) {
@@ -371,11 +455,20 @@ FitResult RunFit(const Model& model, const Model* validation, std::vector<FitPar
       best_term == ceres::CONVERGENCE ? "converged" : "hit the iteration limit";
   auto not_identifiable = [&](const std::string& why) {
     res.status = FitStatus::kNotIdentifiable;
+    // Parameter j is flagged when its relative standard-error factor
+    // √(Σ_q V_jq²/s_q²) (s_q = σ_q/σ_max of the normalised Jacobian) exceeds
+    // 1/identifiability_rcond: every parameter with a share in a near-null direction, not only
+    // the largest components.
     std::vector<bool> flagged(nf, false);
-    for (int q = 0; q < nf; ++q) {
-      if (sv(0) > 0.0 && sv(q) / sv(0) >= options.identifiability_rcond) continue;
-      for (int j = 0; j < nf; ++j)
-        if (std::abs(svd.matrixV()(j, q)) > 0.1) flagged[j] = true;
+    for (int j = 0; j < nf; ++j) {
+      double factor = 0.0;
+      for (int q = 0; q < nf; ++q) {
+        const double sq = sv(0) > 0.0 ? sv(q) / sv(0) : 0.0;
+        const double v = svd.matrixV()(j, q);
+        if (v == 0.0) continue;
+        factor = sq > 0.0 ? factor + v * v / (sq * sq) : INFINITY;
+      }
+      if (!(std::sqrt(factor) * options.identifiability_rcond < 1.0)) flagged[j] = true;
     }
     for (int j = 0; j < nf; ++j)
       if (!(norms(j) > 0.0)) flagged[j] = true;
@@ -421,6 +514,13 @@ FitResult RunFit(const Model& model, const Model* validation, std::vector<FitPar
   for (int a = 0; a < nf; ++a)
     for (int b = 0; b < nf; ++b)
       res.covariance(a, b) = sigma2 * c_theta(a, b) * params[free[a]].scale * params[free[b]].scale;
+  res.classic_std_errors.assign(params.size(), 0.0);
+  for (int a = 0; a < nf; ++a) res.classic_std_errors[free[a]] = std::sqrt(res.covariance(a, a));
+  if (options.std_errors == StdErrorKind::kSandwich) {
+    res.std_error_method = "sandwich";
+    res.hac_lag = options.hac_lag > 0 ? options.hac_lag : AutomaticHacLag(rc_res.rho, shortest);
+    res.covariance = SandwichCovariance(jac, r, sizes, res.hac_lag);
+  }
   res.correlation.resize(nf, nf);
   for (int a = 0; a < nf; ++a) {
     res.std_errors[free[a]] = std::sqrt(res.covariance(a, a));
@@ -436,6 +536,17 @@ FitResult RunFit(const Model& model, const Model* validation, std::vector<FitPar
     res.status = FitStatus::kNoConvergence;
     res.message = "the best start " + term + " (" + std::to_string(options.max_iterations) +
                   " iterations); values are the last iterate";
+  }
+  if (res.residuals_autocorrelated) {
+    std::ostringstream w;
+    w.precision(3);
+    w << "; the residuals are strongly autocorrelated (lag-1 " << res.residual_lag1
+      << ", Durbin–Watson " << res.durbin_watson << ")"
+      << (res.std_error_method == "classic"
+              ? ": the classic standard errors are too small (use the sandwich ones), and "
+                "the model or its input interpolation may miss part of the data"
+              : ": the model or its input interpolation may miss part of the data");
+    res.message += w.str();
   }
   return finish(res);
 }

@@ -12,6 +12,14 @@ namespace activeseat {
 /// inside the residual, so the Gauss–Newton model is that of the reweighted problem.
 enum class LossKind : int { kTrivial = 0, kHuber = 1, kCauchy = 2 };
 
+/// How FitResult::std_errors and the covariance are estimated.
+///  - kClassic: σ̂²·(JᵀJ)⁻¹ (ceres::Covariance), right for white residuals;
+///  - kSandwich: the heteroskedasticity- and autocorrelation-consistent (Newey–West) sandwich
+///    (JᵀJ)⁻¹·(Σ_l w_l Σ_k g_k g_{k−l}ᵀ)·(JᵀJ)⁻¹ with g_k = J_kᵀ·r_k, Bartlett weights
+///    w_l = 1 − |l|/(L + 1) up to lag L = FitOptions::hac_lag, within each record. Honest when
+///    the residuals are correlated (unmodelled dynamics, filtered sensor noise).
+enum class StdErrorKind : int { kClassic = 0, kSandwich = 1 };
+
 /// Progress report after each start of a multi-start fit: starts done, starts in total and the
 /// best cost so far. Called on the fitting thread.
 using FitProgressCallback = std::function<void(int done, int total, double best_cost)>;
@@ -38,6 +46,11 @@ struct FitOptions {
   /// combination is determined 10⁶ times worse than the best one.
   double identifiability_rcond = 1e-6;
   FitProgressCallback progress;  ///< optional, see FitProgressCallback
+  StdErrorKind std_errors = StdErrorKind::kClassic;  ///< see StdErrorKind
+  /// L of the sandwich, >= 0; 0 = automatic: twice the first lag at which the pooled residual
+  /// autocorrelation falls below 0.1, at least the Newey–West rule ⌊4·(N/100)^(2/9)⌋, at most
+  /// N/10 (N: samples of the shortest record).
+  int hac_lag = 0;
 };
 
 /// Throws ConfigError("options.<field>", ...) for an invalid option.

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -27,9 +28,15 @@ struct FitResult {
   std::string model;               ///< "component" or "plant_1dof"
   std::vector<std::string> names;  ///< all parameters, in the model's order
   std::vector<double> values;      ///< fitted (or fixed) values; NaN where not identifiable
-  /// Standard errors √diag(σ̂²·(JᵀJ)⁻¹) from ceres::Covariance, with σ̂² = Σr²/(N − p) [unit of
-  /// the name]; 0 for fixed parameters, NaN when not identifiable.
+  /// Standard errors [unit of the name] by FitOptions::std_errors: √diag(σ̂²·(JᵀJ)⁻¹) from
+  /// ceres::Covariance, with σ̂² = Σr²/(N − p), or the sandwich; 0 for fixed parameters, NaN
+  /// when not identifiable.
   std::vector<double> std_errors;
+  /// The classic √diag(σ̂²·(JᵀJ)⁻¹) whatever FitOptions::std_errors (equal to std_errors for
+  /// kClassic).
+  std::vector<double> classic_std_errors;
+  std::string std_error_method = "classic";  ///< "classic" or "sandwich"
+  int hac_lag = 0;                           ///< L used by the sandwich (0 for classic)
   std::vector<bool> fixed;              ///< true for parameters held fixed
   std::vector<std::string> free_names;  ///< the fitted parameters
   Eigen::MatrixXd covariance;   ///< over free_names [units of the names]; empty if not known
@@ -44,6 +51,16 @@ struct FitResult {
   double validation_nrmse = 0.0;  ///< the same on the validation records; NaN if none given
   double validation_r2 = 0.0;
   double jacobian_rcond = 0.0;  ///< σ_min/σ_max of the column-normalised Jacobian [-]
+  /// Durbin–Watson statistic of the fit residuals, Σ(r_k − r_{k−1})²/Σr_k² within records
+  /// (≈ 2 for white residuals, → 0 for strongly positively correlated ones) [-].
+  double durbin_watson = NAN;
+  double residual_lag1 = NAN;  ///< lag-1 autocorrelation of the residuals, within records [-]
+  /// True when |residual_lag1| > 0.5 (Durbin–Watson < 1): the classic standard errors are then
+  /// too small; use StdErrorKind::kSandwich or a richer model (see `message`).
+  bool residuals_autocorrelated = false;
+  int failed_starts = 0;  ///< starts whose solve failed (e.g. non-finite model output)
+  /// Ceres/glog lines logged during the fit ("WARNING: ..."), kept off stderr.
+  std::vector<std::string> solver_log;
   int num_residuals = 0;        ///< N, samples of the fit data
   int iterations = 0;           ///< Levenberg–Marquardt iterations of the winning start
   int total_iterations = 0;     ///< over all starts
