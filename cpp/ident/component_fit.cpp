@@ -89,33 +89,37 @@ void ValidateConfig(const ComponentFitConfig& c) {
                       "= " + std::to_string(c.rate_half_window) + " (must be 1..1000)");
 }
 
+// `for_fit`: the record must have a varying force and motion (a prediction needs no force and
+// takes any motion).
 PreparedComponent Prepare(const ComponentRecord& r, const std::string& field,
-                          const ComponentFitConfig& c) {
+                          const ComponentFitConfig& c, bool for_fit = true) {
   RequireLoggedTime(field + ".time_s", r.time_s, kMinRecordSamples, true);
   const std::size_t n = r.time_s.size();
   RequireLoggedSignal(field + ".deformation_m", r.deformation_m, n);
-  RequireLoggedSignal(field + ".force_N", r.force_N, n);
+  if (for_fit || !r.force_N.empty()) RequireLoggedSignal(field + ".force_N", r.force_N, n);
   if (!r.deformation_rate_m_per_s.empty())
     RequireLoggedSignal(field + ".deformation_rate_m_per_s", r.deformation_rate_m_per_s, n);
-  RequireVaryingSignal(field + ".deformation_m", r.deformation_m);
-  RequireVaryingSignal(field + ".force_N", r.force_N);
+  if (for_fit) {
+    RequireVaryingSignal(field + ".deformation_m", r.deformation_m);
+    RequireVaryingSignal(field + ".force_N", r.force_N);
+  }
   PreparedComponent p;
   p.time = r.time_s;
   p.x = r.deformation_m;
-  p.force = r.force_N;
+  p.force = r.force_N.empty() ? std::vector<double>(n, 0.0) : r.force_N;
   p.rate = r.deformation_rate_m_per_s.empty()
                ? SmoothedDerivative(r.time_s, r.deformation_m, c.rate_half_window)
                : r.deformation_rate_m_per_s;
-  RequireVaryingSignal(field + ".deformation_rate_m_per_s", p.rate);
+  if (for_fit) RequireVaryingSignal(field + ".deformation_rate_m_per_s", p.rate);
   p.rate_fine = FineGrid(p.rate, 2 * c.substeps);
   return p;
 }
 
 ComponentModel MakeModel(const std::vector<ComponentRecord>& recs, const std::string& field,
-                         const ComponentFitConfig& c) {
+                         const ComponentFitConfig& c, bool for_fit = true) {
   std::vector<PreparedComponent> prepared;
   for (std::size_t i = 0; i < recs.size(); ++i)
-    prepared.push_back(Prepare(recs[i], field + "[" + std::to_string(i) + "]", c));
+    prepared.push_back(Prepare(recs[i], field + "[" + std::to_string(i) + "]", c, for_fit));
   return ComponentModel(std::move(prepared), c.substeps, !c.parameters[kN].fixed);
 }
 
@@ -154,7 +158,7 @@ ComponentPrediction PredictComponent(const ComponentRecord& record,
                                      const std::vector<double>& values) {
   ValidateConfig(config);
   RequireParameterValues(values, config.parameters);
-  const ComponentModel model = MakeModel({record}, "record", config);
+  const ComponentModel model = MakeModel({record}, "record", config, false);
   const int n = model.BlockSize(0);
   ComponentPrediction out;
   out.force_N.assign(n, NAN);

@@ -73,7 +73,8 @@ FitResult FitComponent(const std::vector<ComponentRecord>& fit,
                        const std::vector<ComponentRecord>& validation,
                        const ComponentFitConfig& config, const FitOptions& options);
 
-/// Evaluates the model along `record` at `values` (one per config.parameters entry).
+/// Evaluates the model along `record` at `values` (one per config.parameters entry). The record
+/// needs no force (force_N may be empty) and its motion may be constant.
 ComponentPrediction PredictComponent(const ComponentRecord& record,
                                      const ComponentFitConfig& config,
                                      const std::vector<double>& values);

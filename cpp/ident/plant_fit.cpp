@@ -8,7 +8,7 @@
 #include "common/config_error.hpp"
 #include "ident/bouc_wen_step.hpp"
 #include "ident/ceres_fit.hpp"
-#include "ident/fine_grid.hpp"
+#include "ident/input_interpolation.hpp"
 #include "ident/record_checks.hpp"
 #include "plant/plant_params.hpp"
 #include "plant/scissor.hpp"
@@ -60,73 +60,118 @@ std::vector<FitParameter> WithSuspension(std::vector<FitParameter> leading) {
 
 constexpr int kMinRecordSamples = 8;
 
+// A record prepared for the models: inputs on the RK4 sub-grid (InterpolateInput, 2·substeps + 1
+// points per interval; empty = absent), the measured output from sample `skip` on (the cost).
 struct PreparedPlant {
-  std::vector<double> time, x, command, accel_fine;  // empty command/accel_fine = absent
+  std::vector<double> time, x, command_fine, accel_fine;
+  double step = 0.0;   // mean sample step [s]
+  int skip = 0;        // samples left out of the cost
+  bool periodic = false;
 };
 
 // Integrates dynamics with state s[N] (s[0] = x, s[1] = ẋ, s[N − 1] = z) along record `r`
-// from `s`: `substeps` classical RK4 steps per sample interval, ẍ_b between samples from the
-// fine grid, u = command zero-order held and scaled by k_u. `rhs(y, force_u, accel, dy)`.
-// Writes x, ẋ, z at every sample; false as soon as x or z is not finite.
+// from `s`: `substeps` classical RK4 steps per sample interval, u and ẍ_b at the stages from the
+// fine grids, u scaled by k_u; for a periodic record one extra period first.
+// `rhs(y, force_u, accel, dy)`. Writes x, ẋ, z at every sample from r.skip on (index k − skip);
+// false as soon as x or z is not finite.
 template <int N, class T, class Rhs>
 bool IntegrateRecord(const PreparedPlant& r, int substeps, const T& ku, T* s, const Rhs& rhs,
                      T* x_out, T* v_out, T* z_out) {
   const int n = static_cast<int>(r.time.size());
-  const int p_fine = 2 * substeps;
-  for (int k = 0; k < n; ++k) {
-    x_out[k] = s[0];
-    if (v_out) v_out[k] = s[1];
-    if (z_out) z_out[k] = s[N - 1];
-    if (!std::isfinite(ident_detail::ScalarOf(s[0])) ||
-        !std::isfinite(ident_detail::ScalarOf(s[N - 1])))
-      return false;
-    if (k + 1 == n) break;
-    const double h = (r.time[k + 1] - r.time[k]) / substeps;
-    const T force_u = r.command.empty() ? T(0.0) : ku * r.command[k];
+  const int stride = 2 * substeps + 1;
+  auto finite = [&]() {
+    return std::isfinite(ident_detail::ScalarOf(s[0])) &&
+           std::isfinite(ident_detail::ScalarOf(s[N - 1]));
+  };
+  auto interval = [&](int k) {
+    const double h = (k + 1 < n ? r.time[k + 1] - r.time[k] : r.step) / substeps;
+    const double* cf =
+        r.command_fine.empty() ? nullptr : r.command_fine.data() + static_cast<std::size_t>(k) * stride;
     const double* af =
-        r.accel_fine.empty() ? nullptr : r.accel_fine.data() + static_cast<std::size_t>(k) * p_fine;
+        r.accel_fine.empty() ? nullptr : r.accel_fine.data() + static_cast<std::size_t>(k) * stride;
     for (int j = 0; j < substeps; ++j) {
       const double a0 = af ? af[2 * j] : 0.0, am = af ? af[2 * j + 1] : 0.0,
                    a1 = af ? af[2 * j + 2] : 0.0;
+      const T u0 = cf ? T(ku * cf[2 * j]) : T(0.0), um = cf ? T(ku * cf[2 * j + 1]) : T(0.0),
+              u1 = cf ? T(ku * cf[2 * j + 2]) : T(0.0);
       T k1[N], k2[N], k3[N], k4[N], y[N];
-      rhs(s, force_u, a0, k1);
+      rhs(s, u0, a0, k1);
       for (int i = 0; i < N; ++i) y[i] = s[i] + (0.5 * h) * k1[i];
-      rhs(y, force_u, am, k2);
+      rhs(y, um, am, k2);
       for (int i = 0; i < N; ++i) y[i] = s[i] + (0.5 * h) * k2[i];
-      rhs(y, force_u, am, k3);
+      rhs(y, um, am, k3);
       for (int i = 0; i < N; ++i) y[i] = s[i] + h * k3[i];
-      rhs(y, force_u, a1, k4);
+      rhs(y, u1, a1, k4);
       for (int i = 0; i < N; ++i)
         s[i] = s[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     }
+  };
+  if (r.periodic) {
+    for (int k = 0; k < n; ++k) {
+      if (!finite()) return false;
+      interval(k);
+    }
+  }
+  for (int k = 0; k < n; ++k) {
+    if (k >= r.skip) {
+      x_out[k - r.skip] = s[0];
+      if (v_out) v_out[k - r.skip] = s[1];
+      if (z_out) z_out[k - r.skip] = s[N - 1];
+    }
+    if (!finite()) return false;
+    if (k + 1 == n) break;
+    interval(k);
   }
   return true;
 }
 
 // What both plant models hold: the prepared records and the switches of the dynamics. The
-// output of block b is the deformation x̂ along record b.
+// output of block b is the deformation x̂ along record b from its sample `skip` on.
 class PlantRecords {
  public:
-  // With `fitted_x0`, record b starts from x = p[<parameter count> + b] (a fitted nuisance
-  // parameter), otherwise from its first measured sample.
+  // With `state_stride` > 0, record b starts from x0 = p[first_state + b·stride] (fitted
+  // nuisance parameters), then ẋ0 and z0 when the stride is 3; otherwise from `initial`.
   PlantRecords(std::vector<PreparedPlant> recs, int substeps, bool n_free, bool bouc_wen,
-               bool fitted_x0)
+               int first_state, int state_stride, const PlantInitialState& initial = {})
       : recs_(std::move(recs)),
         substeps_(substeps),
         n_free_(n_free),
         bouc_wen_(bouc_wen),
-        fitted_x0_(fitted_x0) {}
+        first_state_(first_state),
+        stride_(state_stride),
+        initial_(initial) {
+    for (auto& r : recs_) measured_.emplace_back(r.x.begin() + r.skip, r.x.end());
+  }
 
   int NumBlocks() const { return static_cast<int>(recs_.size()); }
-  int BlockSize(int b) const { return static_cast<int>(recs_[b].time.size()); }
-  const std::vector<double>& Measured(int b) const { return recs_[b].x; }
+  int BlockSize(int b) const { return static_cast<int>(recs_[b].time.size()) - recs_[b].skip; }
+  const std::vector<double>& Measured(int b) const { return measured_[b]; }
 
  protected:
+  // x0, ẋ0, z0 of record b.
+  template <class T>
+  void InitialState(int b, const T* p, T* x0, T* v0, T* z0) const {
+    const PreparedPlant& r = recs_[b];
+    if (stride_ > 0) {
+      const T* q = p + first_state_ + b * stride_;
+      *x0 = q[0];
+      *v0 = stride_ > 1 ? q[1] : T(0.0);
+      *z0 = stride_ > 2 ? q[2] : T(0.0);
+      return;
+    }
+    *x0 = T(std::isnan(initial_.x0_m) ? r.x[0] : initial_.x0_m);
+    *v0 = T(initial_.v0_m_per_s);
+    *z0 = T(initial_.z0_m);
+  }
+
   std::vector<PreparedPlant> recs_;
+  std::vector<std::vector<double>> measured_;
   int substeps_;
   bool n_free_;
   bool bouc_wen_;
-  bool fitted_x0_;
+  int first_state_;
+  int stride_;
+  PlantInitialState initial_;
 };
 
 // ---- 1-DOF ------------------------------------------------------------------------------------
@@ -145,7 +190,8 @@ class PlantModel : public PlantRecords {
     const PreparedPlant& r = recs_[b];
     const T* q = p + kOffset;
     const T inv_m = T(1.0) / p[kM];
-    T s[3] = {fitted_x0_ ? p[kCount + b] : T(r.x[0]), T(0.0), T(0.0)};
+    T s[3];
+    InitialState(b, p, &s[0], &s[1], &s[2]);
     return IntegrateRecord<3>(
         r, substeps_, q[kKu], s,
         [&](const T* y, const T& force_u, double accel, T* d) {
@@ -169,7 +215,7 @@ class PlantModel : public PlantRecords {
 
 enum Plant2DofIndex : int { kMs = 0, kMd, kKd, kCd };
 
-// State [x, ẋ, y, ẏ, z]; the record starts at rest with y = 0.
+// State [x, ẋ, y, ẏ, z]; the cushion starts at rest (y = ẏ = 0).
 class Plant2DofModel : public PlantRecords {
  public:
   static constexpr int kOffset = 4;
@@ -180,7 +226,8 @@ class Plant2DofModel : public PlantRecords {
   bool Predict(int b, const T* p, T* x_out, T* v_out = nullptr, T* z_out = nullptr) const {
     const PreparedPlant& r = recs_[b];
     const T* q = p + kOffset;
-    T s[5] = {fitted_x0_ ? p[kCount + b] : T(r.x[0]), T(0.0), T(0.0), T(0.0), T(0.0)};
+    T s[5] = {T(0.0), T(0.0), T(0.0), T(0.0), T(0.0)};
+    InitialState(b, p, &s[0], &s[1], &s[4]);
     return IntegrateRecord<5>(
         r, substeps_, q[kKu], s,
         [&](const T* y, const T& force_u, double accel, T* d) {
@@ -218,6 +265,8 @@ void ValidatePlantConfig(const Config& c, const std::vector<FitParameter>& refer
   if (n.value < 1.0 || (!n.fixed && n.lower < 1.0))
     throw ConfigError("config.parameters.n", "must be >= 1 (value and lower bound)");
   RequireSubsteps("config.substeps", c.substeps);
+  if (!(c.skip_s >= 0.0) || !std::isfinite(c.skip_s))
+    throw ConfigError("config.skip_s", "= " + FormatValue(c.skip_s) + " (must be finite, >= 0)");
 }
 
 void ValidateConfig(const Plant1DofConfig& c) {
@@ -249,49 +298,96 @@ std::vector<FitParameter> EffectiveParameters(const Config& c, bool any_command)
   return p;
 }
 
-PreparedPlant Prepare(const PlantRecord& r, const std::string& field, int substeps) {
+// `for_fit`: the record must have a varying measured deformation and varying inputs (a
+// simulation takes any inputs, and no deformation).
+template <class Config>
+PreparedPlant Prepare(const PlantRecord& r, const std::string& field, const Config& c,
+                      bool for_fit) {
   RequireLoggedTime(field + ".time_s", r.time_s, kMinRecordSamples, true);
   const std::size_t n = r.time_s.size();
-  RequireLoggedSignal(field + ".deformation_m", r.deformation_m, n);
-  RequireVaryingSignal(field + ".deformation_m", r.deformation_m);
-  if (r.command_V.empty() && r.platform_acceleration_m_per_s2.empty())
-    throw ConfigError(field, "has neither command_V nor platform_acceleration_m_per_s2 (no input)");
   PreparedPlant p;
   p.time = r.time_s;
-  p.x = r.deformation_m;
+  p.step = (r.time_s.back() - r.time_s.front()) / static_cast<double>(n - 1);
+  p.periodic = c.periodic;
+  if (for_fit || !r.deformation_m.empty()) {
+    RequireLoggedSignal(field + ".deformation_m", r.deformation_m, n);
+    if (for_fit) RequireVaryingSignal(field + ".deformation_m", r.deformation_m);
+    p.x = r.deformation_m;
+  } else {
+    p.x.assign(n, 0.0);
+  }
+  if (for_fit && r.command_V.empty() && r.platform_acceleration_m_per_s2.empty())
+    throw ConfigError(field, "has neither command_V nor platform_acceleration_m_per_s2 (no input)");
+  const int points = 2 * c.substeps;
   if (!r.command_V.empty()) {
     RequireLoggedSignal(field + ".command_V", r.command_V, n);
-    RequireVaryingSignal(field + ".command_V", r.command_V);
-    p.command = r.command_V;
+    if (for_fit) RequireVaryingSignal(field + ".command_V", r.command_V);
+    p.command_fine = InterpolateInput(r.command_V, r.command_interpolation, points, c.periodic,
+                                      field + ".command_interpolation");
   }
   if (!r.platform_acceleration_m_per_s2.empty()) {
     RequireLoggedSignal(field + ".platform_acceleration_m_per_s2", r.platform_acceleration_m_per_s2,
                         n);
-    RequireVaryingSignal(field + ".platform_acceleration_m_per_s2",
-                         r.platform_acceleration_m_per_s2);
-    p.accel_fine = FineGrid(r.platform_acceleration_m_per_s2, 2 * substeps);
+    if (for_fit)
+      RequireVaryingSignal(field + ".platform_acceleration_m_per_s2",
+                           r.platform_acceleration_m_per_s2);
+    p.accel_fine =
+        InterpolateInput(r.platform_acceleration_m_per_s2, r.platform_acceleration_interpolation,
+                         points, c.periodic, field + ".platform_acceleration_interpolation");
+  }
+  if (for_fit) {
+    p.skip = static_cast<int>(std::ceil(c.skip_s / p.step - 1e-9));
+    if (static_cast<std::size_t>(p.skip) + kMinRecordSamples > n)
+      throw ConfigError("config.skip_s", "= " + FormatValue(c.skip_s) + " s leaves " +
+                                             std::to_string(static_cast<long>(n) - p.skip) +
+                                             " samples of " + field + " (need >= " +
+                                             std::to_string(kMinRecordSamples) + ")");
   }
   return p;
 }
 
-template <class Model, class Config>
-Model MakeModel(const std::vector<PlantRecord>& recs, const std::string& field, const Config& c,
-                const std::vector<FitParameter>& eff, bool fitted_x0 = false) {
-  std::vector<PreparedPlant> prepared;
-  for (std::size_t i = 0; i < recs.size(); ++i)
-    prepared.push_back(Prepare(recs[i], field + "[" + std::to_string(i) + "]", c.substeps));
-  return Model(std::move(prepared), c.substeps, !eff[Model::kOffset + kN].fixed, c.terms.bouc_wen,
-               fitted_x0);
+// Nuisance parameters per fit record: 1 (x0) or 3 (x0, ẋ0, z0).
+template <class Config>
+int StateStride(const Config& c) {
+  return c.estimate_initial_state ? 3 : 1;
 }
 
-// One nuisance parameter x0_m[b] per fit record: its initial deformation, started at the first
-// measured sample, free unless config.estimate_initial_deformation is false.
-void AppendInitialDeformations(const std::vector<PlantRecord>& recs, bool estimate,
-                               std::vector<FitParameter>* params) {
+template <class Model, class Config>
+Model MakeModel(const std::vector<PlantRecord>& recs, const std::string& field, const Config& c,
+                const std::vector<FitParameter>& eff, bool for_fit, int state_stride,
+                const PlantInitialState& initial = {}) {
+  std::vector<PreparedPlant> prepared;
+  for (std::size_t i = 0; i < recs.size(); ++i)
+    prepared.push_back(Prepare(recs[i], field + "[" + std::to_string(i) + "]", c, for_fit));
+  return Model(std::move(prepared), c.substeps, !eff[Model::kOffset + kN].fixed, c.terms.bouc_wen,
+               Model::kCount, state_stride, initial);
+}
+
+// The nuisance parameters of every fit record b: x0_m[b] (started at the first measured sample,
+// free unless estimate_initial_deformation is false) and, with estimate_initial_state,
+// v0_m_per_s[b] (started at the finite difference of the first samples) and z0_m[b] (at 0).
+template <class Config>
+void AppendInitialState(const std::vector<PlantRecord>& recs, const Config& c,
+                        std::vector<FitParameter>* params) {
   for (std::size_t b = 0; b < recs.size(); ++b) {
-    const double x0 = recs[b].deformation_m[0];
-    params->push_back(MakeFitParameter("x0_m[" + std::to_string(b) + "]", x0, -1.0, 1.0, !estimate,
-                                       1e-3, x0, x0));
+    const auto& x = recs[b].deformation_m;
+    const auto& t = recs[b].time_s;
+    const std::string tag = "[" + std::to_string(b) + "]";
+    const double x0 = x[0];
+    double span = 0.0;
+    for (double v : x) span = std::max(span, std::abs(v - x0));
+    const double xs = std::max(span, 1e-6);
+    params->push_back(MakeFitParameter("x0_m" + tag, x0, -1.0, 1.0,
+                                       !c.estimate_initial_deformation, std::max(1e-3, xs), x0,
+                                       x0));
+    if (!c.estimate_initial_state) continue;
+    const double v0 = (-3.0 * x[0] + 4.0 * x[1] - x[2]) / (t[2] - t[0]);
+    const double vs = std::max(xs / (t.back() - t.front()), std::abs(v0));
+    params->push_back(MakeFitParameter("v0_m_per_s" + tag, std::clamp(v0, -10.0, 10.0), -10.0,
+                                       10.0, false, vs, v0, v0));
+    // Without the Bouc–Wen term z0 has no effect: held at 0.
+    params->push_back(
+        MakeFitParameter("z0_m" + tag, 0.0, -1.0, 1.0, !c.terms.bouc_wen, xs, 0.0, 0.0));
   }
 }
 
@@ -308,12 +404,12 @@ FitResult FitPlant(const std::vector<PlantRecord>& fit, const std::vector<PlantR
   Validate(options);
   if (fit.empty()) throw ConfigError("fit", "no record given");
   auto eff = EffectiveParameters<Model>(config, AnyCommand(fit));
-  const Model model = MakeModel<Model>(fit, "fit", config, eff, true);
-  AppendInitialDeformations(fit, config.estimate_initial_deformation, &eff);
+  const Model model = MakeModel<Model>(fit, "fit", config, eff, true, StateStride(config));
+  AppendInitialState(fit, config, &eff);
   return ident_detail::RunFitWithValidation(
       model, validation,
       [&](const std::vector<PlantRecord>& v) {
-        return MakeModel<Model>(v, "validation", config, eff);
+        return MakeModel<Model>(v, "validation", config, eff, true, 0);
       },
       eff, options, name);
 }
@@ -321,11 +417,15 @@ FitResult FitPlant(const std::vector<PlantRecord>& fit, const std::vector<PlantR
 // A term switched off (Plant1DofTerms, or f_c / α fixed at 0) is zero whatever `values` says.
 template <class Model, class Config>
 Plant1DofPrediction SimulatePlant(const PlantRecord& record, const Config& config,
-                                  const std::vector<double>& values) {
+                                  const std::vector<double>& values,
+                                  const PlantInitialState& initial) {
   ValidateConfig(config);
   RequireParameterValues(values, config.parameters);
+  for (double v : {initial.v0_m_per_s, initial.z0_m})
+    if (!std::isfinite(v)) throw ConfigError("initial", "v0 and z0 must be finite");
+  if (std::isinf(initial.x0_m)) throw ConfigError("initial.x0_m", "must be finite (or NaN)");
   const auto eff = EffectiveParameters<Model>(config, !record.command_V.empty());
-  const Model model = MakeModel<Model>({record}, "record", config, eff);
+  const Model model = MakeModel<Model>({record}, "record", config, eff, false, 0, initial);
   std::vector<double> p = values;
   for (int i : {Model::kOffset + kFc, Model::kOffset + kAlpha})
     if (eff[i].fixed && eff[i].value == 0.0) p[i] = 0.0;
@@ -345,7 +445,7 @@ void PlantResiduals(const std::vector<PlantRecord>& records, const Config& confi
   ValidateConfig(config);
   if (records.empty()) throw ConfigError("records", "no record given");
   const auto eff = EffectiveParameters<Model>(config, AnyCommand(records));
-  const Model model = MakeModel<Model>(records, "records", config, eff);
+  const Model model = MakeModel<Model>(records, "records", config, eff, true, 0);
   ident_detail::ModelResiduals(model, eff, residuals, jacobian);
 }
 
@@ -362,8 +462,9 @@ FitResult FitPlant1Dof(const std::vector<PlantRecord>& fit,
 }
 
 Plant1DofPrediction SimulatePlant1Dof(const PlantRecord& record, const Plant1DofConfig& config,
-                                      const std::vector<double>& values) {
-  return SimulatePlant<PlantModel>(record, config, values);
+                                      const std::vector<double>& values,
+                                      const PlantInitialState& initial) {
+  return SimulatePlant<PlantModel>(record, config, values, initial);
 }
 
 void Plant1DofResiduals(const std::vector<PlantRecord>& records, const Plant1DofConfig& config,
@@ -387,8 +488,9 @@ FitResult FitPlant2Dof(const std::vector<PlantRecord>& fit,
 }
 
 Plant1DofPrediction SimulatePlant2Dof(const PlantRecord& record, const Plant2DofConfig& config,
-                                      const std::vector<double>& values) {
-  return SimulatePlant<Plant2DofModel>(record, config, values);
+                                      const std::vector<double>& values,
+                                      const PlantInitialState& initial) {
+  return SimulatePlant<Plant2DofModel>(record, config, values, initial);
 }
 
 void Plant2DofResiduals(const std::vector<PlantRecord>& records, const Plant2DofConfig& config,

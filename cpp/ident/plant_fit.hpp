@@ -3,25 +3,43 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <cmath>
 #include <string>
 #include <vector>
 
 #include "ident/fit_options.hpp"
 #include "ident/fit_parameter.hpp"
 #include "ident/fit_result.hpp"
+#include "ident/input_interpolation.hpp"
 
 namespace activeseat {
 
 /// One experiment on the seat (log schema "plant", see python/activeseat/io.py). Uniformly
-/// sampled, strictly increasing time; the record starts at rest (ẋ = 0, z = 0).
+/// sampled, strictly increasing time. Its initial state is set by the config
+/// (Plant1DofConfig::estimate_initial_state, periodic); by default it starts at rest.
 struct PlantRecord {
   std::string name;            ///< label for messages
   std::vector<double> time_s;  ///< t_k [s]
   /// ẍ_b, platform acceleration [m/s²]; empty = no platform motion.
   std::vector<double> platform_acceleration_m_per_s2;
-  /// u_k, actuator command [V], zero-order held over [t_k, t_k+1); empty = no actuator drive.
+  /// u_k, actuator command [V] (or a measured actuator force [N] with k_u = 1 N/V); empty = no
+  /// actuator drive.
   std::vector<double> command_V;
-  std::vector<double> deformation_m;  ///< measured response x = x_s − x_b [m]
+  /// Measured response x = x_s − x_b [m]. May be empty for SimulatePlant1Dof/2Dof only.
+  std::vector<double> deformation_m;
+  /// How command_V is continued between samples (see InputInterpolation): kZoh for a DAC
+  /// command, kBandlimited for a measured force.
+  InputInterpolation command_interpolation = InputInterpolation::kZoh;
+  /// How the platform acceleration is continued between samples.
+  InputInterpolation platform_acceleration_interpolation = InputInterpolation::kCubic;
+};
+
+/// The initial state of a simulation (SimulatePlant1Dof/2Dof): x0 (NaN: the record's first
+/// measured deformation, or 0 without one), ẋ0 and z0; the 2-DOF cushion starts at rest.
+struct PlantInitialState {
+  double x0_m = NAN;
+  double v0_m_per_s = 0.0;
+  double z0_m = 0.0;  ///< Bouc–Wen state [m for A = 1, n = 1]
 };
 
 /// Which terms of the 1-DOF model are present; a term switched off has its parameters fixed at
@@ -58,9 +76,10 @@ std::vector<FitParameter> DefaultPlant1DofParameters();
 /// The 1-DOF model and its discretisation:
 ///   m·(ẍ + ẍ_b) = k_u·u − k·x − c·ẋ − f_c·tanh(ẋ/v_ε) − α·z,
 ///   ż = A·ẋ − β·|ẋ|·|z|^(n−1)·z − γ·ẋ·|z|^n,
-/// from x(t_0) = x0 (fitted, or the first measured sample), ẋ(t_0) = 0, z(t_0) = 0, by `substeps`
-/// classical RK4 steps per sample interval; ẍ_b between samples from the Catmull–Rom cubic, u
-/// zero-order held. The output is x̂_k; the residual x̂_k − x_k [m].
+/// from x(t_0) = x0 (fitted, or the first measured sample), ẋ(t_0) = ẋ0, z(t_0) = z0 (0, or
+/// fitted with estimate_initial_state), by `substeps` classical RK4 steps per sample interval;
+/// u and ẍ_b between samples from each record's InputInterpolation (the same grid in the fit,
+/// its autodiff Jacobian and the simulation). The output is x̂_k; the residual x̂_k − x_k [m].
 struct Plant1DofConfig {
   std::vector<FitParameter> parameters = DefaultPlant1DofParameters();
   Plant1DofTerms terms;
@@ -68,8 +87,19 @@ struct Plant1DofConfig {
   /// Fit the initial deformation of every fit record as a nuisance parameter "x0_m[b]" [m]
   /// (appended to FitResult's parameters), started at the first measured sample. Otherwise the
   /// first (noisy) sample is taken as exact, which biases the fit by its noise. Validation
-  /// records and SimulatePlant1Dof start from their first sample.
+  /// records start from their first sample.
   bool estimate_initial_deformation = true;
+  /// Also fit ẋ0 ("v0_m_per_s[b]" [m/s], started at the finite difference of the first samples)
+  /// and z0 ("z0_m[b]", started at 0) of every fit record: for records that do not start at
+  /// rest (steady state from the first sample).
+  bool estimate_initial_state = false;
+  /// Leave the first skip_s seconds of every record (fit and validation) out of the cost and
+  /// the metrics [s], >= 0 (a transient window); the simulation still starts at t_0.
+  double skip_s = 0.0;
+  /// The records are one period of a periodic excitation (an integer number of periods): the
+  /// model is first run over one extra period (wrapping the inputs around), so the record
+  /// starts in the periodic steady state. Bandlimited inputs then use the periodic FFT.
+  bool periodic = false;
 };
 
 /// The simulated response along one record.
@@ -89,9 +119,12 @@ FitResult FitPlant1Dof(const std::vector<PlantRecord>& fit,
                        const std::vector<PlantRecord>& validation, const Plant1DofConfig& config,
                        const FitOptions& options);
 
-/// Simulates the 1-DOF model along `record`'s inputs at `values` (one per config.parameters).
+/// Simulates the 1-DOF model along `record`'s inputs at `values` (one per config.parameters)
+/// from `initial` (after one extra period when config.periodic). The record needs no measured
+/// deformation and its inputs may be constant (e.g. all zero: the free response).
 Plant1DofPrediction SimulatePlant1Dof(const PlantRecord& record, const Plant1DofConfig& config,
-                                      const std::vector<double>& values);
+                                      const std::vector<double>& values,
+                                      const PlantInitialState& initial = {});
 
 /// Residuals and autodiff Jacobian (free parameters, physical units) at the parameters'
 /// `value`s, as ComponentResiduals.
@@ -119,12 +152,16 @@ std::vector<FitParameter> DefaultPlant2DofParameters();
 /// y = x_d − x_s:
 ///   m_s·(ẍ + ẍ_b) = k_d·y + c_d·ẏ + k_u·u − k·x − c·ẋ − f_c·tanh(ẋ/v_ε) − α·z,
 ///   m_d·ẍ_d = −(k_d·y + c_d·ẏ),  ÿ = ẍ_d − (ẍ + ẍ_b),  ż as eq. (43),
-/// from rest (ẋ = y = ẏ = z = 0, x = x0), integrated as Plant1DofConfig; output x̂_k.
+/// from x = x0, ẋ = ẋ0, z = z0 and the cushion at rest (y = ẏ = 0), integrated as
+/// Plant1DofConfig; output x̂_k.
 struct Plant2DofConfig {
   std::vector<FitParameter> parameters = DefaultPlant2DofParameters();
   Plant1DofTerms terms;  ///< friction and Bouc–Wen switches, as for the 1-DOF model
   int substeps = 2;      ///< RK4 steps per sample interval, 1..100
   bool estimate_initial_deformation = true;  ///< as Plant1DofConfig
+  bool estimate_initial_state = false;       ///< as Plant1DofConfig (ẋ0, z0; y = ẏ = 0)
+  double skip_s = 0.0;                       ///< as Plant1DofConfig
+  bool periodic = false;                     ///< as Plant1DofConfig
 };
 
 /// Fits the 2-DOF plant by output error on the deformation, as FitPlant1Dof (same record checks).
@@ -132,9 +169,10 @@ FitResult FitPlant2Dof(const std::vector<PlantRecord>& fit,
                        const std::vector<PlantRecord>& validation, const Plant2DofConfig& config,
                        const FitOptions& options);
 
-/// Simulates the 2-DOF model along `record`'s inputs at `values` (one per config.parameters).
+/// Simulates the 2-DOF model along `record`'s inputs at `values`, as SimulatePlant1Dof.
 Plant1DofPrediction SimulatePlant2Dof(const PlantRecord& record, const Plant2DofConfig& config,
-                                      const std::vector<double>& values);
+                                      const std::vector<double>& values,
+                                      const PlantInitialState& initial = {});
 
 /// Residuals and autodiff Jacobian of the 2-DOF model, as Plant1DofResiduals.
 void Plant2DofResiduals(const std::vector<PlantRecord>& records, const Plant2DofConfig& config,

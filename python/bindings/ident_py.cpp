@@ -12,6 +12,7 @@
 #include "ident/fit_parameter.hpp"
 #include "ident/fit_result.hpp"
 #include "ident/fit_to_params.hpp"
+#include "ident/input_interpolation.hpp"
 #include "ident/plant_fit.hpp"
 #include "ident/smoothed_derivative.hpp"
 
@@ -41,6 +42,19 @@ void DefineIdent(py::module_& m) {
       .value("trivial", LossKind::kTrivial)
       .value("huber", LossKind::kHuber)
       .value("cauchy", LossKind::kCauchy);
+  py::enum_<StdErrorKind>(m, "StdErrorKind")
+      .value("classic", StdErrorKind::kClassic)
+      .value("sandwich", StdErrorKind::kSandwich);
+  py::enum_<InputInterpolation>(m, "InputInterpolation")
+      .value("zoh", InputInterpolation::kZoh)
+      .value("linear", InputInterpolation::kLinear)
+      .value("cubic", InputInterpolation::kCubic)
+      .value("bandlimited", InputInterpolation::kBandlimited)
+      .value("bandlimited_periodic", InputInterpolation::kBandlimitedPeriodic);
+  m.def("interpolate_input", &InterpolateInput, py::arg("u"), py::arg("kind"),
+        py::arg("points_per_interval"), py::arg("periodic") = false,
+        py::arg("field") = "interpolation",
+        "Values on P + 1 points per sample interval (cpp/ident/input_interpolation.hpp).");
   py::class_<FitOptions> fo(m, "FitOptions", "Solver and multi-start options of the fits.");
   DefKeywordInit(fo);
   fo.def_readwrite("loss", &FitOptions::loss)
@@ -52,6 +66,8 @@ void DefineIdent(py::module_& m) {
       .def_readwrite("num_starts", &FitOptions::num_starts)
       .def_readwrite("seed", &FitOptions::seed)
       .def_readwrite("identifiability_rcond", &FitOptions::identifiability_rcond)
+      .def_readwrite("std_errors", &FitOptions::std_errors)
+      .def_readwrite("hac_lag", &FitOptions::hac_lag)
       .def_readwrite("progress", &FitOptions::progress,
                      "Callable(done, total, best_cost) after each start, or None.");
   m.def("validate_fit_options", py::overload_cast<const FitOptions&>(&Validate),
@@ -71,6 +87,14 @@ void DefineIdent(py::module_& m) {
       .def_readwrite("names", &FitResult::names)
       .def_readwrite("values", &FitResult::values)
       .def_readwrite("std_errors", &FitResult::std_errors)
+      .def_readwrite("classic_std_errors", &FitResult::classic_std_errors)
+      .def_readwrite("std_error_method", &FitResult::std_error_method)
+      .def_readwrite("hac_lag", &FitResult::hac_lag)
+      .def_readwrite("durbin_watson", &FitResult::durbin_watson)
+      .def_readwrite("residual_lag1", &FitResult::residual_lag1)
+      .def_readwrite("residuals_autocorrelated", &FitResult::residuals_autocorrelated)
+      .def_readwrite("failed_starts", &FitResult::failed_starts)
+      .def_readwrite("solver_log", &FitResult::solver_log)
       .def_readwrite("fixed", &FitResult::fixed)
       .def_readwrite("free_names", &FitResult::free_names)
       .def_readwrite("covariance", &FitResult::covariance)
@@ -129,7 +153,16 @@ void DefineIdent(py::module_& m) {
       .def_readwrite("time_s", &PlantRecord::time_s)
       .def_readwrite("platform_acceleration_m_per_s2", &PlantRecord::platform_acceleration_m_per_s2)
       .def_readwrite("command_V", &PlantRecord::command_V)
-      .def_readwrite("deformation_m", &PlantRecord::deformation_m);
+      .def_readwrite("deformation_m", &PlantRecord::deformation_m)
+      .def_readwrite("command_interpolation", &PlantRecord::command_interpolation)
+      .def_readwrite("platform_acceleration_interpolation",
+                     &PlantRecord::platform_acceleration_interpolation);
+  py::class_<PlantInitialState> pis(m, "PlantInitialState",
+                                    "Initial state of a plant simulation (x0 NaN: first sample).");
+  DefKeywordInit(pis);
+  pis.def_readwrite("x0_m", &PlantInitialState::x0_m)
+      .def_readwrite("v0_m_per_s", &PlantInitialState::v0_m_per_s)
+      .def_readwrite("z0_m", &PlantInitialState::z0_m);
   py::class_<Plant1DofTerms> pt(m, "Plant1DofTerms", "Terms of the 1-DOF model.");
   DefKeywordInit(pt);
   pt.def_readwrite("friction", &Plant1DofTerms::friction)
@@ -140,7 +173,10 @@ void DefineIdent(py::module_& m) {
       .def_readwrite("terms", &Plant1DofConfig::terms)
       .def_readwrite("substeps", &Plant1DofConfig::substeps)
       .def_readwrite("estimate_initial_deformation",
-                     &Plant1DofConfig::estimate_initial_deformation);
+                     &Plant1DofConfig::estimate_initial_deformation)
+      .def_readwrite("estimate_initial_state", &Plant1DofConfig::estimate_initial_state)
+      .def_readwrite("skip_s", &Plant1DofConfig::skip_s)
+      .def_readwrite("periodic", &Plant1DofConfig::periodic);
   py::class_<Plant1DofPrediction>(m, "Plant1DofPrediction")
       .def_readonly("deformation_m", &Plant1DofPrediction::deformation_m)
       .def_readonly("deformation_rate_m_per_s", &Plant1DofPrediction::deformation_rate_m_per_s)
@@ -149,7 +185,7 @@ void DefineIdent(py::module_& m) {
   m.def("fit_plant_1dof", &FitPlant1Dof, py::arg("fit"), py::arg("validation"), py::arg("config"),
         py::arg("options"), py::call_guard<py::gil_scoped_release>());
   m.def("simulate_plant_1dof", &SimulatePlant1Dof, py::arg("record"), py::arg("config"),
-        py::arg("values"));
+        py::arg("values"), py::arg("initial") = PlantInitialState{});
   m.def(
       "plant_1dof_residuals",
       [](const std::vector<PlantRecord>& recs, const Plant1DofConfig& config) {
@@ -166,12 +202,15 @@ void DefineIdent(py::module_& m) {
       .def_readwrite("terms", &Plant2DofConfig::terms)
       .def_readwrite("substeps", &Plant2DofConfig::substeps)
       .def_readwrite("estimate_initial_deformation",
-                     &Plant2DofConfig::estimate_initial_deformation);
+                     &Plant2DofConfig::estimate_initial_deformation)
+      .def_readwrite("estimate_initial_state", &Plant2DofConfig::estimate_initial_state)
+      .def_readwrite("skip_s", &Plant2DofConfig::skip_s)
+      .def_readwrite("periodic", &Plant2DofConfig::periodic);
   m.def("default_plant_2dof_parameters", &DefaultPlant2DofParameters);
   m.def("fit_plant_2dof", &FitPlant2Dof, py::arg("fit"), py::arg("validation"), py::arg("config"),
         py::arg("options"), py::call_guard<py::gil_scoped_release>());
   m.def("simulate_plant_2dof", &SimulatePlant2Dof, py::arg("record"), py::arg("config"),
-        py::arg("values"));
+        py::arg("values"), py::arg("initial") = PlantInitialState{});
   m.def(
       "plant_2dof_residuals",
       [](const std::vector<PlantRecord>& recs, const Plant2DofConfig& config) {
