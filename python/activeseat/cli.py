@@ -112,17 +112,44 @@ def _cmd_fit(args: argparse.Namespace) -> int:
     )
     if args.loss_scale is not None:
         common["loss_scale"] = args.loss_scale
+    common["std_errors"] = args.std_errors
+    plant_only = {
+        "--interpolation": args.interpolation,
+        "--initial-state": args.initial_state,
+        "--skip": args.skip,
+        "--periodic": args.periodic or None,
+    }
     if model == "component":
+        given = [k for k, v in plant_only.items() if v is not None]
+        if given:
+            raise ValueError(f"fit: {', '.join(given)} apply to plant logs only")
         result = identify.fit_component(logs, h0_m=args.h0, **common)
     else:
         if args.h0 is not None:
             raise ValueError("fit: --h0 applies to component logs only")
-        result = identify.fit_plant(logs, model=model, **common)
+        result = identify.fit_plant(
+            logs,
+            model=model,
+            interpolation=args.interpolation,
+            initial_state=args.initial_state or "free",
+            skip_s=args.skip or 0.0,
+            periodic=bool(args.periodic),
+            **common,
+        )
     print(result.report())
+    if result.status == identify.FitStatus.failed:
+        # Nothing usable: leave --out untouched.
+        print(f"activeseat: the fit failed ({result.message}); nothing written", file=sys.stderr)
+        return 1
     stem = f"identified_{result.model}"
     toml_path, png_path, json_path = _fit_outputs(args.out, stem)
-    json_path.write_text(json.dumps(result.to_dict(), indent=2, ensure_ascii=False) + "\n")
-    identify.plot_fit(result, logs, png_path, validation=validation)
+    tmp_png = png_path.with_name(png_path.stem + ".partial" + png_path.suffix)
+    try:
+        identify.plot_fit(result, logs, tmp_png, validation=validation)
+        json_path.write_text(json.dumps(result.to_dict(), indent=2, ensure_ascii=False) + "\n")
+        tmp_png.replace(png_path)
+    finally:
+        tmp_png.unlink(missing_ok=True)
     print(f"\nfit report: {json_path}\noverlay plot: {png_path}")
     if not result.ok:
         print(
@@ -249,6 +276,27 @@ def main(argv: list[str] | None = None) -> int:
     )
     fit.add_argument("--free", action="append", metavar="NAME", help="free a parameter (e.g. n)")
     fit.add_argument("--h0", type=float, help="equilibrium height h0 [m] for height logs")
+    fit.add_argument(
+        "--interpolation",
+        choices=("zoh", "linear", "cubic", "bandlimited"),
+        help="input interpolation of every plant input (default: zoh for command, bandlimited "
+        "for actuator_force and platform_acceleration, or the logs' metadata)",
+    )
+    fit.add_argument(
+        "--initial-state",
+        choices=("free", "rest"),
+        help="plant records' initial state: fitted x0, ẋ0, z0 (free, default) or at rest",
+    )
+    fit.add_argument("--skip", type=float, help="seconds at the start left out of the cost")
+    fit.add_argument(
+        "--periodic", action="store_true", help="the plant logs are periods of the excitation"
+    )
+    fit.add_argument(
+        "--std-errors",
+        choices=("classic", "sandwich"),
+        default="classic",
+        help="standard errors: classic, or Newey–West sandwich for autocorrelated residuals",
+    )
     fit.add_argument("--no-progress", action="store_true", help="no progress bar")
     fit.set_defaults(func=_cmd_fit)
     rig = sub.add_parser(

@@ -16,7 +16,11 @@ This is the format the rig daemon writes. A log is one record (one experiment) w
     ``platform_displacement``, ``seat_acceleration``.
 
 Column names are the simulator's signal names; units are SI and fixed per column
-(:data:`COLUMN_UNITS`). Time is strictly increasing and uniformly sampled.
+(:data:`COLUMN_UNITS`). Time is strictly increasing and uniformly sampled. Common other names
+are accepted and renamed on loading (:data:`COLUMN_ALIASES`; e.g. ``force`` is the
+``actuator_force`` of a ``plant`` log); an unknown column's error suggests the right name.
+
+Empty, header-only and truncated files raise a ValueError naming the file.
 
 Metadata is a JSON-serialisable dict with at least ``schema`` and ``format_version`` (1), plus
 free keys such as ``sample_rate_hz``, ``provenance`` (how the data were made) and ``true_values``
@@ -104,6 +108,48 @@ SCHEMAS: dict[str, dict[str, tuple[str, ...]]] = {
 }
 
 
+#: Other names of columns, per schema, renamed on loading (alias → column).
+COLUMN_ALIASES: dict[str, dict[str, str]] = {
+    "plant": {
+        "force": "actuator_force",
+        "x": "deformation",
+        "displacement": "deformation",
+        "acceleration": "platform_acceleration",
+        "base_acceleration": "platform_acceleration",
+        "u": "command",
+        "t": "time",
+    },
+    "component": {
+        "x": "deformation",
+        "displacement": "deformation",
+        "velocity": "deformation_rate",
+        "rate": "deformation_rate",
+        "t": "time",
+    },
+}
+
+
+def _apply_aliases(data: pd.DataFrame, schema: str, origin: str) -> pd.DataFrame:
+    aliases = COLUMN_ALIASES.get(schema, {})
+    rename = {c: aliases[c] for c in data.columns if c in aliases}
+    clash = [f"{a} → {c}" for a, c in rename.items() if c in data.columns]
+    if clash:
+        raise ValueError(
+            f"{origin}: columns {', '.join(clash)}: both the alias and the column are present"
+        )
+    return data.rename(columns=rename) if rename else data
+
+
+def _suggest(name: str) -> str:
+    import difflib
+
+    for aliases in COLUMN_ALIASES.values():
+        if name in aliases:
+            return f" (did you mean '{aliases[name]}'?)"
+    close = difflib.get_close_matches(str(name), list(COLUMN_UNITS), n=1)
+    return f" (did you mean '{close[0]}'?)" if close else ""
+
+
 @dataclass
 class RigLog:
     """One logged record: ``data`` (a DataFrame with one column per signal, units in
@@ -137,6 +183,11 @@ class RigLog:
 
 def _check(data: pd.DataFrame, metadata: dict[str, Any], origin: str) -> None:
     schema = metadata.get("schema")
+    if schema is None:
+        raise ValueError(
+            f"{origin}: no metadata 'schema' (a CSV log starts with a line "
+            f"'# schema = \"plant\"' or '# schema = \"component\"')"
+        )
     if schema not in SCHEMAS:
         raise ValueError(f"{origin}: metadata schema = {schema!r} (allowed: {', '.join(SCHEMAS)})")
     version = metadata.get("format_version", FORMAT_VERSION)
@@ -155,10 +206,8 @@ def _check(data: pd.DataFrame, metadata: dict[str, Any], origin: str) -> None:
         )
     unknown = [c for c in data.columns if c not in COLUMN_UNITS]
     if unknown:
-        raise ValueError(
-            f"{origin}: unknown column(s) {', '.join(map(str, unknown))} "
-            f"(known: {', '.join(COLUMN_UNITS)})"
-        )
+        named = ", ".join(f"'{c}'{_suggest(c)}" for c in unknown)
+        raise ValueError(f"{origin}: unknown column(s) {named} (known: {', '.join(COLUMN_UNITS)})")
     units = metadata.get("units", {})
     for col, unit in units.items():
         if col in COLUMN_UNITS and unit != COLUMN_UNITS[col]:
@@ -173,6 +222,8 @@ def _check(data: pd.DataFrame, metadata: dict[str, Any], origin: str) -> None:
 
 def _finish(data: pd.DataFrame, metadata: dict[str, Any], path: Path | None) -> RigLog:
     origin = str(path) if path is not None else "log"
+    if metadata.get("schema") in SCHEMAS:
+        data = _apply_aliases(data, metadata["schema"], origin)
     _check(data, metadata, origin)
     data = data.astype(float)
     data.attrs["units"] = {c: COLUMN_UNITS[c] for c in data.columns}
@@ -189,54 +240,104 @@ def make_log(data: pd.DataFrame | dict[str, Any], metadata: dict[str, Any]) -> R
 
 def _read_csv(path: Path) -> RigLog:
     metadata: dict[str, Any] = {}
-    with path.open(encoding="utf-8") as fh:
-        for lineno, line in enumerate(fh, start=1):
-            if not line.startswith("#"):
-                break
-            body = line[1:].strip()
-            if not body:
-                continue
-            key, sep, value = body.partition("=")
-            if not sep:
-                raise ValueError(f"{path}:{lineno}: metadata line without '=': {line.strip()}")
-            try:
-                metadata[key.strip()] = json.loads(value)
-            except json.JSONDecodeError as exc:
-                raise ValueError(f"{path}:{lineno}: metadata value is not JSON ({exc})") from None
-    data = pd.read_csv(path, comment="#")
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        raise ValueError(f"{path}: not a UTF-8 text CSV file") from None
+    if not text.strip():
+        raise ValueError(f"{path}: the file is empty (no metadata, header or data)")
+    lines = text.splitlines()
+    for lineno, line in enumerate(lines, start=1):
+        if not line.startswith("#"):
+            break
+        body = line[1:].strip()
+        if not body:
+            continue
+        key, sep, value = body.partition("=")
+        if not sep:
+            raise ValueError(f"{path}:{lineno}: metadata line without '=': {line.strip()}")
+        try:
+            metadata[key.strip()] = json.loads(value)
+        except json.JSONDecodeError as exc:
+            raise ValueError(f"{path}:{lineno}: metadata value is not JSON ({exc})") from None
+    body = [(i, ln) for i, ln in enumerate(lines, start=1) if ln.strip() and not ln.startswith("#")]
+    if not body:
+        raise ValueError(f"{path}: only metadata lines, no header row and no data rows")
+    header_fields = len(body[0][1].split(","))
+    if len(body) == 1:
+        raise ValueError(f"{path}: a header row ({body[0][1].strip()}) but no data rows")
+    last_no, last = body[-1]
+    if len(last.split(",")) != header_fields:
+        raise ValueError(
+            f"{path}:{last_no}: {len(last.split(','))} of {header_fields} fields "
+            "(truncated file?)"
+        )
+    try:
+        data = pd.read_csv(path, comment="#")
+    except (pd.errors.ParserError, pd.errors.EmptyDataError) as exc:
+        raise ValueError(f"{path}: not a readable CSV log ({exc})") from None
     data.columns = [str(c).strip() for c in data.columns]
+    for name in data.columns:
+        if data[name].dtype == object:
+            coerced = pd.to_numeric(data[name], errors="coerce")
+            rows = np.flatnonzero(coerced.isna() & data[name].notna())
+            if len(rows):
+                raise ValueError(
+                    f"{path}: column '{name}' row {int(rows[0]) + 1} = {data[name].iloc[rows[0]]!r} "
+                    "is not a number"
+                )
     return _finish(data, metadata, path)
 
 
 def _read_hdf5(path: Path) -> RigLog:
     import h5py
 
-    with h5py.File(path, "r") as fh:
-        if "metadata" not in fh.attrs:
-            raise ValueError(f"{path}: no 'metadata' attribute at the root")
-        raw = fh.attrs["metadata"]
+    if path.stat().st_size == 0:
+        raise ValueError(f"{path}: the file is empty (0 bytes)")
+    try:
+        fh = h5py.File(path, "r")
+    except OSError as exc:
+        raise ValueError(f"{path}: not a readable HDF5 file (truncated or corrupt?): {exc}") from None
+    try:
+        with fh:
+            return _read_hdf5_content(fh, path)
+    except OSError as exc:
+        raise ValueError(f"{path}: cannot read the HDF5 data (truncated file?): {exc}") from None
+
+
+def _read_hdf5_content(fh, path: Path) -> RigLog:
+    if "metadata" not in fh.attrs:
+        raise ValueError(f"{path}: no 'metadata' attribute at the root")
+    raw = fh.attrs["metadata"]
+    try:
         metadata = json.loads(raw.decode() if isinstance(raw, bytes) else str(raw))
-        if "signals" not in fh:
-            raise ValueError(f"{path}: no '/signals' group")
-        group = fh["signals"]
-        order = metadata.get("columns", list(group.keys()))
-        columns = {}
-        for name in order:
-            if name not in group:
-                raise ValueError(f"{path}: metadata lists column '{name}' missing in /signals")
-            ds = group[name]
-            unit = ds.attrs.get("unit")
-            if isinstance(unit, bytes):
-                unit = unit.decode()
-            if unit is not None and name in COLUMN_UNITS and unit != COLUMN_UNITS[name]:
-                raise ValueError(
-                    f"{path}: column '{name}' has unit '{unit}' (the schema's unit is "
-                    f"'{COLUMN_UNITS[name]}')"
-                )
-            columns[name] = np.asarray(ds[()], dtype=float)
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{path}: the 'metadata' attribute is not JSON ({exc})") from None
+    if "signals" not in fh:
+        raise ValueError(f"{path}: no '/signals' group")
+    group = fh["signals"]
+    order = metadata.get("columns", list(group.keys()))
+    columns = {}
+    for name in order:
+        if name not in group:
+            raise ValueError(f"{path}: metadata lists column '{name}' missing in /signals")
+        ds = group[name]
+        unit = ds.attrs.get("unit")
+        if isinstance(unit, bytes):
+            unit = unit.decode()
+        if unit is not None and name in COLUMN_UNITS and unit != COLUMN_UNITS[name]:
+            raise ValueError(
+                f"{path}: column '{name}' has unit '{unit}' (the schema's unit is "
+                f"'{COLUMN_UNITS[name]}')"
+            )
+        columns[name] = np.asarray(ds[()], dtype=float)
+    if not columns:
+        raise ValueError(f"{path}: the '/signals' group has no datasets")
     lengths = {len(v) for v in columns.values()}
     if len(lengths) > 1:
         raise ValueError(f"{path}: the /signals datasets have different lengths {sorted(lengths)}")
+    if lengths == {0}:
+        raise ValueError(f"{path}: the /signals datasets are empty (no samples)")
     return _finish(pd.DataFrame(columns), metadata, path)
 
 
