@@ -10,18 +10,18 @@ namespace activeseat {
 /// How a logged input u_k = u(t_k) (uniform step T) is continued between its samples. The
 /// inputs are data, not parameters, so every model keeps the fit's autodiff exact.
 ///
-/// A sinusoid of frequency f is reconstructed with a gain |H(f)| and a delay τ(f) (the
-/// fundamental of the reconstruction; the rest goes into images above the Nyquist frequency):
+/// A sinusoid of frequency f is reconstructed with a gain |H(f)| and a delay τ(f) (its
+/// fundamental; the rest goes into images above the Nyquist frequency), ν = f·T:
 ///
-/// | model          | H(f), ν = f·T                      | delay  | at ν = 0.1       | at ν = 0.2       |
-/// |----------------|------------------------------------|--------|------------------|------------------|
-/// | kZoh           | sinc(ν)·e^(−iπν)                    | T/2    | −0.14 dB, T/2    | −0.58 dB, T/2    |
-/// | kLinear        | sinc²(ν)                            | 0      | −0.29 dB         | −1.16 dB         |
-/// | kCubic         | Catmull–Rom (Keys, a = −½) kernel   | 0      | −0.0035 dB       | −0.053 dB        |
-/// | kBandlimited…  | 1 for ν < ½                         | 0      | 0 dB             | 0 dB             |
+/// | model                | H(ν)              | delay | ν = 0.1   | ν = 0.2   | ν = 0.3   |
+/// |----------------------|-------------------|-------|-----------|-----------|-----------|
+/// | kZoh                 | sinc(ν)·e^(−iπν)  | T/2   | −0.143 dB | −0.579 dB | −1.33 dB  |
+/// | kLinear              | sinc²(ν)          | 0     | −0.287 dB | −1.16 dB  | −2.65 dB  |
+/// | kCubic (Catmull–Rom) | kernel transform  | 0     | −0.016 dB | −0.238 dB | −1.06 dB  |
+/// | kBandlimited…        | 1 (ν < ½)         | 0     | 0         | 0         | 0         |
 ///
-/// (sinc(ν) = sin(πν)/(πν); the kCubic figures are the Fourier transform of its kernel; the
-/// table is checked in tests/python/test_identify_inputs.py). kZoh is exact for a DAC command
+/// (sinc(ν) = sin(πν)/(πν); kCubic: the Fourier transform of its kernel; the gains and delays
+/// are checked in tests/python/test_identify_inputs.py). kZoh is exact for a DAC command
 /// held by the drive; for a measured, band-limited signal it is a half-sample delay, which
 /// biases a fit (damping most). kBandlimited is the trigonometric (FFT) interpolant, exact for
 /// signals band-limited below the Nyquist frequency: kBandlimitedPeriodic treats the record as

@@ -79,10 +79,8 @@ def _fit_outputs(out: str, stem: str) -> tuple[Path, Path, Path]:
     plot and the report beside it)."""
     path = Path(out)
     if path.suffix.lower() == ".toml":
-        path.parent.mkdir(parents=True, exist_ok=True)
         base = path.with_suffix("")
     else:
-        path.mkdir(parents=True, exist_ok=True)
         base = path / stem
         path = base.with_suffix(".toml")
     return path, base.with_name(base.name + "_overlay.png"), base.with_suffix(".json")
@@ -90,6 +88,7 @@ def _fit_outputs(out: str, stem: str) -> tuple[Path, Path, Path]:
 
 def _cmd_fit(args: argparse.Namespace) -> int:
     from activeseat import identify, io
+    from activeseat.params import save_params
 
     logs = [io.load_log(p) for p in args.logs]
     validation = [io.load_log(p) for p in args.validation or ()]
@@ -143,6 +142,10 @@ def _cmd_fit(args: argparse.Namespace) -> int:
         return 1
     stem = f"identified_{result.model}"
     toml_path, png_path, json_path = _fit_outputs(args.out, stem)
+    # Everything that can fail comes before the first write: the params of a usable fit, the
+    # plot (to a temporary name); --out then holds all the outputs or none.
+    params = identify.to_plant_params(result, args.base, toml_path.stem) if result.ok else None
+    png_path.parent.mkdir(parents=True, exist_ok=True)
     tmp_png = png_path.with_name(png_path.stem + ".partial" + png_path.suffix)
     try:
         identify.plot_fit(result, logs, tmp_png, validation=validation)
@@ -151,12 +154,12 @@ def _cmd_fit(args: argparse.Namespace) -> int:
     finally:
         tmp_png.unlink(missing_ok=True)
     print(f"\nfit report: {json_path}\noverlay plot: {png_path}")
-    if not result.ok:
+    if params is None:
         print(
             f"activeseat: fit not usable ({result.status.name}); no params written", file=sys.stderr
         )
         return 1
-    identify.save_fit_params(result, toml_path, base=args.base)
+    save_params(params, toml_path)
     print(f"identified params: {toml_path}  (base: {args.base})")
     return 0
 

@@ -242,7 +242,14 @@ def fit_component(
     config = ComponentFitConfig(substeps=int(substeps), rate_half_window=int(rate_half_window))
     config.parameters = _configure(config.parameters, initial, fixed, free, bounds, start_ranges)
     options = _options(
-        loss, loss_scale, num_starts, seed, max_iterations, identifiability_rcond, std_errors, hac_lag
+        loss,
+        loss_scale,
+        num_starts,
+        seed,
+        max_iterations,
+        identifiability_rcond,
+        std_errors,
+        hac_lag,
     )
     result = _run(_core.fit_component, records, val, config, options, progress)
     result.stats["substeps"] = substeps
@@ -398,7 +405,14 @@ def fit_plant(
     _check_mass(model, drive, params, initial, fixed)
     config.parameters = params
     options = _options(
-        loss, loss_scale, num_starts, seed, max_iterations, identifiability_rcond, std_errors, hac_lag
+        loss,
+        loss_scale,
+        num_starts,
+        seed,
+        max_iterations,
+        identifiability_rcond,
+        std_errors,
+        hac_lag,
     )
     result = _run(fit_fn, records, val, config, options, progress)
     result.stats.update(
@@ -441,5 +455,3 @@ def save_fit_params(
     """Writes :func:`to_plant_params` as a params TOML that synthesis and simulation load."""
     params = to_plant_params(result, base, name or Path(path).stem)
     return save_params(params, path)
-
-

@@ -11,7 +11,7 @@ import numpy as np
 from activeseat import _core
 from activeseat.identify_records import LogLike, as_logs, component_deformation
 from activeseat.identify_result import FitResult
-from activeseat.identify_simulate import predict_component, simulate_plant
+from activeseat.identify_simulate import predict_component, simulate
 
 
 def plot_fit(
@@ -43,6 +43,7 @@ def plot_fit(
     axes = fig.subplots(len(rows), 3 if result.model == "component" else 2, squeeze=False)
     usable = all(math.isfinite(v) for v in result.params.values())
     fitted = "fitted" if usable else f"no fitted model ({result.status.name})"
+    fit_index = 0
     for row, (log, role) in zip(axes, rows, strict=True):
         t = log.column("time")
         if result.model == "component":
@@ -80,7 +81,16 @@ def plot_fit(
                 title="hysteresis loop (fitted model)",
             )
             if usable:
-                sim = simulate_plant(log, result)
+                # A fit record starts from its fitted state, a validation record from rest.
+                state = None
+                if role == "fit":
+                    state = {
+                        key: result.params[f"{key}[{fit_index}]"]
+                        for key in ("x0_m", "v0_m_per_s", "z0_m")
+                        if f"{key}[{fit_index}]" in result.params
+                    }
+                    fit_index += 1
+                sim = simulate(result, log, initial_state=state)
                 p = result.params
                 xs = sim["deformation"]
                 row[0].plot(t, 1e3 * xs, "--", lw=0.9, color="C1", label="fitted model (simulated)")

@@ -6,11 +6,12 @@ and :func:`activeseat.identify.simulate` use the same model):
 
 ``zoh``
     zero-order hold, u(t) = u_k on [t_k, t_k+1): exact for a DAC command held by the drive, a
-    half-sample delay (and gain sinc(f·T)) for a measured signal. Default for ``command``.
+    half-sample delay (and gain sinc(f·T): −0.14 dB at f = 0.1/T) for a measured signal.
+    Default for ``command``.
 ``linear``
-    first-order hold (gain sinc²(f·T), no delay).
+    first-order hold (gain sinc²(f·T): −0.29 dB at f = 0.1/T, no delay).
 ``cubic``
-    Catmull–Rom cubic (−0.05 dB at f = 0.2/T, no delay).
+    Catmull–Rom cubic (−0.016 dB at f = 0.1/T, −0.24 dB at 0.2/T, no delay).
 ``bandlimited``
     FFT interpolation, exact for signals band-limited below the Nyquist frequency: periodic
     (the record is one period) with ``periodic=True``, otherwise detrended and zero-padded.
@@ -127,7 +128,10 @@ def plant_drive(log: LogLike) -> str:
 
 
 def _interpolation_name(log: RigLog, channel: str, choice: InterpolationChoice) -> str:
-    for source, value in (("interpolation", choice), ("metadata", log.metadata.get("interpolation"))):
+    for source, value in (
+        ("interpolation", choice),
+        ("metadata", log.metadata.get("interpolation")),
+    ):
         if value is None:
             continue
         if isinstance(value, Mapping):
@@ -158,7 +162,9 @@ def input_interpolation(
     :data:`DEFAULT_INTERPOLATION`; ``bandlimited`` is ``bandlimited_periodic`` when
     ``periodic``. ValueError for an unknown name or channel."""
     if channel not in DEFAULT_INTERPOLATION:
-        raise ValueError(f"channel '{channel}' (input channels: {', '.join(DEFAULT_INTERPOLATION)})")
+        raise ValueError(
+            f"channel '{channel}' (input channels: {', '.join(DEFAULT_INTERPOLATION)})"
+        )
     name = _interpolation_name(as_log(log), channel, choice)
     return "bandlimited_periodic" if periodic and name == "bandlimited" else name
 

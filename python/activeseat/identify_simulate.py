@@ -27,8 +27,8 @@ from activeseat.identify_result import FitResult
 from activeseat.io import COLUMN_UNITS, RigLog, make_log
 
 _PLANTS = {
-    "plant_1dof": (_core.Plant1DofConfig, _core.simulate_plant_1dof, _core.default_plant_1dof_parameters),
-    "plant_2dof": (_core.Plant2DofConfig, _core.simulate_plant_2dof, _core.default_plant_2dof_parameters),
+    "plant_1dof": (_core.Plant1DofConfig, _core.simulate_plant_1dof),
+    "plant_2dof": (_core.Plant2DofConfig, _core.simulate_plant_2dof),
 }
 _MODEL_NAMES = {"1dof": "plant_1dof", "2dof": "plant_2dof", "component": "component"}
 _INPUTS = {
@@ -91,8 +91,7 @@ def _parameters(model_or_params, model: str | None) -> tuple[str, dict[str, floa
         bad = [n for n, v in model_or_params.params.items() if not math.isfinite(v)]
         if bad:
             raise ValueError(
-                f"simulate: the {model_or_params.status.name} fit has no value for "
-                f"{', '.join(bad)}"
+                f"simulate: the {model_or_params.status.name} fit has no value for {', '.join(bad)}"
             )
         return model_or_params.model, dict(model_or_params.params), dict(model_or_params.stats)
     if not isinstance(model_or_params, Mapping):
@@ -179,7 +178,7 @@ def simulate(
         }
     else:
         log = _as_input_log(log_or_arrays, timepts, "plant")
-        config_type, simulate_fn, defaults = _PLANTS[name]
+        config_type, simulate_fn = _PLANTS[name]
         is_periodic = bool(stats.get("periodic", False) if periodic is None else periodic)
         config = config_type(
             substeps=int(substeps or stats.get("substeps", 2)), periodic=is_periodic
@@ -268,7 +267,9 @@ def residual_autocorrelation(residuals: np.ndarray, max_lag: int = 50) -> np.nda
     l = 0..max_lag (white residuals: |ρ_l| ≲ 2/√N for l > 0)."""
     r = np.asarray(residuals, dtype=float)
     if r.ndim != 1 or len(r) < 2:
-        raise ValueError(f"residual_autocorrelation: need a 1-D array of >= 2 samples, got {r.shape}")
+        raise ValueError(
+            f"residual_autocorrelation: need a 1-D array of >= 2 samples, got {r.shape}"
+        )
     max_lag = min(int(max_lag), len(r) - 1)
     ss = float(r @ r)
     if ss == 0.0:

@@ -193,6 +193,12 @@ def _check(data: pd.DataFrame, metadata: dict[str, Any], origin: str) -> None:
     version = metadata.get("format_version", FORMAT_VERSION)
     if version != FORMAT_VERSION:
         raise ValueError(f"{origin}: format_version = {version!r} (supported: {FORMAT_VERSION})")
+    # Unknown names first: a misspelt column is then named with a suggestion, not reported
+    # as missing.
+    unknown = [c for c in data.columns if c not in COLUMN_UNITS]
+    if unknown:
+        named = ", ".join(f"'{c}'{_suggest(c)}" for c in unknown)
+        raise ValueError(f"{origin}: unknown column(s) {named} (known: {', '.join(COLUMN_UNITS)})")
     spec = SCHEMAS[schema]
     missing = [c for c in spec["required"] if c not in data.columns]
     if missing:
@@ -204,10 +210,6 @@ def _check(data: pd.DataFrame, metadata: dict[str, Any], origin: str) -> None:
         raise ValueError(
             f"{origin}: schema '{schema}' needs at least one of {', '.join(spec['any_of'])}"
         )
-    unknown = [c for c in data.columns if c not in COLUMN_UNITS]
-    if unknown:
-        named = ", ".join(f"'{c}'{_suggest(c)}" for c in unknown)
-        raise ValueError(f"{origin}: unknown column(s) {named} (known: {', '.join(COLUMN_UNITS)})")
     units = metadata.get("units", {})
     for col, unit in units.items():
         if col in COLUMN_UNITS and unit != COLUMN_UNITS[col]:
@@ -269,8 +271,7 @@ def _read_csv(path: Path) -> RigLog:
     last_no, last = body[-1]
     if len(last.split(",")) != header_fields:
         raise ValueError(
-            f"{path}:{last_no}: {len(last.split(','))} of {header_fields} fields "
-            "(truncated file?)"
+            f"{path}:{last_no}: {len(last.split(','))} of {header_fields} fields (truncated file?)"
         )
     try:
         data = pd.read_csv(path, comment="#")
@@ -278,13 +279,13 @@ def _read_csv(path: Path) -> RigLog:
         raise ValueError(f"{path}: not a readable CSV log ({exc})") from None
     data.columns = [str(c).strip() for c in data.columns]
     for name in data.columns:
-        if data[name].dtype == object:
+        if not pd.api.types.is_numeric_dtype(data[name]):
             coerced = pd.to_numeric(data[name], errors="coerce")
             rows = np.flatnonzero(coerced.isna() & data[name].notna())
             if len(rows):
+                bad = data[name].iloc[rows[0]]
                 raise ValueError(
-                    f"{path}: column '{name}' row {int(rows[0]) + 1} = {data[name].iloc[rows[0]]!r} "
-                    "is not a number"
+                    f"{path}: column '{name}' row {int(rows[0]) + 1} = {bad!r} is not a number"
                 )
     return _finish(data, metadata, path)
 
@@ -297,7 +298,9 @@ def _read_hdf5(path: Path) -> RigLog:
     try:
         fh = h5py.File(path, "r")
     except OSError as exc:
-        raise ValueError(f"{path}: not a readable HDF5 file (truncated or corrupt?): {exc}") from None
+        raise ValueError(
+            f"{path}: not a readable HDF5 file (truncated or corrupt?): {exc}"
+        ) from None
     try:
         with fh:
             return _read_hdf5_content(fh, path)

@@ -223,7 +223,14 @@ def test_plant_fit_driven_by_measured_actuator_force(tmp_path: Path):
         data["actuator_force"] = truth["k_u_N_per_V"] * log.column("command")
         logs.append(io.make_log(data, log.metadata))
     assert identify.plant_drive(logs[0]) == "actuator_force"
-    result = identify.fit_plant(logs, initial={"m_kg": truth["m_kg"]}, progress=False)
+    # This "force" is the held command scaled, so it is continued by zero-order hold (the
+    # default for a measured actuator_force is bandlimited).
+    result = identify.fit_plant(
+        logs,
+        initial={"m_kg": truth["m_kg"]},
+        interpolation={"actuator_force": "zoh"},
+        progress=False,
+    )
     assert result.ok, result.message
     assert result.fixed["k_u_N_per_V"] and result.params["k_u_N_per_V"] == 1.0
     for name in ("k_N_per_m", "c_N_s_per_m", "f_c_N", "alpha_N_per_m", "beta_per_m"):

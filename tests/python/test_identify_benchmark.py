@@ -189,7 +189,9 @@ def _report() -> None:  # pragma: no cover - the BENCHMARKS.md figures
         )
         print(
             "  rel. std errors: "
-            + ", ".join(f"{k.split('_')[0]} {100 * res.std_errors[k] / v:.3f}%" for k, v in TRUTH.items())
+            + ", ".join(
+                f"{k.split('_')[0]} {100 * res.std_errors[k] / v:.3f}%" for k, v in TRUTH.items()
+            )
         )
 
 

@@ -19,10 +19,10 @@ TRUTH = {"m_kg": 3.0, "k_N_per_m": 4e4, "c_N_s_per_m": 15.0, "alpha_N_per_m": 6e
 TRUTH |= {"beta_per_m": 600.0, "gamma_per_m": -900.0}
 
 
-def _force_log(column: str = "actuator_force"):
+def _force_log(column: str = "actuator_force", truth=TRUTH, scale: float = 1.0):
     t = np.arange(0, 1.5, 1 / 600)
-    f = 30 * np.sin(2 * np.pi * 9 * t) + 20 * np.sin(2 * np.pi * 31 * t + 0.5)
-    x = identify.simulate(TRUTH, {"time": t, "actuator_force": f}, friction=False)["deformation"]
+    f = scale * (30 * np.sin(2 * np.pi * 9 * t) + 20 * np.sin(2 * np.pi * 31 * t + 0.5))
+    x = identify.simulate(truth, {"time": t, "actuator_force": f}, friction=False)["deformation"]
     return io.make_log({"time": t, column: f, "deformation": x}, {"schema": "plant"})
 
 
@@ -31,7 +31,8 @@ def test_force_is_an_alias_of_actuator_force_in_plant_logs(tmp_path):
     assert "actuator_force" in log.data and "force" not in log.data
     path = tmp_path / "measured.csv"
     path.write_text(
-        '# schema = "plant"\ntime,force,x\n' + "".join(f"{k / 100},{k % 3},{k % 5}\n" for k in range(9))
+        '# schema = "plant"\ntime,force,x\n'
+        + "".join(f"{k / 100},{k % 3},{k % 5}\n" for k in range(9))
     )
     assert list(io.load_log(path).data.columns) == ["time", "actuator_force", "deformation"]
     with pytest.raises(ValueError, match=r"'forse' \(did you mean 'force'\?\)"):
@@ -98,7 +99,10 @@ def test_failed_starts_go_to_logging_not_stderr(capfd, caplog):
         ('# schema = "plant"\ntime,deformation,command\n', "a header row .* but no data rows"),
         ("time,deformation,command\n0,0,0\n", "no metadata 'schema'"),
         ('# schema = "plant"\ntime,deformation,command\n0,0,0\n0.1,0.2', "2 of 3 fields"),
-        ('# schema = "plant"\ntime,deformation,command\n0,0,0\n0.1,abc,0\n', "'abc' is not a number"),
+        (
+            '# schema = "plant"\ntime,deformation,command\n0,0,0\n0.1,abc,0\n',
+            "'abc' is not a number",
+        ),
     ],
 )
 def test_unreadable_csv_raises_value_error_naming_the_file(tmp_path, content, message):
@@ -128,21 +132,39 @@ def test_empty_and_truncated_hdf5_raise_value_error_naming_the_file(tmp_path):
 
 
 def test_cli_failed_fit_writes_nothing_to_out(tmp_path, capsys):
+    """The only start is unstable on the 600 Hz grid (c·h/m = 1e5/1200 ≫ 2.8, the RK4 limit):
+    the fit fails and --out is not even created."""
     log = io.save_log(tmp_path / "stiff.csv", _force_log())
     out = tmp_path / "out"
     argv = ["fit", str(log), "--out", str(out), "--starts", "1", "--no-progress"]
-    argv += ["--set", "m_kg=1", "--set", "f_c_N=5000", "--set", "v_eps_m_per_s=1e-5"]
+    argv += ["--set", "m_kg=1", "--set", "c_N_s_per_m=1e5"]
     assert cli.main(argv) == 1
     assert "nothing written" in capsys.readouterr().err
     assert not out.exists()
 
 
+def test_cli_fit_whose_params_cannot_be_written_writes_nothing(tmp_path, capsys):
+    """A converged fit of a 3 kg toy plant cannot go into the paper_nominal base (m_s = 15 kg):
+    the clear error comes before any file is written."""
+    log = io.save_log(tmp_path / "toy.csv", _force_log())
+    out = tmp_path / "out"
+    argv = ["fit", str(log), "--out", str(out), "--starts", "1", "--no-progress"]
+    argv += ["--fix", "f_c_N=0"] + [f"--set={k}={v}" for k, v in TRUTH.items()]
+    assert cli.main(argv) == 2
+    assert "must exceed m_s" in capsys.readouterr().err
+    assert not out.exists()
+
+
 def test_cli_fit_of_a_measured_force_log_with_the_new_options(tmp_path):
-    log = io.save_log(tmp_path / "force.csv", _force_log())
+    """A seat-sized plant (the paper_nominal base needs m > m_s = 15 kg): 30 kg, the toy
+    plant's frequencies and deformation, a softening loop (the params TOML needs β + γ > 0)."""
+    seat = {**TRUTH, "m_kg": 30.0, "k_N_per_m": 4e5, "c_N_s_per_m": 150.0}
+    seat |= {"alpha_N_per_m": 6e5, "gamma_per_m": 300.0}
+    log = io.save_log(tmp_path / "force.csv", _force_log(truth=seat, scale=10.0))
     out = tmp_path / "out"
     argv = ["fit", str(log), "--out", str(out), "--starts", "1", "--no-progress"]
     argv += ["--fix", "f_c_N=0", "--interpolation", "bandlimited", "--skip", "0.05"]
-    argv += ["--std-errors", "sandwich"] + [f"--set={k}={v}" for k, v in TRUTH.items()]
+    argv += ["--std-errors", "sandwich"] + [f"--set={k}={v}" for k, v in seat.items()]
     assert cli.main(argv) == 0
     report = (out / "identified_plant_1dof.json").read_text()
     assert '"std_error_method": "sandwich"' in report

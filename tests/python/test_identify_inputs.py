@@ -6,6 +6,8 @@ by numerical quadrature, and SciPy's solve_ivp on the analytic input for the sim
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -25,11 +27,13 @@ def _fundamental(kind: str, nu: float, n: int = 400) -> complex:
     grid = np.asarray(_core.interpolate_input(u, _core.InputInterpolation.__members__[kind], P))
     grid = grid.reshape(-1, P + 1)[:, :P].ravel()  # τ = j/P, j < P, of every interval
     t = np.arange(len(grid)) / P
-    # Whole periods of ν in the middle (away from the ends of the non-periodic models).
-    period = 1.0 / nu
-    lo = int(np.ceil(40 / period)) * period
-    hi = lo + int((len(grid) / P - 80) / period) * period
-    keep = (t >= lo) & (t < hi)
+    # A window of q whole samples, q·ν an integer, in the middle (away from the ends of the
+    # non-periodic models): the fundamental and every image above the Nyquist frequency
+    # (m ± ν) complete whole cycles in it, so they are orthogonal on the fine grid.
+    q = n // math.gcd(cycles, n)
+    lo = -(-40 // q) * q
+    hi = lo + ((n - 40 - lo - 40) // q) * q
+    keep = (t >= lo - 0.5 / P) & (t < hi - 0.5 / P)
     return 2 * np.mean(grid[keep] * np.exp(-2j * np.pi * nu * t[keep]))
 
 
@@ -98,9 +102,15 @@ def test_simulate_accepts_parameters_arrays_timepts_and_a_zero_input():
     # All-zero input from rest: stays at rest (refused by the fit, fine for a simulation).
     out = identify.simulate(params, {"command": np.zeros_like(t)}, timepts=t, bouc_wen=False)
     assert isinstance(out, pd.DataFrame) and np.all(out["deformation"] == 0.0)
-    # The free response (no input column at all) from x0: the damped oscillator's closed form.
+    # The free response (no input column at all) from x0: the damped oscillator's closed form
+    # (10 RK4 steps per sample: ω·h = 0.012, a global error ~ 1e-13 m).
     out = identify.simulate(
-        params, {"time": t}, initial_state={"x0_m": 1e-3}, friction=False, bouc_wen=False
+        params,
+        {"time": t},
+        initial_state={"x0_m": 1e-3},
+        friction=False,
+        bouc_wen=False,
+        substeps=10,
     )
     w = np.sqrt(4e4 / 3)
     zeta = 15 / (2 * np.sqrt(4e4 * 3))
