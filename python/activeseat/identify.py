@@ -348,7 +348,8 @@ def fit_plant(
         Seconds at the start of every record left out of the cost (a transient window).
     periodic : bool
         The records are one period (an integer number of periods) of a periodic excitation:
-        the model runs one extra period first and bandlimited inputs wrap around.
+        the model runs one extra period first (from the first sample, at rest; no initial
+        state is fitted) and bandlimited inputs wrap around.
     initial, fixed, free, bounds, start_ranges, loss, num_starts, seed, max_iterations,
     identifiability_rcond, progress
         As :func:`fit_component` (``loss_scale`` in m).
@@ -393,7 +394,9 @@ def fit_plant(
     val = [plant_record(log, interpolation, periodic) for log in val_logs]
     config = config_type(
         substeps=int(substeps),
-        estimate_initial_state=initial_state == "free",
+        estimate_initial_state=initial_state == "free" and not periodic,
+        # A periodic record starts in the periodic steady state: its x0 is not a parameter.
+        estimate_initial_deformation=not periodic,
         skip_s=float(skip_s),
         periodic=bool(periodic),
     )
