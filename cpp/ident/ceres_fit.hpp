@@ -213,8 +213,8 @@ struct ResidualCorrelation {
   std::vector<double> rho;  // rho[l], rho[0] = 1
 };
 
-inline ResidualCorrelation CorrelationOf(const std::vector<double>& r, const std::vector<int>& sizes,
-                                         int max_lag) {
+inline ResidualCorrelation CorrelationOf(const std::vector<double>& r,
+                                         const std::vector<int>& sizes, int max_lag) {
   ResidualCorrelation out;
   double ss = 0.0, diff = 0.0;
   std::vector<double> acov(max_lag + 1, 0.0);
@@ -254,7 +254,8 @@ inline Eigen::MatrixXd SandwichCovariance(const Eigen::MatrixXd& jac, const std:
   for (int j = 0; j < nf; ++j)
     if (!(norms(j) > 0.0)) norms(j) = 1.0;
   const Eigen::MatrixXd jn = jac * norms.cwiseInverse().asDiagonal();
-  const Eigen::MatrixXd bread = (jn.transpose() * jn).ldlt().solve(Eigen::MatrixXd::Identity(nf, nf));
+  const Eigen::MatrixXd bread =
+      (jn.transpose() * jn).ldlt().solve(Eigen::MatrixXd::Identity(nf, nf));
   Eigen::MatrixXd meat = Eigen::MatrixXd::Zero(nf, nf);
   int row = 0;
   for (int n : sizes) {
@@ -391,8 +392,8 @@ FitResult RunFit(const Model& model, const Model* validation, std::vector<FitPar
     r.solver_log = solver_log.Lines();
     if (r.classic_std_errors.empty()) r.classic_std_errors = r.std_errors;
     if (r.failed_starts > 0 && r.status != FitStatus::kFailed)
-      r.message += " (" + std::to_string(r.failed_starts) + " of " +
-                   std::to_string(r.num_starts) + " starts failed)";
+      r.message += " (" + std::to_string(r.failed_starts) + " of " + std::to_string(r.num_starts) +
+                   " starts failed)";
     r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return r;
   };

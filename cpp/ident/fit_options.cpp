@@ -25,7 +25,8 @@ void Validate(const FitOptions& o) {
                       "= " + std::to_string(o.screening_iterations) + " (must be >= 1)");
   const int kind = static_cast<int>(o.std_errors);
   if (kind < 0 || kind > 1)
-    throw ConfigError("options.std_errors", "= " + std::to_string(kind) + " (unknown StdErrorKind)");
+    throw ConfigError("options.std_errors",
+                      "= " + std::to_string(kind) + " (unknown StdErrorKind)");
   if (o.hac_lag < 0)
     throw ConfigError("options.hac_lag", "= " + std::to_string(o.hac_lag) + " (must be >= 0)");
   if (!(o.identifiability_rcond > 0.0 && o.identifiability_rcond < 1.0))

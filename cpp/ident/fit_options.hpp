@@ -45,7 +45,7 @@ struct FitOptions {
   /// with unit-norm columns (free parameters) is below this, in (0, 1). 1e-6 means a parameter
   /// combination is determined 10⁶ times worse than the best one.
   double identifiability_rcond = 1e-6;
-  FitProgressCallback progress;  ///< optional, see FitProgressCallback
+  FitProgressCallback progress;                      ///< optional, see FitProgressCallback
   StdErrorKind std_errors = StdErrorKind::kClassic;  ///< see StdErrorKind
   /// L of the sandwich, >= 0; 0 = automatic: twice the first lag at which the pooled residual
   /// autocorrelation falls below 0.1, at least the Newey–West rule ⌊4·(N/100)^(2/9)⌋, at most

@@ -37,8 +37,8 @@ struct FitResult {
   std::vector<double> classic_std_errors;
   std::string std_error_method = "classic";  ///< "classic" or "sandwich"
   int hac_lag = 0;                           ///< L used by the sandwich (0 for classic)
-  std::vector<bool> fixed;              ///< true for parameters held fixed
-  std::vector<std::string> free_names;  ///< the fitted parameters
+  std::vector<bool> fixed;                   ///< true for parameters held fixed
+  std::vector<std::string> free_names;       ///< the fitted parameters
   Eigen::MatrixXd covariance;   ///< over free_names [units of the names]; empty if not known
   Eigen::MatrixXd correlation;  ///< over free_names [-]; empty if not known
   /// Names of the free parameters in the near-null space of the Jacobian (kNotIdentifiable).
@@ -61,12 +61,12 @@ struct FitResult {
   int failed_starts = 0;  ///< starts whose solve failed (e.g. non-finite model output)
   /// Ceres/glog lines logged during the fit ("WARNING: ..."), kept off stderr.
   std::vector<std::string> solver_log;
-  int num_residuals = 0;        ///< N, samples of the fit data
-  int iterations = 0;           ///< Levenberg–Marquardt iterations of the winning start
-  int total_iterations = 0;     ///< over all starts
-  int num_starts = 0;           ///< starts run
-  int best_start = -1;          ///< index of the winning start (0 = the given initial values)
-  double wall_time_s = 0.0;     ///< total time of the fit, all starts and the covariance [s]
+  int num_residuals = 0;     ///< N, samples of the fit data
+  int iterations = 0;        ///< Levenberg–Marquardt iterations of the winning start
+  int total_iterations = 0;  ///< over all starts
+  int num_starts = 0;        ///< starts run
+  int best_start = -1;       ///< index of the winning start (0 = the given initial values)
+  double wall_time_s = 0.0;  ///< total time of the fit, all starts and the covariance [s]
 
   /// Value of parameter `name`; throws ConfigError for an unknown name.
   double Value(const std::string& name) const;

@@ -1,9 +1,8 @@
 #include "ident/input_interpolation.hpp"
 
-#include <unsupported/Eigen/FFT>
-
 #include <complex>
 #include <string>
+#include <unsupported/Eigen/FFT>
 
 #include "common/config_error.hpp"
 
@@ -74,8 +73,8 @@ const char* InputInterpolationName(InputInterpolation kind) {
   return "unknown";
 }
 
-std::vector<double> InterpolateInput(const std::vector<double>& u, InputInterpolation kind,
-                                     int p, bool periodic, const std::string& field) {
+std::vector<double> InterpolateInput(const std::vector<double>& u, InputInterpolation kind, int p,
+                                     bool periodic, const std::string& field) {
   const int n = static_cast<int>(u.size());
   if (n < 2) throw ConfigError(field, "needs at least 2 samples to interpolate");
   if (p < 1 || p > 256)
@@ -120,8 +119,8 @@ std::vector<double> InterpolateInput(const std::vector<double>& u, InputInterpol
     case InputInterpolation::kBandlimitedPeriodic:
       break;
     default:
-      throw ConfigError(field, "= " + std::to_string(static_cast<int>(kind)) +
-                                   " (unknown InputInterpolation)");
+      throw ConfigError(
+          field, "= " + std::to_string(static_cast<int>(kind)) + " (unknown InputInterpolation)");
   }
   std::vector<double> fine;
   if (periodic) {

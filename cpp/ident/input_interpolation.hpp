@@ -30,11 +30,11 @@ namespace activeseat {
 /// at least twice the length and adds the line back, so it does not wrap around (a few samples
 /// at each end see the ringing of the truncation; drop them with skip_s).
 enum class InputInterpolation : int {
-  kZoh = 0,                   ///< zero-order hold: u(t) = u_k on [t_k, t_k+1)
-  kLinear = 1,                ///< first-order hold: the straight line between samples
-  kCubic = 2,                 ///< Catmull–Rom cubic (linear in the first and last interval)
-  kBandlimited = 3,           ///< FFT interpolation, detrended and zero-padded
-  kBandlimitedPeriodic = 4,   ///< FFT interpolation, the record is one period
+  kZoh = 0,                  ///< zero-order hold: u(t) = u_k on [t_k, t_k+1)
+  kLinear = 1,               ///< first-order hold: the straight line between samples
+  kCubic = 2,                ///< Catmull–Rom cubic (linear in the first and last interval)
+  kBandlimited = 3,          ///< FFT interpolation, detrended and zero-padded
+  kBandlimitedPeriodic = 4,  ///< FFT interpolation, the record is one period
 };
 
 /// Lower-case name of a model ("zoh", "linear", "cubic", "bandlimited", "bandlimited_periodic").

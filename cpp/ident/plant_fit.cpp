@@ -64,8 +64,8 @@ constexpr int kMinRecordSamples = 8;
 // points per interval; empty = absent), the measured output from sample `skip` on (the cost).
 struct PreparedPlant {
   std::vector<double> time, x, command_fine, accel_fine;
-  double step = 0.0;   // mean sample step [s]
-  int skip = 0;        // samples left out of the cost
+  double step = 0.0;  // mean sample step [s]
+  int skip = 0;       // samples left out of the cost
   bool periodic = false;
 };
 
@@ -85,8 +85,9 @@ bool IntegrateRecord(const PreparedPlant& r, int substeps, const T& ku, T* s, co
   };
   auto interval = [&](int k) {
     const double h = (k + 1 < n ? r.time[k + 1] - r.time[k] : r.step) / substeps;
-    const double* cf =
-        r.command_fine.empty() ? nullptr : r.command_fine.data() + static_cast<std::size_t>(k) * stride;
+    const double* cf = r.command_fine.empty()
+                           ? nullptr
+                           : r.command_fine.data() + static_cast<std::size_t>(k) * stride;
     const double* af =
         r.accel_fine.empty() ? nullptr : r.accel_fine.data() + static_cast<std::size_t>(k) * stride;
     for (int j = 0; j < substeps; ++j) {
@@ -338,10 +339,10 @@ PreparedPlant Prepare(const PlantRecord& r, const std::string& field, const Conf
   if (for_fit) {
     p.skip = static_cast<int>(std::ceil(c.skip_s / p.step - 1e-9));
     if (static_cast<std::size_t>(p.skip) + kMinRecordSamples > n)
-      throw ConfigError("config.skip_s", "= " + FormatValue(c.skip_s) + " s leaves " +
-                                             std::to_string(static_cast<long>(n) - p.skip) +
-                                             " samples of " + field + " (need >= " +
-                                             std::to_string(kMinRecordSamples) + ")");
+      throw ConfigError("config.skip_s",
+                        "= " + FormatValue(c.skip_s) + " s leaves " +
+                            std::to_string(static_cast<long>(n) - p.skip) + " samples of " + field +
+                            " (need >= " + std::to_string(kMinRecordSamples) + ")");
   }
   return p;
 }
@@ -377,14 +378,13 @@ void AppendInitialState(const std::vector<PlantRecord>& recs, const Config& c,
     double span = 0.0;
     for (double v : x) span = std::max(span, std::abs(v - x0));
     const double xs = std::max(span, 1e-6);
-    params->push_back(MakeFitParameter("x0_m" + tag, x0, -1.0, 1.0,
-                                       !c.estimate_initial_deformation, std::max(1e-3, xs), x0,
-                                       x0));
+    params->push_back(MakeFitParameter("x0_m" + tag, x0, -1.0, 1.0, !c.estimate_initial_deformation,
+                                       std::max(1e-3, xs), x0, x0));
     if (!c.estimate_initial_state) continue;
     const double v0 = (-3.0 * x[0] + 4.0 * x[1] - x[2]) / (t[2] - t[0]);
     const double vs = std::max(xs / (t.back() - t.front()), std::abs(v0));
-    params->push_back(MakeFitParameter("v0_m_per_s" + tag, std::clamp(v0, -10.0, 10.0), -10.0,
-                                       10.0, false, vs, v0, v0));
+    params->push_back(MakeFitParameter("v0_m_per_s" + tag, std::clamp(v0, -10.0, 10.0), -10.0, 10.0,
+                                       false, vs, v0, v0));
     // Without the Bouc–Wen term z0 has no effect: held at 0.
     params->push_back(
         MakeFitParameter("z0_m" + tag, 0.0, -1.0, 1.0, !c.terms.bouc_wen, xs, 0.0, 0.0));

@@ -49,8 +49,8 @@ struct SolverLogCapture::Impl : google::LogSink {
             const google::LogMessageTime&, const char* message, size_t len) override {
     if (std::this_thread::get_id() != owner) return;
     std::lock_guard<std::mutex> lock(mutex);
-    if (lines.size() < 1000) lines.push_back(std::string(SeverityName(severity)) + ": " +
-                                             std::string(message, len));
+    if (lines.size() < 1000)
+      lines.push_back(std::string(SeverityName(severity)) + ": " + std::string(message, len));
   }
 };
 

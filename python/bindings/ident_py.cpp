@@ -172,8 +172,7 @@ void DefineIdent(py::module_& m) {
   pc.def_readwrite("parameters", &Plant1DofConfig::parameters)
       .def_readwrite("terms", &Plant1DofConfig::terms)
       .def_readwrite("substeps", &Plant1DofConfig::substeps)
-      .def_readwrite("estimate_initial_deformation",
-                     &Plant1DofConfig::estimate_initial_deformation)
+      .def_readwrite("estimate_initial_deformation", &Plant1DofConfig::estimate_initial_deformation)
       .def_readwrite("estimate_initial_state", &Plant1DofConfig::estimate_initial_state)
       .def_readwrite("skip_s", &Plant1DofConfig::skip_s)
       .def_readwrite("periodic", &Plant1DofConfig::periodic);
@@ -201,8 +200,7 @@ void DefineIdent(py::module_& m) {
   p2.def_readwrite("parameters", &Plant2DofConfig::parameters)
       .def_readwrite("terms", &Plant2DofConfig::terms)
       .def_readwrite("substeps", &Plant2DofConfig::substeps)
-      .def_readwrite("estimate_initial_deformation",
-                     &Plant2DofConfig::estimate_initial_deformation)
+      .def_readwrite("estimate_initial_deformation", &Plant2DofConfig::estimate_initial_deformation)
       .def_readwrite("estimate_initial_state", &Plant2DofConfig::estimate_initial_state)
       .def_readwrite("skip_s", &Plant2DofConfig::skip_s)
       .def_readwrite("periodic", &Plant2DofConfig::periodic);

@@ -34,7 +34,8 @@ TEST(IdentInputInterpolation, EveryModelIsExactAtTheSamples) {
     const auto g = InterpolateInput(u, kind, p, false);
     const bool periodic = kind == InputInterpolation::kBandlimitedPeriodic;
     const int intervals = periodic ? 37 : 36;
-    ASSERT_EQ(g.size(), static_cast<std::size_t>(intervals * (p + 1))) << InputInterpolationName(kind);
+    ASSERT_EQ(g.size(), static_cast<std::size_t>(intervals * (p + 1)))
+        << InputInterpolationName(kind);
     for (int k = 0; k < intervals; ++k) {
       EXPECT_NEAR(g[k * (p + 1)], u[k], 1e-12) << InputInterpolationName(kind) << " k " << k;
       const double end = kind == InputInterpolation::kZoh ? u[k] : u[(k + 1) % 37];
@@ -130,7 +131,8 @@ TEST(IdentInputInterpolation, PlantJacobianMatchesCentralDifferencesForEveryMode
     c.periodic = kind == InputInterpolation::kBandlimitedPeriodic;
     c.skip_s = 0.05;
     c.substeps = 3;
-    const std::vector<double> values = {3.0, 4e4, 15.0, 0.0, 0.005, 6e4, 1.0, 600.0, -900.0, 1.0, 1.0};
+    const std::vector<double> values = {3.0, 4e4,   15.0,   0.0, 0.005, 6e4,
+                                        1.0, 600.0, -900.0, 1.0, 1.0};
     for (std::size_t i = 0; i < values.size(); ++i) c.parameters[i].value = values[i];
     c.parameters[0].fixed = false;  // m free, k_u fixed (a measured force)
     c.parameters[10].fixed = true;
