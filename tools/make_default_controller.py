@@ -9,9 +9,9 @@ are those of the highest certified level's box.
 
 Examples (the two shipped files):
     .venv/bin/python tools/make_default_controller.py --params paper_nominal \\
-        --spec isolation --mode scheduled --out data/controllers/default.toml
+        --spec isolation --mode isolation --out data/controllers/default.toml
     .venv/bin/python tools/make_default_controller.py --params paper_nominal \\
-        --spec isolation --mode isolation --out data/controllers/constant_k.toml
+        --spec isolation --mode scheduled --out data/controllers/scheduled.toml
 """
 
 from __future__ import annotations

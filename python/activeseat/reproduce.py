@@ -64,7 +64,8 @@ REST_S = 5.0
 #: sensor noise 1.5–5 %.
 SETTLE_RATIO = 0.1
 
-ACTIVE = "active (scheduled K(σ), new default)"
+ACTIVE = "active (shipped default)"
+SCHEDULED = "scheduled K(σ) (issue 13)"
 CONSTANT_K = "paper's constant-K adaptive"
 FIXED = "fixed weight (ρ ≡ 1)"
 FIXED_MIN = "fixed weight (ρ ≡ ρ_min)"
@@ -116,12 +117,16 @@ class ReproduceSettings:
 # ---- controllers ---------------------------------------------------------------------------
 
 
-def default_controller_file(params="paper_nominal", *, certify_full_box=True, mode="scheduled"):
+def default_controller_file(params="paper_nominal", *, certify_full_box=True, mode="isolation"):
     """Synthesise the shipped default design for ``params`` and return its ``ControllerFile``
-    (isolation spec; ``mode`` "scheduled", the deformation-scheduled law K(σ) of issue 13, or
-    "isolation", the paper's constant-K law; levels 1–2, level-3 checks over the full box, the
+    (isolation spec; ``mode`` "isolation", the paper's constant-K law, or "scheduled", the
+    deformation-scheduled law K(σ) of issue 13; levels 1–2, level-3 checks over the full box, the
     plant's f_c as friction feed-forward): what ``tools/make_default_controller.py`` writes to
-    ``data/controllers/default.toml`` (scheduled) and ``constant_k.toml`` (isolation)."""
+    ``data/controllers/default.toml`` (isolation) and ``scheduled.toml`` (scheduled).
+
+    The default stays the constant-K law: the scheduled law keeps the stroke better but, with
+    the one Lyapunov matrix of its certificate, gives up comfort (R(2.5–3 Hz) ≈ 47 % against
+    80–82 %; see the stroke-safety section of the report)."""
     plant = params if isinstance(params, PlantParams) else load_params(params)
     options = synthesis.DesignOptions(
         mode=getattr(synthesis.DesignMode, mode), certify_full_box=certify_full_box
@@ -195,6 +200,17 @@ def constant_k_controller_file(f, params):
     paper = _core.make_controller_file(design, f.controller.sample_time_s, None)
     _copy_runtime_fields(f.controller, paper.controller)
     return paper
+
+
+def scheduled_controller_file(f, params, *, certify_full_box=True):
+    """The deformation-scheduled law K(σ) of issue 13 for the comparison: ``f`` itself if it is
+    scheduled, otherwise the scheduled mode of the default design for ``params`` (levels 1–2 and
+    the level-3 frozen-σ checks) with ``f``'s runtime fields (feed-forward, limits)."""
+    if f.controller.gain_schedule != _core.GainSchedule.constant:
+        return f
+    sched = default_controller_file(params, certify_full_box=certify_full_box, mode="scheduled")
+    _copy_runtime_fields(f.controller, sched.controller)
+    return sched
 
 
 def rho_min_config(paper_cfg):
@@ -471,6 +487,7 @@ def run_reproduce(
         _core.save_controller_file(f, str(out / "controller.toml"))
         fixed = fixed_weight_controller_file(f, nominal)
         paper = constant_k_controller_file(f, nominal)
+        sched = scheduled_controller_file(f, nominal, certify_full_box=settings.certify_full_box)
         t_design = time.perf_counter() - t0
         tick("design")
         limits = {
@@ -622,24 +639,37 @@ def run_reproduce(
             StrokeCase(FIXED, nominal, _adaptive(fixed.controller)),
             StrokeCase(FIXED_MIN, nominal, _adaptive(rho_min_config(paper.controller))),
             StrokeCase(CONSTANT_K, nominal, _adaptive(paper.controller)),
-            StrokeCase(ACTIVE, nominal, _adaptive(f.controller)),
+            StrokeCase(SCHEDULED, nominal, _adaptive(sched.controller)),
         ]
         t_stroke = time.perf_counter()
         study = run_stroke_study(stroke_cases, settings.stroke)
-        paper_curve = stepped_sine_transmissibility(
-            nominal, freqs, controller_factory=_adaptive(paper.controller), label=CONSTANT_K
-        )
+        stroke_curves = {
+            label: stepped_sine_transmissibility(
+                nominal, freqs, controller_factory=_adaptive(c.controller), label=label
+            )
+            for label, c in ((CONSTANT_K, paper), (SCHEDULED, sched))
+        }
         stroke_rows = stroke_report.stroke_headline(
-            study, new=ACTIVE, seat=SEAT, constant_k=CONSTANT_K, fixed=FIXED, curves=curves
+            study,
+            new=SCHEDULED,
+            seat=SEAT,
+            constant_k=CONSTANT_K,
+            fixed=FIXED,
+            curves={**curves, **stroke_curves},
         )
         stroke = {
             **study.as_json(),
             "headline": stroke_rows,
             "noise": stroke_report.noise_table(study, study.designs),
             "constant_k_K": list(paper.controller.K),
-            "transmissibility_rms_ratio": {
-                k: np.asarray(c.rms_ratio).tolist()
-                for k, c in {**curves, CONSTANT_K: paper_curve}.items()
+            "scheduled_K": [list(k) for k in synthesis.law_gains(sched.controller)],
+            "scheduled_certificate": sched.certificate.highest_level,
+            "transmissibility": {
+                k: {
+                    "fundamental": np.asarray(c.magnitude).tolist(),
+                    "rms_ratio": np.asarray(c.rms_ratio).tolist(),
+                }
+                for k, c in {**curves, **stroke_curves}.items()
             },
             "time_s": time.perf_counter() - t_stroke,
         }

@@ -237,7 +237,9 @@ def report_section(study, headline_rows: list[dict], noise_rows: list[dict]) -> 
     lines = ["## Stroke safety (the deformation-scheduled law)", ""]
     lines.append(
         f"Worst of seeds {', '.join(str(s) for s in study.settings.seeds)}; records of "
-        f"{study.settings.duration_s:g} s. Contact is |x| beyond x_max + clearance."
+        f"{study.settings.duration_s:g} s. Contact is |x| beyond x_max + clearance. The targets "
+        "are those of the scheduled law K(σ) (`data/controllers/scheduled.toml`); the shipped "
+        "default stays the paper's constant-K law while these targets are not met."
     )
     lines += ["", "| target | required | measured | |", "|---|---|---|---|"]
     for r in headline_rows:

@@ -78,6 +78,61 @@ def test_peaks_and_headline_flags_are_consistent(quick_run):
     assert s1["vertices"][worst]["band_max"] == band_max
 
 
+def test_comfort_headline_within_the_papers_band(quick_run):
+    """The paper's headline (R = 80–82 % at 2.5–3 Hz against the conventional seat, Sec. 5) holds
+    for the shipped default: on the fundamental within 78–86 % (measured 80.0–82.2 %), and on the
+    total r.m.s., which also counts the friction harmonics, within 70–78 % (measured 73.2–74.1 %).
+    A regression of the shipped design (a scale error in K, a lost feed-forward) fails here."""
+    _, res, _ = quick_run
+    s1 = res["scenario1_stepped_sine"]
+    band = s1["band_vs_seat"]
+    assert 78.0 <= band["min_percent"] and band["max_percent"] <= 86.0
+    f = np.asarray(s1["frequency_hz"])
+    t = res["stroke_safety"]["transmissibility"]
+    act = np.asarray(t[reproduce.ACTIVE]["rms_ratio"])[_band(f)]
+    seat = np.asarray(t[reproduce.SEAT]["rms_ratio"])[_band(f)]
+    r_rms = 100.0 * (seat - act) / seat
+    assert 70.0 <= r_rms.min() and r_rms.max() <= 78.0
+    # The two measures agree where the output is not distorted (the passive seat: no feed-forward).
+    np.testing.assert_allclose(
+        t[reproduce.SEAT]["rms_ratio"], t[reproduce.SEAT]["fundamental"], rtol=0.02
+    )
+
+
+def test_stroke_section_from_real_simulations(quick_run):
+    """The stroke-safety section runs every design on every input and seed, and its figures
+    behave as physics says: the passive seat's stroke grows with the random level; the
+    stroke-keeping law K(σ) touches the end stop on the EM classes no more than the paper's
+    constant-K law (measured, 60 s × 5 seeds: 0 against 7 impacts)."""
+    out, res, _ = quick_run
+    st = res["stroke_safety"]
+    labels = {reproduce.SEAT, reproduce.CONSTANT_K, reproduce.SCHEDULED, reproduce.FIXED}
+    assert labels <= set(st["designs"])
+    seeds = st["settings"]["seeds"]
+    for inp in st["inputs"]:
+        for d in st["designs"]:
+            slot = st["runs"]["clean"][inp["label"]][d]
+            n = 1 if inp["kind"] == "shock" else len(seeds)
+            assert len(slot["per_seed"]) == n
+            assert all(m["ok"] and m["peak_abs_x_m"] > 0.0 for m in slot["per_seed"])
+    clean = st["runs"]["clean"]
+    rnd = [i["label"] for i in st["inputs"] if i["kind"] == "random"]
+    x_seat = [clean[lb][reproduce.SEAT]["worst"]["peak_abs_x_m"] for lb in rnd]
+    assert np.all(np.diff(x_seat) > 0.0)
+    for cls in st["settings"]["em_classes"]:
+        impacts = {
+            d: sum(m["impact_count"] for m in clean[cls][d]["per_seed"])
+            for d in (reproduce.SCHEDULED, reproduce.CONSTANT_K)
+        }
+        assert impacts[reproduce.SCHEDULED] <= impacts[reproduce.CONSTANT_K]
+    assert len(st["scheduled_K"]) == 2 and st["scheduled_certificate"] >= 1
+    names = {r["name"] for r in st["headline"]}
+    assert "R(2.5–3 Hz) vs conventional seat, fundamental" in names
+    assert all(isinstance(r["met"], bool) for r in st["headline"])
+    text = (out / "report.md").read_text()
+    assert "## Stroke safety" in text and f"| {reproduce.SCHEDULED} |" in text
+
+
 def test_limits_respected(quick_run):
     _, res, _ = quick_run
     lim = res["limits"]
