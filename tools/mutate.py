@@ -76,7 +76,12 @@ def load_mutants(path: Path) -> list[Mutant]:
         names.add(m["name"])
         out.append(
             Mutant(
-                m["name"], m["area"], m["file"], m["old"], m["new"], m.get("filter", "*"),
+                m["name"],
+                m["area"],
+                m["file"],
+                m["old"],
+                m["new"],
+                m.get("filter", "*"),
                 m.get("why", ""),
             )
         )
@@ -87,7 +92,9 @@ def source_files() -> list[str]:
     """Tracked and untracked (not ignored) files of the working tree, relative to ROOT."""
     res = subprocess.run(
         ["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
-        cwd=ROOT, check=True, capture_output=True,
+        cwd=ROOT,
+        check=True,
+        capture_output=True,
     )
     files = [f for f in res.stdout.decode().split("\0") if f]
     return [f for f in files if (ROOT / f).is_file()]
@@ -134,8 +141,16 @@ def configure(src: Path, build: Path, env: dict[str, str]) -> None:
     if (build / "build.ninja").is_file():
         return
     cmd = [
-        "cmake", "-S", str(src), "-B", str(build), "-G", "Ninja", "-DCMAKE_BUILD_TYPE=Release",
-        "-DACTIVESEAT_BUILD_PYTHON=OFF", "-DACTIVESEAT_BUILD_BENCH=OFF",
+        "cmake",
+        "-S",
+        str(src),
+        "-B",
+        str(build),
+        "-G",
+        "Ninja",
+        "-DCMAKE_BUILD_TYPE=Release",
+        "-DACTIVESEAT_BUILD_PYTHON=OFF",
+        "-DACTIVESEAT_BUILD_BENCH=OFF",
     ]
     subprocess.run(cmd, check=True, env=env, stdout=subprocess.DEVNULL)
 
@@ -143,7 +158,9 @@ def configure(src: Path, build: Path, env: dict[str, str]) -> None:
 def ninja(build: Path, jobs: int, env: dict[str, str]) -> subprocess.CompletedProcess:
     return subprocess.run(
         ["ninja", "-C", str(build), f"-j{jobs}", "activeseat_tests"],
-        env=env, capture_output=True, text=True,
+        env=env,
+        capture_output=True,
+        text=True,
     )
 
 
@@ -181,7 +198,9 @@ def apply(src: Path, m: Mutant) -> tuple[Path, str]:
 def table(outcomes: list[Outcome], markdown: bool) -> str:
     rows = []
     for o in outcomes:
-        killers = ", ".join(o.killers[:3]) + (f" (+{len(o.killers) - 3})" if len(o.killers) > 3 else "")
+        killers = ", ".join(o.killers[:3]) + (
+            f" (+{len(o.killers) - 3})" if len(o.killers) > 3 else ""
+        )
         if not killers:
             killers = o.detail
         rows.append((o.mutant.name, o.mutant.area, o.result, killers, f"{o.seconds:.0f} s"))

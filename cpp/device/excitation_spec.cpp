@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 
 #include "common/config_error.hpp"
 #include "plant/iso7096_spectrum.hpp"
@@ -66,9 +67,11 @@ void CheckAcceleration(const std::string& spec, double a, const char* what) {
             FormatValue(L::kMaxAccelerationMPerS2) + " m/s²");
 }
 
-// A sine of amplitude `a` at `f`: its displacement a/ω² must fit in the platform's stroke.
-void CheckSineDisplacement(const std::string& spec, double f, double a) {
-  const double x = a / std::pow(2.0 * M_PI * f, 2);
+// A sine of amplitude `a` at `f`: its displacement a/ω² (capped at `cap_m`, as a stepped sine
+// caps it) must fit in the platform's stroke.
+void CheckSineDisplacement(const std::string& spec, double f, double a,
+                           double cap_m = std::numeric_limits<double>::infinity()) {
+  const double x = std::min(a / std::pow(2.0 * M_PI * f, 2), cap_m);
   Check(spec, x <= L::kMaxDisplacementM,
         "displacement amplitude " + FormatValue(x) + " m at " + FormatValue(f) +
             " Hz exceeds the platform's " + FormatValue(L::kMaxDisplacementM) + " m");
@@ -110,7 +113,7 @@ std::unique_ptr<Excitation> MakeExcitationFromSpec(const std::string& spec, doub
       sp.frequencies_hz = LogSpacedFrequencies(f0, f1, 16);
       sp.acceleration_amplitude_m_per_s2 = Positive(spec, p[3], "the amplitude");
       CheckAcceleration(spec, sp.acceleration_amplitude_m_per_s2, "the amplitude");
-      CheckSineDisplacement(spec, f0, sp.acceleration_amplitude_m_per_s2);
+      CheckSineDisplacement(spec, f0, sp.acceleration_amplitude_m_per_s2, sp.max_displacement_m);
       return std::make_unique<SteppedSineExcitation>(sp);
     }
     if (kind == "random" && p.size() == 2) {

@@ -62,6 +62,21 @@ class RigRequestError(RigError, ValueError):
     ``invalid_argument``): the message names the offending field and value."""
 
 
+def _connect_unix(sock: socket.socket, path, timeout_s: float) -> None:
+    """``sock.connect(path)``, retried while the daemon's listen queue is full: a Unix socket
+    with a timeout fails at once with EAGAIN then instead of waiting (Linux), so the attempt is
+    repeated every 10 ms until ``timeout_s`` has passed (the last error is raised)."""
+    deadline = time.monotonic() + timeout_s
+    while True:
+        try:
+            sock.connect(str(path))
+            return
+        except BlockingIOError:
+            if time.monotonic() >= deadline:
+                raise
+            time.sleep(0.01)
+
+
 class RigClient:
     """A client of the daemon's control socket (a Unix domain socket speaking JSON lines).
 
@@ -80,11 +95,17 @@ class RigClient:
         self._sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
         self._sock.settimeout(self.timeout_s)
         try:
-            self._sock.connect(str(self.socket_path))
+            _connect_unix(self._sock, self.socket_path, self.timeout_s)
         except (FileNotFoundError, ConnectionRefusedError) as e:
             self._sock.close()
             raise ConnectionError(
                 f"socket_path = '{self.socket_path}': no daemon listens there ({e.strerror})"
+            ) from None
+        except (BlockingIOError, TimeoutError):
+            self._sock.close()
+            raise TimeoutError(
+                f"socket_path = '{self.socket_path}': the daemon did not accept the connection "
+                f"within timeout_s = {self.timeout_s:g} s (its listen queue stayed full)"
             ) from None
 
     # -- plumbing -------------------------------------------------------------------------------

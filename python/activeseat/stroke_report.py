@@ -57,16 +57,17 @@ def stroke_headline(
         )
         hi = (f >= 4.0 - 1e-9) & (f <= 10.0 + 1e-9)
         excess = c_new.rms_ratio[hi] - c_seat.rms_ratio[hi]
-        k = int(np.argmax(excess))
-        rows.append(
-            _row(
-                "T(f) total r.m.s. ≤ conventional seat at 4–10 Hz",
-                "at every frequency",
-                f"worst {f[hi][k]:.2g} Hz: {c_new.rms_ratio[hi][k]:.3f} vs "
-                f"{c_seat.rms_ratio[hi][k]:.3f}",
-                bool(np.all(excess <= 0.0)),
+        k = int(np.argmax(excess)) if excess.size else -1
+        if k >= 0:
+            rows.append(
+                _row(
+                    "T(f) total r.m.s. ≤ conventional seat at 4–10 Hz",
+                    "at every frequency",
+                    f"worst {f[hi][k]:.2g} Hz: {c_new.rms_ratio[hi][k]:.3f} vs "
+                    f"{c_seat.rms_ratio[hi][k]:.3f}",
+                    bool(np.all(excess <= 0.0)),
+                )
             )
-        )
     rnd = [i for i in _by_kind(study, "random") if i.level <= 2.0 + 1e-9]
     if rnd:
         xs = [w(i.label, new)["peak_abs_x_m"] for i in rnd]

@@ -66,6 +66,15 @@ TEST(DeviceExcitationSpec, EachKindHasTheRequestedAmplitude) {
   ASSERT_EQ(dwells.size(), 16u);
   EXPECT_NEAR(dwells.front().frequency_hz, 1.0, 1e-12);
   EXPECT_NEAR(dwells.back().frequency_hz, 4.0, 1e-12);
+  // A stepped sine caps each dwell's displacement at 10 mm, so 1 m/s² from 0.5 Hz (101 mm
+  // uncapped) fits the platform's 50 mm: the peak displacement is the cap, not a/ω².
+  const auto low = MakeExcitationFromSpec("stepped_sine:0.5:10:1.0", NAN);
+  double x_peak = 0.0;
+  for (double t = 0.0; t < low->dwells().front().end_s; t += 1e-3)
+    x_peak = std::max(x_peak, std::fabs(low->Evaluate(t).displacement_m));
+  EXPECT_NEAR(x_peak, 0.010, 1e-5);
+  // A plain sine is not capped: the same amplitude and frequency is refused.
+  EXPECT_THROW(MakeExcitationFromSpec("sine:0.5:1.0", NAN), ConfigError);
   // ISO 7096 class.
   const auto em = MakeExcitationFromSpec("EM6", 20.0);
   EXPECT_NE(em->name().find("EM6"), std::string::npos) << em->name();

@@ -32,7 +32,11 @@ def _daemon(tmp_path: Path, extra: str = "") -> tuple[rig.RigProcess, Path]:
 def _connect(sock: Path) -> socket.socket:
     s = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     s.settimeout(10.0)
-    s.connect(str(sock))
+    try:
+        rig._connect_unix(s, sock, 10.0)  # retried while the listen queue is full (loaded CI)
+    except OSError:
+        s.close()
+        raise
     return s
 
 
