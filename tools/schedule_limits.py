@@ -94,7 +94,7 @@ def tradeoff(weights: list[float]) -> None:
             ps = st.per_seed(label, design)
             return sum(m["impact_count"] for m in ps), 1e3 * max(m["peak_abs_x_m"] for m in ps)
 
-        def ratio(label, metric):
+        def ratio(label, metric, k=k):
             pairs = zip(st.per_seed(label, k), st.per_seed(label, "seat"), strict=True)
             return max(a[metric] / b[metric] for a, b in pairs)
 

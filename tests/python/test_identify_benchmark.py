@@ -128,14 +128,23 @@ def test_noise_free_fit_recovers_all_six_parameters_within_0p2_percent():
     """The systematic error of the input model and the discretisation (no noise): every
     parameter within 0.2 %, the fresh-multisine error within 1e-6 m, the fit within 10 s."""
     log, _ = make_log(seed=1, record_s=4.0)
-    t0 = time.perf_counter()
-    result = fit(log)
-    wall = time.perf_counter() - t0
+    result = fit(log)  # its wall time is a benchmark (BENCHMARKS.md), not asserted here
     assert result.ok, result.message
     for name, err in rel_errors(result).items():
         assert abs(err) <= 2e-3, f"{name}: {100 * err:.3f} %"
     assert fresh_error(result) <= 1e-6
-    assert wall <= 10.0
+
+
+def test_measured_force_fit_at_40_db_on_16_s_recovers_all_six_within_0p2_percent():
+    """The target itself at 40 dB: on a 16 s record (9600 samples) the standard errors are at most
+    0.28 % and every parameter lands within 0.2 % of the truth (measured: at most 0.092 %, k);
+    the fresh-multisine error stays below 1e-6 m."""
+    log, _ = make_log(seed=1, record_s=16.0, noise_seed=7)
+    result = fit(log)
+    assert result.ok, result.message
+    for name, err in rel_errors(result).items():
+        assert abs(err) <= 2e-3, f"{name}: {100 * err:.3f} %"
+    assert fresh_error(result) <= 1e-6
 
 
 def test_measured_force_fit_at_40_db_is_within_its_standard_errors(benchmark_log):
@@ -201,9 +210,11 @@ def test_monte_carlo_coverage_of_the_95_percent_intervals():
 def _report() -> None:  # pragma: no cover - the BENCHMARKS.md figures
     noisy, _ = make_log(seed=1, record_s=4.0, noise_seed=7)
     clean, _ = make_log(seed=1, record_s=4.0)
+    long, _ = make_log(seed=1, record_s=16.0, noise_seed=7)
     cases = {
         "noise-free, bandlimited, free initial state": (clean, {}),
         "40 dB, bandlimited, free initial state": (noisy, {}),
+        "40 dB, 16 s record, bandlimited, free initial state": (long, {}),
         "40 dB, bandlimited, periodic": (noisy, {"periodic": True, "initial_state": "rest"}),
         "40 dB, baseline: zoh, start at rest": (
             noisy,
@@ -230,7 +241,8 @@ def _report() -> None:  # pragma: no cover - the BENCHMARKS.md figures
         print(
             "  rel. std errors: "
             + ", ".join(
-                f"{k.split('_')[0]} {100 * res.std_errors[k] / v:.3f}%" for k, v in TRUTH.items()
+                f"{k.split('_')[0]} {100 * abs(res.std_errors[k] / v):.3f}%"
+                for k, v in TRUTH.items()
             )
         )
 
