@@ -43,6 +43,15 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
 
 }  // namespace
 
+std::string UncertifiedReason(const ControllerFile& file) {
+  const std::string mismatch = CertificateMismatch(file);
+  if (!mismatch.empty()) return mismatch;
+  if (file.certificate.highest_level < 1)
+    return "certificate.highest_level = " + std::to_string(file.certificate.highest_level) +
+           " (no level certified)";
+  return "";
+}
+
 std::vector<std::string> FaultNames(std::uint32_t f) {
   static const char* names[] = {
       "estop",  "device_watchdog", "sensor_invalid", "sensor_range", "stale",      "rate",
@@ -73,6 +82,8 @@ Daemon::Daemon(const DaemonConfig& config, const DaemonOptions& options)
   controller_path_ = cfg_.controller_path;
   controller_name_ = controller_->name();
   controller_text_ = cfg_.controller_text;
+  controller_uncertified_ = UncertifiedReason(cfg_.controller);
+  controller_level_ = CertifiedLevel(cfg_.controller);
   wake_fd_ = ::eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
   writer_.SetErrorStream(opt_.events);
   TelemetryFileOptions fo;
@@ -118,6 +129,11 @@ int Daemon::Run(int signal_fd) {
   int priority = caps.fifo_permitted ? cfg_.rt.priority : 0;
   Event(std::string("starting: backend ") + BackendKindName(cfg_.backend) + ", controller " +
         controller_path_ + ", " + caps.message);
+  if (!controller_uncertified_.empty())
+    Event("controller " + controller_path_ + " is uncertified: " + controller_uncertified_ +
+          (cfg_.control.allow_uncertified
+               ? " (arming it is allowed by [control].allow_uncertified)"
+               : " (arm is refused until a certified controller is loaded)"));
   if (!caps.fifo_permitted || !caps.memory_locked) {
     std::fprintf(opt_.events,
                  "activeseatd: warning: not real-time (%s): cycle timing is not guaranteed\n",
@@ -250,7 +266,26 @@ json Daemon::Handle(const std::string& cmd, const json& req, const PeerCredentia
   if (shutdown_requested_.load() && (cmd == "load_controller" || cmd == "start_log" ||
                                      cmd == "start_excitation" || cmd == "stop_excitation"))
     throw ControlError("rejected", cmd + ": the daemon is shutting down");
-  if (cmd == "arm") return PostRequest(SupervisorRequest::kArm, "arm", peer);
+  if (cmd == "arm") {
+    std::string why, path;
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      why = controller_uncertified_;
+      path = controller_path_;
+    }
+    if (!why.empty() && !cfg_.control.allow_uncertified) {
+      Event("arm refused: controller " + path + " is uncertified: " + why, &peer);
+      throw ControlError("rejected", "arm refused: the controller " + path +
+                                         " is uncertified: " + why +
+                                         "; load a certified controller, or set "
+                                         "[control].allow_uncertified = true to run it anyway");
+    }
+    if (!why.empty())
+      Event("arming the uncertified controller " + path +
+                " ([control].allow_uncertified = true): " + why,
+            &peer);
+    return PostRequest(SupervisorRequest::kArm, "arm", peer);
+  }
   if (cmd == "disarm") return PostRequest(SupervisorRequest::kDisarm, "disarm", peer);
   if (cmd == "reset") return PostRequest(SupervisorRequest::kReset, "reset", peer);
   if (cmd == "load_controller") return LoadController(req, peer);
@@ -371,7 +406,12 @@ json Daemon::Status() {
   st["backend"] = BackendKindName(cfg_.backend);
   {
     std::lock_guard<std::mutex> lk(mu_);
-    st["controller"] = {{"path", controller_path_}, {"name", controller_name_}};
+    st["controller"] = {
+        {"path", controller_path_},
+        {"name", controller_name_},
+        {"certified_level", controller_level_},
+        {"uncertified_reason",
+         controller_uncertified_.empty() ? json(nullptr) : json(controller_uncertified_)}};
   }
   const TelemetryFileStatus f = writer_.file_status();
   const std::string log_error = writer_.log_error();
@@ -450,7 +490,8 @@ json Daemon::LoadController(const json& req, const PeerCredentials& peer) {
                        std::string("load_controller is allowed only while idle (state ") +
                            SupervisorStateName(s) + ")");
   std::unique_ptr<AdaptiveWeightedController> next;
-  std::string text;
+  std::string text, uncertified;
+  int level = 0;
   try {
     const std::string allowed = AllowedControllerPath(cfg_.control.controller_dir, path);
     text = ReadControllerText(allowed, cfg_.control.controller_dir);
@@ -461,6 +502,8 @@ json Daemon::LoadController(const json& req, const PeerCredentials& peer) {
                         "= " + FormatValue(T) + " (must equal the loop period rt.period_s = " +
                             FormatValue(cfg_.rt.period_s) + ")");
     next = std::make_unique<AdaptiveWeightedController>(file.controller);
+    uncertified = UncertifiedReason(file);
+    level = CertifiedLevel(file);
   } catch (const ConfigError& e) {
     Event(std::string("load_controller failed, the old controller keeps running: ") + e.what(),
           &peer);
@@ -476,9 +519,16 @@ json Daemon::LoadController(const json& req, const PeerCredentials& peer) {
     controller_path_ = AllowedControllerPath(cfg_.control.controller_dir, path);
     controller_name_ = name;
     controller_text_ = text;
+    controller_uncertified_ = uncertified;
+    controller_level_ = level;
   }
-  Event("load_controller " + path + " (" + name + ")", &peer);
-  return {{"path", path}, {"name", name}};
+  Event("load_controller " + path + " (" + name + ")" +
+            (uncertified.empty() ? "" : ", uncertified: " + uncertified),
+        &peer);
+  return {{"path", path},
+          {"name", name},
+          {"certified_level", level},
+          {"uncertified_reason", uncertified.empty() ? json(nullptr) : json(uncertified)}};
 }
 
 std::string Daemon::LogMetadata() const {

@@ -99,6 +99,8 @@ class Daemon final : public ControlHandler {
   std::string controller_path_;
   std::string controller_name_;
   std::string controller_text_;
+  std::string controller_uncertified_;  // why the running controller is uncertified ("" if not)
+  int controller_level_ = 0;            // its CertifiedLevel
   // The excitation of a udp box (the box runs it; the daemon keeps its name and end time).
   std::string box_excitation_;
   /// End of the box's excitation in loop time [s] (PlantTime: the box is paced by its frames, so
@@ -107,6 +109,11 @@ class Daemon final : public ControlHandler {
   std::string ActiveExcitation();
   std::int32_t BoxExcitationRequest(bool start, const std::string& spec, double duration_s);
 };
+
+/// Why the daemon treats `file` as uncertified, or "" if its certificate covers its law with at
+/// least level 1: CertificateMismatch (no digest, or one that differs from the law and spec), or
+/// certificate.highest_level = 0.
+std::string UncertifiedReason(const ControllerFile& file);
 
 /// Names of the FaultBit bits set in `faults` (e.g. "estop", "stroke").
 std::vector<std::string> FaultNames(std::uint32_t faults);

@@ -309,6 +309,7 @@ void ParseControl(Table t, ControlSettings& c, const LogSettings& log,
   t.Get("allowed_gids", c.allowed_gids);
   t.Get("allow_owner", c.allow_owner);
   t.Get("allow_root", c.allow_root);
+  t.Get("allow_uncertified", c.allow_uncertified);
   t.Finish();
   if (has_socket && c.socket.empty())
     throw ConfigError("control.socket", "= \"\" (must not be empty)");

@@ -75,6 +75,9 @@
 //   allowed_gids = [ ... ]             peer gids allowed
 //   allow_owner = true                 allow the daemon's own uid
 //   allow_root = true                  allow uid 0
+//   allow_uncertified = false          arm a controller whose certificate does not cover its
+//                                      law (CertifiedLevel 0: a hand-edited gain, a version-1
+//                                      file, no certified level); logged when used
 #pragma once
 
 #include <array>
@@ -134,6 +137,7 @@ struct ControlSettings {
   std::vector<std::int64_t> allowed_gids;
   bool allow_owner = true;
   bool allow_root = true;
+  bool allow_uncertified = false;  ///< arm a controller with CertifiedLevel 0 (logged)
 };
 
 /// A parsed and validated daemon configuration.
