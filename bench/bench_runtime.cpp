@@ -117,6 +117,26 @@ void BM_Step_AdaptiveWeighted_VariantA(benchmark::State& s) {
   RunSteps(s, std::make_unique<AdaptiveWeightedController>(cfg));
 }
 
+// The scheduled law of issue 13, K(σ) = σ·K + (1 − σ)·K_stroke with σ = exp(−(|s|/b)^p): the
+// shipped data/controllers/scheduled.toml gains (rounded), on the stopping point or on x.
+AdaptiveWeightedConfig ScheduledConfig(GainSchedule schedule) {
+  AdaptiveWeightedConfig cfg = AdaptiveWeightedConfigFromSpec(
+      IsolationDesignSpec(PlantParams{}), {-5.80606, -11.5012, -22.6541, -0.00818097}, kTs);
+  cfg.gain_schedule = schedule;
+  cfg.K_stroke = {-90.1579, -25.5059, -40.6757, 0.00350685};
+  return cfg;
+}
+
+void BM_Step_Scheduled_StoppingPoint(benchmark::State& s) {
+  RunSteps(s, std::make_unique<AdaptiveWeightedController>(
+                  ScheduledConfig(GainSchedule::kStoppingPoint)));
+}
+
+void BM_Step_Scheduled_Deformation(benchmark::State& s) {
+  RunSteps(
+      s, std::make_unique<AdaptiveWeightedController>(ScheduledConfig(GainSchedule::kDeformation)));
+}
+
 void BM_Step_DeformationFeedback_Skyhook(benchmark::State& s) {
   DeformationFeedbackParams p;
   p.k_skyhook_V_s_per_m = -15.0;  // k_x = k_ẋ = 0: the skyhook baseline
@@ -129,6 +149,8 @@ BENCHMARK(BM_Step_AdaptiveWeighted_VariantB)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_Step_FixedWeight_VariantB)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_Step_AdaptiveWeighted_VariantB_Friction)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_Step_AdaptiveWeighted_VariantA)->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_Step_Scheduled_StoppingPoint)->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_Step_Scheduled_Deformation)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_Step_DeformationFeedback_Skyhook)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_Step_Passive)->Unit(benchmark::kNanosecond);
 
