@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "common/config_error.hpp"
+#include "common/regular_file.hpp"
 #include "device/control_server.hpp"
 
 namespace activeseat {
@@ -24,42 +25,8 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-// Reads the open file `fd` (closed here): a regular file of at most `max` bytes.
-std::string ReadOpenFile(int fd, const std::string& field, const std::string& where, long max) {
-  struct stat sb {};
-  if (::fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode)) {
-    ::close(fd);
-    throw ConfigError(field, where + "not a regular file)");
-  }
-  if (sb.st_size > max) {
-    ::close(fd);
-    throw ConfigError(field, where + "larger than " + std::to_string(max) + " bytes)");
-  }
-  std::string text;
-  char buf[65536];
-  for (;;) {
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const int e = errno;
-      ::close(fd);
-      throw ConfigError(field, where + "read failed: " + std::strerror(e) + ")");
-    }
-    if (n == 0) break;
-    text.append(buf, static_cast<std::size_t>(n));
-    if (text.size() > static_cast<std::size_t>(max)) {
-      ::close(fd);
-      throw ConfigError("path", where + "larger than " + std::to_string(max) + " bytes)");
-    }
-  }
-  ::close(fd);
-  return text;
-}
-
 }  // namespace
 
-// The text of a controller file: a regular file (a FIFO or device would block the server thread),
-// opened O_NONBLOCK, at most kMaxControllerFileBytes.
 std::string NormalizePath(const std::string& path) {
   std::vector<std::string> parts;
   std::size_t i = 0;
@@ -108,14 +75,7 @@ std::string ReadControllerText(const std::string& path, const std::string& confi
       throw ConfigError("path", where + "not allowed)");
     }
   }
-  return ReadOpenFile(fd, "path", where, kMaxControllerFileBytes);
-}
-
-std::string ReadRegularFile(const std::string& path, const std::string& field, long max_bytes) {
-  const std::string where = "= \"" + path + "\" (";
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) throw ConfigError(field, where + "cannot be opened: " + std::strerror(errno) + ")");
-  return ReadOpenFile(fd, field, where, max_bytes);
+  return ReadOpenRegularFile(fd, "path", "\"" + path + "\"", kMaxControllerFileBytes);
 }
 
 // The file name of start_log: a name in [log].dir, never a path (docs/rig.md, "Threat model").

@@ -5,17 +5,13 @@
 
 #include <string>
 
+#include "common/regular_file.hpp"
 #include "device/daemon_config.hpp"
 
 namespace activeseat {
 
 /// Largest controller file load_controller reads [bytes].
-constexpr long kMaxControllerFileBytes = 1 << 20;
-
-/// The text of `path` for the config key `field`: ConfigError(field, ...) naming the path unless
-/// it is a regular file of at most `max_bytes` (opened with O_NONBLOCK and checked with fstat
-/// before reading, so a FIFO cannot block and /dev/zero cannot exhaust memory).
-std::string ReadRegularFile(const std::string& path, const std::string& field, long max_bytes);
+constexpr long kMaxControllerFileBytes = kMaxTextFileBytes;
 
 /// The text of the controller file `path` for load_controller: ConfigError("path", ...) naming
 /// it unless it is a regular file of at most kMaxControllerFileBytes (a FIFO would block). With

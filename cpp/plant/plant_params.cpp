@@ -3,12 +3,12 @@
 #include <toml++/toml.h>
 
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 
 #include "common/config_error.hpp"
+#include "common/regular_file.hpp"
 
 namespace activeseat {
 namespace {
@@ -283,11 +283,12 @@ PlantParams ParsePlantParams(const std::string& text, const std::string& origin)
 }
 
 PlantParams LoadPlantParams(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path, "cannot open params file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ParsePlantParams(ss.str(), path);
+  const std::string text = ReadRegularFile(path, "params file");
+  if (!HasTomlContent(text))
+    throw ConfigError("params file", "= \"" + path +
+                                         "\" (has no parameters: empty, or only comments; a "
+                                         "params file names at least the set, e.g. name = ...)");
+  return ParsePlantParams(text, path);
 }
 
 std::string PlantParamsToToml(const PlantParams& params) {

@@ -12,7 +12,6 @@
 #include <cstdio>
 #include <cstring>
 #include <ctime>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -20,6 +19,7 @@
 #include <vector>
 
 #include "common/config_error.hpp"
+#include "common/regular_file.hpp"
 #include "common/version.hpp"
 
 namespace activeseat {
@@ -967,11 +967,7 @@ ControllerFile ParseControllerFile(std::string_view toml_text, const std::string
 }
 
 ControllerFile LoadControllerFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path, "cannot open controller file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ParseControllerFile(ss.str(), path);
+  return ParseControllerFile(ReadRegularFile(path, "controller file"), path);
 }
 
 void SaveControllerFile(const ControllerFile& file, const std::string& path) {

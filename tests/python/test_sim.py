@@ -231,6 +231,18 @@ def test_bad_params_file_names_file_and_key(tmp_path):
         aseat.load_params(typo)
     with pytest.raises(ValueError, match="neither a shipped set"):
         aseat.load_params(tmp_path / "missing.toml")
+    # What is not a file of keys is an error naming it, never the paper_nominal defaults.
+    (tmp_path / "empty.toml").write_text("")
+    (tmp_path / "comments.toml").write_text("# nothing here\n\n")
+    for path, needle in (
+        (tmp_path / "empty.toml", "has no parameters"),
+        (tmp_path / "comments.toml", "has no parameters"),
+        (tmp_path, "a directory"),
+        ("/dev/null", "not a regular file"),
+    ):
+        with pytest.raises(ValueError, match=needle) as e:
+            aseat.load_params(path)
+        assert str(path) in str(e.value)
 
 
 def test_unknown_keyword_is_a_type_error():
