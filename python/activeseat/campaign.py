@@ -37,6 +37,10 @@ import numpy as np
 from activeseat import __version__, _core, excitation
 from activeseat.params import PlantParams, load_params, scaled_plant
 
+#: Largest number of runs (and of samples) a study may ask for: 10⁶ runs of 60 s are about
+#: five days of the batch runner on 2 cores, and their table alone is about 1 GB.
+MAX_RUNS = 1_000_000
+
 #: Numeric axes and what they set (SI units in the names).
 NUMERIC_AXES = {
     "m_d_kg": "driver mass m_d",
@@ -157,12 +161,26 @@ def validate_study(study: Study, origin: str = "study") -> None:
     def bad(fieldname: str, why: str):
         raise StudyError(f"{origin}: {fieldname}: {why}")
 
+    name = study.name
+    if (
+        not isinstance(name, str)
+        or not name
+        or len(name) > 100
+        or name[0] == "."
+        or any(c in name for c in "/\\\0")
+        or any(ord(c) < 0x20 or ord(c) == 0x7F for c in name)
+    ):
+        bad(
+            "study.name",
+            f"{name!r} (a plain name of at most 100 characters: it names the output folder "
+            "out/campaign/<name>, so no '/', '\\', NUL, control characters or leading '.')",
+        )
     if study.sampling not in SAMPLINGS:
         bad("study.sampling", f"'{study.sampling}' (must be one of {', '.join(SAMPLINGS)})")
     for name in ("samples", "batch_size"):
         v = getattr(study, name)
-        if not isinstance(v, int) or isinstance(v, bool) or v < 1:
-            bad(f"study.{name}", f"{v!r} (must be an integer >= 1)")
+        if not isinstance(v, int) or isinstance(v, bool) or not 1 <= v <= MAX_RUNS:
+            bad(f"study.{name}", f"{v!r} (must be an integer in [1, {MAX_RUNS:,}])")
     v = study.substeps
     if not isinstance(v, int) or isinstance(v, bool) or not 1 <= v <= 1000:
         bad("study.substeps", f"{v!r} (must be an integer in [1, 1000])")
@@ -205,11 +223,30 @@ def validate_study(study: Study, origin: str = "study") -> None:
                 _check_value(name, v, f"{where}[{i}]")
         else:
             bad(where, f"{spec!r} (must be a list of values or {{min, max}})")
+    n_runs = _run_count(study)
+    if n_runs > MAX_RUNS:
+        bad("study", f"{n_runs:,} runs (at most {MAX_RUNS:,}: fewer samples, points or values)")
     for key, v in study.targets.items():
         if key not in ("seat", "a8_m_per_s2"):
             bad(f"targets.{key}", "unknown target (use seat, a8_m_per_s2)")
         if not isinstance(v, int | float) or not v > 0:
             bad(f"targets.{key}", f"{v!r} (must be > 0)")
+
+
+def _run_count(study: Study) -> int:
+    """Runs of ``study``: the continuous samples (or grid points) times every listed value."""
+    n = 1
+    cont = False
+    for spec in study.axes.values():
+        if isinstance(spec, list):
+            n *= len(spec)
+        elif isinstance(spec, dict):
+            cont = True
+            if study.sampling == "grid":
+                n *= int(spec.get("points", 1))
+    if cont and study.sampling != "grid":
+        n *= study.samples
+    return n
 
 
 def _check_value(axis: str, v: Any, where: str) -> None:

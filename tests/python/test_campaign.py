@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 
@@ -117,13 +118,29 @@ def test_resume_after_interruption(tmp_path, serial):
         ({"axes": {"controller": ["nope.toml"]}}, "axes.controller[0]"),
         ({"study": {"sampling": "grid"}}, "points"),
         ({"axes": {"displacement_noise_m": [-1e-4]}}, "axes.displacement_noise_m[0]"),
+        # Hostile values: a name that would write outside out/campaign, absurd sizes.
+        ({"study": {"name": "../../../x"}}, "study.name"),
+        ({"study": {"name": ".hidden"}}, "study.name"),
+        ({"study": {"name": ""}}, "study.name"),
+        ({"study": {"samples": 10**9}}, "study.samples"),
+        (
+            {
+                "study": {"sampling": "grid"},
+                "axes": {
+                    "m_d_kg": {"min": 50.0, "max": 90.0, "points": 2000},
+                    "delay_s": {"min": 0.0, "max": 0.02, "points": 1},
+                    "seed": list(range(600)),
+                },
+            },
+            "runs (at most 1,000,000",
+        ),
     ],
 )
 def test_invalid_study_names_the_field(patch, needle):
     data = {"study": {**STUDY["study"]}, "axes": {**STUDY["axes"]}}
     for table, values in patch.items():
         data[table].update(values)
-    with pytest.raises(ValueError, match=needle.replace("[", r"\[").replace("]", r"\]")):
+    with pytest.raises(ValueError, match=re.escape(needle)):
         campaign.load_study(data)
 
 
