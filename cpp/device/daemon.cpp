@@ -501,6 +501,7 @@ json Daemon::LoadController(const json& req, const PeerCredentials& peer) {
       throw ConfigError(path + ": controller.sample_time_s",
                         "= " + FormatValue(T) + " (must equal the loop period rt.period_s = " +
                             FormatValue(cfg_.rt.period_s) + ")");
+    Prefixed(path + ": ", [&] { CheckRigController(file.controller, cfg_.calibration.output); });
     next = std::make_unique<AdaptiveWeightedController>(file.controller);
     uncertified = UncertifiedReason(file);
     level = CertifiedLevel(file);

@@ -4,11 +4,13 @@
 #include <toml++/toml.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <optional>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "common/config_error.hpp"
 #include "device/file_policy.hpp"
@@ -228,6 +230,52 @@ void ParseCalibration(Table t, CalibrationConfig& c) {
   Prefixed(t.Key(""), [&] { Validate(c); });
 }
 
+// The supervisor's limits against the rig (the values Validate accepts as positive numbers).
+void CheckRigSupervisor(const SupervisorConfig& s, const OutputCalibration& output) {
+  for (const auto& [key, v] : {std::pair{"stroke_soft_limit_m", s.stroke_soft_limit_m},
+                               std::pair{"stroke_hard_limit_m", s.stroke_hard_limit_m}})
+    if (v > kMaxRigStrokeM)
+      throw ConfigError(std::string("supervisor.") + key,
+                        "= " + FormatValue(v) + " (at most " + FormatValue(kMaxRigStrokeM) +
+                            " m: a seat suspension's stroke is a few hundred mm)");
+  const double fs = DacFullScaleV(output);
+  if (s.u_max_V > fs)
+    throw ConfigError("supervisor.u_max_V", "= " + FormatValue(s.u_max_V) +
+                                                " (above the DAC's range of ±" + FormatValue(fs) +
+                                                " V, [calibration.output])");
+}
+
+}  // namespace
+
+double DacFullScaleV(const OutputCalibration& output) {
+  const double counts = std::min(std::fabs(static_cast<double>(output.dac_min_counts)),
+                                 static_cast<double>(output.dac_max_counts));
+  return std::max(0.0, counts) * output.dac_volts_per_count;
+}
+
+void CheckRigController(const AdaptiveWeightedConfig& c, const OutputCalibration& output) {
+  auto gain = [](const std::string& key, double v) {
+    if (!(std::fabs(v) <= kMaxRigGain))
+      throw ConfigError(key, "= " + FormatValue(v) + " (|gain| must be at most " +
+                                 FormatValue(kMaxRigGain) + " to drive the rig)");
+  };
+  for (int i = 0; i < 4; ++i) gain("controller.K[" + std::to_string(i) + "]", c.K[i]);
+  if (c.gain_schedule != GainSchedule::kConstant)
+    for (int i = 0; i < 4; ++i)
+      gain("controller.K_stroke[" + std::to_string(i) + "]", c.K_stroke[i]);
+  const double fs = DacFullScaleV(output);
+  if (c.u_max_V > fs)
+    throw ConfigError("controller.u_max_V", "= " + FormatValue(c.u_max_V) +
+                                                " (above the DAC's range of ±" + FormatValue(fs) +
+                                                " V, [calibration.output])");
+  if (c.friction_compensation_V > c.u_max_V)
+    throw ConfigError("controller.friction_compensation_V",
+                      "= " + FormatValue(c.friction_compensation_V) +
+                          " (must be at most controller.u_max_V = " + FormatValue(c.u_max_V) + ")");
+}
+
+namespace {
+
 void ParseSupervisor(Table t, SupervisorConfig& s, double controller_u_max) {
   t.Get("min_value", s.min_value);
   t.Get("max_value", s.max_value);
@@ -412,7 +460,10 @@ DaemonConfig ParseDaemonConfig(const std::string& text, const std::string& origi
 
     ParseCalibration(t.Sub("calibration"), d.calibration);
     d.supervisor.sample_time_s = d.rt.period_s;
+    Prefixed("controller_file: ",
+             [&] { CheckRigController(d.controller.controller, d.calibration.output); });
     ParseSupervisor(t.Sub("supervisor"), d.supervisor, d.controller.controller.u_max_V);
+    CheckRigSupervisor(d.supervisor, d.calibration.output);
     ParseLog(t.Sub("log"), d.log, base_dir);
     const auto slash = d.controller_path.rfind('/');
     ParseControl(

@@ -171,6 +171,22 @@ DaemonConfig ParseDaemonConfig(const std::string& toml, const std::string& origi
 /// Reads `path` and ParseDaemonConfig (base_dir = the file's directory). Throws ConfigError.
 DaemonConfig LoadDaemonConfig(const std::string& path);
 
+/// Largest |gain| a rig controller may have [V per SI unit of its state]: the synthesis gives
+/// |K_i| ≤ 100 for this seat; at 1e5 V/m a 1 µm sensor step already commands 0.1 V.
+constexpr double kMaxRigGain = 1e5;
+/// Largest stroke limit of the supervisor [m]: a seat suspension's stroke is at most a few
+/// hundred millimetres (the paper's seat: ±40 mm, end stops at ±45 mm).
+constexpr double kMaxRigStrokeM = 0.5;
+
+/// The DAC's symmetric command range [V]: min(|dac_min_counts|,
+/// dac_max_counts)·dac_volts_per_count.
+double DacFullScaleV(const OutputCalibration& output);
+
+/// Physical bounds a controller must meet to drive the rig (ConfigError naming the key, e.g.
+/// `controller.K[1]`): finite gains and schedule gains within ±kMaxRigGain, u_max_V within the
+/// DAC's range, friction_compensation_V ≤ u_max_V.
+void CheckRigController(const AdaptiveWeightedConfig& c, const OutputCalibration& output);
+
 /// True if the backend drives real hardware: comedi, or udp to a non-loopback address.
 bool DrivesRealHardware(const DaemonConfig& config);
 

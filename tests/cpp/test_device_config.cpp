@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -188,6 +189,11 @@ TEST(DeviceConfig, EveryInvalidKeyAndValueIsNamed) {
       {"[supervisor]\nstroke_soft_limit_m = -0.01\n", "supervisor.stroke_soft_limit_m", "-0.01"},
       {"[supervisor]\nstroke_soft_limit_m = 0.05\n", "supervisor.stroke_hard_limit_m", "0.042"},
       {"[supervisor]\nu_max_V = 0\n", "supervisor.u_max_V", "0"},
+      // Physical bounds of the rig (issue 18): the DAC's ±10 V, a stroke of at most 0.5 m.
+      {"[supervisor]\nu_max_V = 9260\n", "supervisor.u_max_V", "9260"},
+      {"[supervisor]\nstroke_soft_limit_m = 29\nstroke_hard_limit_m = 30\n",
+       "supervisor.stroke_soft_limit_m", "29"},
+      {"[calibration.output]\ndac_volts_per_count = 1e-4\n", "controller.u_max_V", "9.26"},
       {"[supervisor]\nslew_rate_V_per_s = -5\n", "supervisor.slew_rate_V_per_s", "-5"},
       {"[supervisor]\nramp_s = -1\n", "supervisor.ramp_s", "-1"},
       {"[supervisor]\nmax_missed_samples = -1\n", "supervisor.max_missed_samples", "-1"},
@@ -225,6 +231,35 @@ TEST(DeviceConfig, EveryInvalidKeyAndValueIsNamed) {
     EXPECT_NE(msg.find(c.key), std::string::npos) << msg;
     EXPECT_NE(msg.find(c.value), std::string::npos) << msg;
   }
+}
+
+// A controller file with an absurd gain, feed-forward or limit is refused for the rig with the
+// key named (issue 18), although it is a valid controller file for the simulator.
+TEST(DeviceConfig, ARigControllerMeetsPhysicalBounds) {
+  const ControllerFile shipped = LoadControllerFile(kData + "/controllers/default.toml");
+  const std::string dir = ::testing::TempDir();
+  struct Edit {
+    std::function<void(AdaptiveWeightedConfig&)> apply;
+    std::string key, value;
+  };
+  const std::vector<Edit> edits = {
+      {[](AdaptiveWeightedConfig& c) { c.K[0] = 1e300; }, "controller.K[0]", "1e+300"},
+      {[](AdaptiveWeightedConfig& c) { c.K[3] = -2e5; }, "controller.K[3]", "-200000"},
+      {[](AdaptiveWeightedConfig& c) { c.friction_compensation_V = 1e300; },
+       "controller.friction_compensation_V", "1e+300"},
+  };
+  int i = 0;
+  for (const Edit& e : edits) {
+    ControllerFile f = shipped;
+    e.apply(f.controller);
+    const std::string path = dir + "/absurd_" + std::to_string(i++) + ".toml";
+    SaveControllerFile(f, path);
+    const std::string msg = ErrorOf("backend = \"sim\"\ncontroller_file = \"" + path + "\"\n");
+    SCOPED_TRACE(e.key);
+    EXPECT_NE(msg.find("controller_file: " + e.key), std::string::npos) << msg;
+    EXPECT_NE(msg.find(e.value), std::string::npos) << msg;
+  }
+  EXPECT_EQ(ErrorOf(kBase), "");  // the shipped file is within every bound
 }
 
 // A 500 Hz log in the io.py CSV layout with the four sensor channels, written as plain text.
