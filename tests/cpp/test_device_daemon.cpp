@@ -1,7 +1,11 @@
 // The rig daemon: in-process (sim backend, real time) for the commands of the contract, and as a
 // real process (activeseatd with the udp backend against activeseat-virtual-rig on 127.0.0.1)
 // for the closed loop, SIGTERM, SIGKILL and configuration errors. No timing is asserted; timeouts
-// only stop a hung test.
+// only stop a hung test. These loops run on CLOCK_MONOTONIC without SCHED_FIFO, on a machine that
+// may be loaded: their overrun and staleness budgets and the rig watchdogs are set far above any
+// scheduling stall (seconds, not the default tens of ms), waits poll the daemon's own cycle count
+// with a deadline instead of sleeping, and gaps are reported, not asserted. The budgets
+// themselves are tested on the FakeClock (test_device_supervisor.cpp, test_device_rt_loop.cpp).
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -104,22 +108,52 @@ class Client {
   std::string buf_;
 };
 
-// Waits until the daemon's state is `state` (polling status); false after 10 s.
-bool WaitState(Client& c, const std::string& state) {
-  for (int i = 0; i < 1000; ++i) {
+// Polls status until `done(result)` holds; false after `timeout_s` (only stops a hung test).
+template <typename Pred>
+bool WaitStatus(Client& c, Pred done, double timeout_s = 20.0) {
+  const int polls = static_cast<int>(timeout_s / 0.005);
+  for (int i = 0; i < polls; ++i) {
     const json r = c.Cmd("status");
-    if (r.is_object() && r["result"]["state"] == state) return true;
-    usleep(10000);
+    if (r.is_object() && r["result"].is_object() && done(r["result"])) return true;
+    usleep(5000);
   }
   return false;
 }
 
-std::string SimConfig(const std::string& dir, const std::string& extra = "") {
+// Waits until the daemon's state is `state`.
+bool WaitState(Client& c, const std::string& state) {
+  return WaitStatus(c, [&](const json& r) { return r["state"] == state; });
+}
+
+// The RT loop's cycle count (status), or 0 if the daemon did not answer.
+std::uint64_t Cycle(Client& c) {
+  const json r = c.Cmd("status");
+  return r.is_object() && r["result"]["cycle"].is_number()
+             ? r["result"]["cycle"].get<std::uint64_t>()
+             : 0;
+}
+
+// Waits until the RT loop has run `n` more cycles: plant time (sim backend) or a lower bound of
+// the box's time (udp), unlike a sleep, which a loaded machine may spend without the loop
+// running.
+bool WaitCycles(Client& c, std::uint64_t n) {
+  const std::uint64_t until = Cycle(c) + n;
+  return WaitStatus(c, [&](const json& r) { return r["cycle"].get<std::uint64_t>() >= until; });
+}
+
+// Overrun budgets far above any scheduling stall (the defaults, 2 consecutive overruns or 10
+// missed cycles per 500, latch kFaultOverrun after a stall of ~22 ms).
+const std::string kStallTolerantBudgets =
+    "max_consecutive_overruns = 1000000\nmax_overruns_per_window = 1000000\n";
+
+// `log_extra` goes into [log]; `supervisor_extra` into [supervisor].
+std::string SimConfig(const std::string& dir, const std::string& log_extra = "",
+                      const std::string& supervisor_extra = "") {
   return "backend = \"sim\"\ncontroller_file = \"" + kController +
          "\"\n[sim]\nsine_hz = 2\nsine_amplitude_m = 0.004\n[rt]\npriority = 0\n"
          "allow_non_rt = true\n[control]\nsocket = \"" +
          dir + "/activeseatd.sock\"\ncontroller_dir = \"" + dir + "\"\n[log]\ndir = \"" + dir +
-         "\"\n" + extra;
+         "\"\n" + log_extra + "[supervisor]\n" + kStallTolerantBudgets + supervisor_extra;
 }
 
 struct Columns {
@@ -303,11 +337,11 @@ TEST(DeviceDaemon, ALoadFailureLeavesTheOldControllerAndTheLoopRunning) {
     EXPECT_EQ(r["ok"], false);
     EXPECT_EQ(r["error"]["code"], "invalid_argument") << r;
     EXPECT_NE(r["error"]["message"].get<std::string>().find(bad), std::string::npos) << r;
-    usleep(20000);
+    // The loop runs on.
+    EXPECT_TRUE(WaitStatus(c, [&](const json& st) { return st["cycle"] > before; }));
     const json st = c.Cmd("status")["result"];
     EXPECT_EQ(st["controller"]["path"], kController);
     EXPECT_EQ(st["state"], "idle");
-    EXPECT_GT(st["cycle"].get<std::uint64_t>(), before);  // the loop runs on
   }
   EXPECT_NE(c.Call({{"cmd", "load_controller"}, {"path", fast}})["error"]["message"]
                 .get<std::string>()
@@ -349,7 +383,7 @@ TEST(DeviceDaemon, StartAndStopLogWriteACompleteFile) {
   EXPECT_EQ(s["result"]["path"], dir + "/a.csv");
   EXPECT_EQ(c.Cmd("start_log")["error"]["code"], "rejected");  // one at a time
   ASSERT_EQ(c.Cmd("arm")["ok"], true);
-  usleep(300000);
+  ASSERT_TRUE(WaitCycles(c, 150));  // 0.3 s of loop time, each cycle logged
   const json st = c.Cmd("status")["result"]["logging"];
   EXPECT_EQ(st["active"], true);
   EXPECT_EQ(st["path"], dir + "/a.csv");
@@ -424,7 +458,7 @@ void ExpectRampDownAtTheEnd(const Columns& col, std::size_t from) {
 
 TEST(DeviceDaemon, ShutdownWhileDisarmingStillRampsDownToIdle) {
   const std::string dir = TempDir("shutdown_disarming");
-  InProcess d(SimConfig(dir, "[supervisor]\nramp_s = 0.4\n"));
+  InProcess d(SimConfig(dir, "", "ramp_s = 0.4\n"));
   Client c(d.cfg().control.socket);
   ASSERT_TRUE(c.ok());
   ASSERT_EQ(c.Call({{"cmd", "start_log"}, {"path", "l.h5"}})["ok"], true);
@@ -443,7 +477,7 @@ TEST(DeviceDaemon, ShutdownWhileDisarmingStillRampsDownToIdle) {
 
 TEST(DeviceDaemon, StopExcitationIsRefusedOnceShutdownIsRequested) {
   const std::string dir = TempDir("shutdown_exc");
-  InProcess d(SimConfig(dir, "[supervisor]\nramp_s = 0.4\n"));
+  InProcess d(SimConfig(dir, "", "ramp_s = 0.4\n"));
   Client c(d.cfg().control.socket);
   ASSERT_TRUE(c.ok());
   ASSERT_EQ(c.Call({{"cmd", "start_excitation"}, {"excitation", "sine:1:0.001"}})["ok"], true);
@@ -482,7 +516,7 @@ TEST(DeviceDaemon, LoadControllerRefusesAFifoAndAnOversizedFile) {
 
 TEST(DeviceDaemon, TheShutdownCommandRampsDownAndExits) {
   const std::string dir = TempDir("shutdown");
-  InProcess d(SimConfig(dir, "[supervisor]\nramp_s = 0.2\n"));
+  InProcess d(SimConfig(dir, "", "ramp_s = 0.2\n"));
   Client c(d.cfg().control.socket);
   ASSERT_TRUE(c.ok());
   ASSERT_EQ(c.Cmd("arm")["ok"], true);
@@ -591,6 +625,15 @@ std::string UdpConfig(const std::string& dir, int port, const std::string& extra
          "\"\nautostart = true\nflush_interval_s = 0.2\n" + extra;
 }
 
+// The udp tests' budgets, far above any scheduling stall of a loaded machine: 5 s without a
+// sample before kFaultStale (box clock), the rig's watchdog after 5 s without a command (box
+// clock) or 20 s (host clock, where it counts the periods without one), and a lock-step read
+// that waits 10 s for the rig's answer (one late answer would otherwise leave a gap).
+const std::string kBoxClockSupervisor = "[supervisor]\nmax_missed_samples = 2500\n";
+const std::string kBoxClockWatchdog = "2500";
+const std::string kHostClockWatchdog = "10000";
+const std::string kLockStepRead = "paced_read_timeout_s = 10.0\n";
+
 std::string OnlyLog(const std::string& dir) {
   std::string found;
   std::FILE* p = ::popen(("ls " + dir + "/*.h5 2>/dev/null").c_str(), "r");
@@ -607,11 +650,11 @@ TEST(DeviceDaemonProcess, ClosedLoopTenSecondsAgainstTheVirtualRig) {
   // sample, so the sequence has no gap however the shared machine schedules the processes (the
   // read timeout is long enough never to send a second command for one sample).
   Process rig(ACTIVESEAT_VIRTUAL_RIG, {"--clock", "host", "--sine-hz", "2", "--sine-amp-m", "0.006",
-                                       "--watchdog-frames", "1000"});
+                                       "--watchdog-frames", kHostClockWatchdog});
   const int port = RigPort(rig);
   ASSERT_GT(port, 0);
   const std::string cfg = dir + "/rig.toml";
-  WriteFile(cfg, UdpConfig(dir, port, "", "paced_read_timeout_s = 1.0\n"));
+  WriteFile(cfg, UdpConfig(dir, port, "", kLockStepRead));
   Process d(ACTIVESEATD, {"--config", cfg, "--cycles", std::to_string(kCycles)});
   ASSERT_NE(d.WaitFor("running:"), "");
   Client c(dir + "/activeseatd.sock");
@@ -655,16 +698,16 @@ TEST(DeviceDaemonProcess, ClosedLoopTenSecondsAgainstTheVirtualRig) {
 
 TEST(DeviceDaemonProcess, RealTimeTenSecondsOnTheBoxClock) {
   // The rig owns the 500 Hz clock (as a real box): 10 s of wall-clock time. Every cycle is
-  // logged; on a shared machine some samples may arrive late (counted, within the stale budget),
-  // so the sequence is checked for order and its gaps are reported, not asserted away.
+  // logged; on a shared machine some samples may arrive late (counted, within the stale budget
+  // of 5 s), so the sequence is checked for order and its gaps are reported, not asserted.
   constexpr int kCycles = 5000;
   const std::string dir = TempDir("boxclock");
   Process rig(ACTIVESEAT_VIRTUAL_RIG, {"--clock", "box", "--sine-hz", "2", "--sine-amp-m", "0.006",
-                                       "--watchdog-frames", "100"});
+                                       "--watchdog-frames", kBoxClockWatchdog});
   const int port = RigPort(rig);
   ASSERT_GT(port, 0);
   const std::string cfg = dir + "/rig.toml";
-  WriteFile(cfg, UdpConfig(dir, port, "[supervisor]\nmax_missed_samples = 50\n"));
+  WriteFile(cfg, UdpConfig(dir, port, kBoxClockSupervisor));
   Process d(ACTIVESEATD, {"--config", cfg, "--cycles", std::to_string(kCycles)});
   ASSERT_NE(d.WaitFor("running:"), "");
   Client c(dir + "/activeseatd.sock");
@@ -697,11 +740,11 @@ TEST(DeviceDaemonProcess, RealTimeTenSecondsOnTheBoxClock) {
 
 TEST(DeviceDaemonProcess, SigtermRampsDownWritesSafeOutputAndACompleteLog) {
   const std::string dir = TempDir("sigterm");
-  Process rig(ACTIVESEAT_VIRTUAL_RIG, {"--clock", "box", "--watchdog-frames", "100"});
+  Process rig(ACTIVESEAT_VIRTUAL_RIG, {"--clock", "box", "--watchdog-frames", kBoxClockWatchdog});
   const int port = RigPort(rig);
   ASSERT_GT(port, 0);
   const std::string cfg = dir + "/rig.toml";
-  WriteFile(cfg, UdpConfig(dir, port, "[supervisor]\nmax_missed_samples = 50\nramp_s = 0.2\n"));
+  WriteFile(cfg, UdpConfig(dir, port, kBoxClockSupervisor + "ramp_s = 0.2\n"));
   Process d(ACTIVESEATD, {"--config", cfg});
   ASSERT_NE(d.WaitFor("running:"), "");
   Client c(dir + "/activeseatd.sock");
@@ -732,7 +775,9 @@ TEST(DeviceDaemonProcess, SigtermRampsDownWritesSafeOutputAndACompleteLog) {
 }
 
 TEST(DeviceDaemonProcess, SigkillOfTheDaemonDropsTheRigToSafeOutputWithinNFrames) {
-  constexpr int kWatchdog = 20;  // 40 ms: a loaded test machine does not trip it early
+  // 1 s: a loaded test machine does not trip it early (a stall of the daemon before the kill
+  // would); the frame count itself is what is checked.
+  constexpr int kWatchdog = 500;
   const std::string dir = TempDir("sigkill");
   Process rig(ACTIVESEAT_VIRTUAL_RIG,
               {"--clock", "box", "--watchdog-frames", std::to_string(kWatchdog)});
@@ -743,7 +788,7 @@ TEST(DeviceDaemonProcess, SigkillOfTheDaemonDropsTheRigToSafeOutputWithinNFrames
   const int local_port = FreeUdpPort();
   ASSERT_GT(local_port, 0);
   const std::string cfg = dir + "/rig.toml";
-  std::string text = UdpConfig(dir, port, "[supervisor]\nmax_missed_samples = 50\n");
+  std::string text = UdpConfig(dir, port, kBoxClockSupervisor);
   text.replace(text.find("[udp]\n"), 6, "[udp]\nlocal_port = " + std::to_string(local_port) + "\n");
   WriteFile(cfg, text);
   Process d(ACTIVESEATD, {"--config", cfg});
@@ -764,7 +809,7 @@ TEST(DeviceDaemonProcess, SigkillOfTheDaemonDropsTheRigToSafeOutputWithinNFrames
   a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0) << std::strerror(errno);
   std::vector<SampleFrame> frames;
-  while (frames.size() < 200) {
+  while (frames.size() < kWatchdog + 200u) {  // the bite is in there: at most kWatchdog frames
     pollfd p{fd, POLLIN, 0};
     if (::poll(&p, 1, 5000) <= 0) break;
     std::uint8_t buf[256];
@@ -774,7 +819,7 @@ TEST(DeviceDaemonProcess, SigkillOfTheDaemonDropsTheRigToSafeOutputWithinNFrames
       frames.push_back(f);
   }
   ::close(fd);
-  ASSERT_GE(frames.size(), 100u);
+  ASSERT_GE(frames.size(), kWatchdog + 100u);
   int driving = 0;
   bool bit_seen = false;
   for (const SampleFrame& f : frames) {
@@ -849,7 +894,7 @@ TEST(DeviceDaemon, StopLogOfAFailedLogReplies_io_error) {
 TEST(DeviceDaemonProcess, ConfigErrorsExitWithStatus2AndTheKey) {
   const std::string dir = TempDir("cfgerr");
   const std::string cfg = dir + "/bad.toml";
-  WriteFile(cfg, SimConfig(dir, "[supervisor]\nstroke_soft_limit_m = -0.01\n"));
+  WriteFile(cfg, SimConfig(dir, "", "stroke_soft_limit_m = -0.01\n"));
   Process d(ACTIVESEATD, {"--config", cfg});
   EXPECT_EQ(d.Wait(), 2);
   const std::string out = d.All();
@@ -898,10 +943,12 @@ TEST(DeviceDaemon, StartExcitationMovesTheSimulatedPlatformAndStopFadesItOut) {
   EXPECT_EQ(st["name"], "sine:2:1.5");
   EXPECT_EQ(c.Call({{"cmd", "start_excitation"}, {"excitation", "EM3"}})["error"]["code"],
             "rejected");  // one at a time
-  usleep(2000000);        // past the 1 s fade-in
+  // Past the switch-in (25 cycles ahead), the 1 s fade-in and one period at full amplitude, on
+  // the plant's clock (the loop's cycles).
+  ASSERT_TRUE(WaitCycles(c, 25 + 500 + 250));
   EXPECT_EQ(c.Cmd("stop_excitation")["ok"], true);
-  usleep(1000000);  // the 0.5 s fade-out
-  EXPECT_EQ(c.Cmd("status")["result"]["excitation"]["active"], false);
+  // The 0.5 s fade-out, ending on the plant's clock.
+  EXPECT_TRUE(WaitStatus(c, [](const json& r) { return r["excitation"]["active"] == false; }));
   ASSERT_EQ(c.Cmd("stop_log")["ok"], true);
   EXPECT_EQ(d.Stop(), kDaemonOk);
   const Columns col = ReadH5(dir + "/exc.h5");
@@ -919,11 +966,11 @@ TEST(DeviceDaemon, StartExcitationMovesTheSimulatedPlatformAndStopFadesItOut) {
 TEST(DeviceDaemonProcess, StartExcitationOnTheUdpBackendMovesTheVirtualRigsPlatform) {
   const std::string dir = TempDir("udpexc");
   Process rig(ACTIVESEAT_VIRTUAL_RIG,
-              {"--clock", "box", "--sine-amp-m", "0", "--watchdog-frames", "100"});
+              {"--clock", "box", "--sine-amp-m", "0", "--watchdog-frames", kBoxClockWatchdog});
   const int port = RigPort(rig);
   ASSERT_GT(port, 0);
   const std::string cfg = dir + "/rig.toml";
-  WriteFile(cfg, UdpConfig(dir, port, "[supervisor]\nmax_missed_samples = 50\n"));
+  WriteFile(cfg, UdpConfig(dir, port, kBoxClockSupervisor));
   Process d(ACTIVESEATD, {"--config", cfg});
   ASSERT_NE(d.WaitFor("running:"), "");
   Client c(dir + "/activeseatd.sock");
@@ -940,11 +987,14 @@ TEST(DeviceDaemonProcess, StartExcitationOnTheUdpBackendMovesTheVirtualRigsPlatf
   EXPECT_EQ(c.Cmd("status")["result"]["excitation"]["name"], "sine:2:1.5");
   EXPECT_EQ(c.Call({{"cmd", "start_excitation"}, {"excitation", "EM3"}})["error"]["code"],
             "rejected");
-  usleep(1800000);  // past the 1 s fade-in
+  // Past the 1 s fade-in and one period at full amplitude: 750 cycles of the daemon are at
+  // least 1.5 s of the box's clock (the box keeps time while the daemon may be stalled).
+  ASSERT_TRUE(WaitCycles(c, 750));
   ASSERT_EQ(c.Cmd("stop_excitation")["ok"], true);
   EXPECT_NE(rig.WaitFor("excitation sine:2:1.5 stopped"), "");
-  usleep(1000000);  // the 0.5 s fade-out
-  EXPECT_EQ(c.Cmd("status")["result"]["excitation"]["active"], false);
+  // The 0.5 s fade-out (the daemon counts it on its cycles, a lower bound of the box's time).
+  EXPECT_TRUE(WaitStatus(c, [](const json& r) { return r["excitation"]["active"] == false; }));
+  EXPECT_TRUE(WaitCycles(c, 25));  // the last faded-out samples reach the log
   ASSERT_EQ(c.Cmd("shutdown")["ok"], true);
   EXPECT_EQ(d.Wait(), 0);
   const Columns col = ReadH5(OnlyLog(dir));

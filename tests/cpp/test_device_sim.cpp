@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -154,7 +155,21 @@ TEST(DeviceSim, RealClockSmokeRunRecordsJitterWithoutJudgingIt) {
   for (auto n : st.jitter_histogram) total += n;
   EXPECT_EQ(total, 250u);
   EXPECT_EQ(st.cycles, 250u);
-  EXPECT_GE(st.max_latency_ns, 0);
+  // The maximum is one cycle's latency: it lies in the highest non-empty bin of the histogram,
+  // and it is > 0 (a real clock wakes a little late, at least by the time of the wake-up itself).
+  const std::int64_t bin = RtLoopConfig{}.jitter_bin_ns;
+  int top = kJitterBins - 1;
+  while (top > 0 && st.jitter_histogram[top] == 0) --top;
+  EXPECT_GT(st.max_latency_ns, 0);
+  EXPECT_GE(st.max_latency_ns, top * bin);
+  if (top < kJitterBins - 1) EXPECT_LT(st.max_latency_ns, (top + 1) * bin);
+  // Overruns are counted exactly when some cycle woke one period late or more.
+  const std::int64_t period_ns = 2000000;
+  EXPECT_EQ(st.overrun_events > 0, st.max_latency_ns >= period_ns) << st.max_latency_ns;
+  EXPECT_GE(st.missed_cycles, st.overrun_events);
+  std::printf("real clock, 250 cycles: max latency %lld ns, %llu overruns\n",
+              static_cast<long long>(st.max_latency_ns),
+              static_cast<unsigned long long>(st.overrun_events));
   EXPECT_NE(loop.supervisor().state(), SupervisorState::kFault);
 }
 

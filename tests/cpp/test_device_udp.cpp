@@ -1,7 +1,11 @@
 // The udp backend against activeseat-virtual-rig as a real process on 127.0.0.1: the closed loop
 // (identical to the in-process sim backend, no gap in the sequence), packet loss and reordering,
 // and SIGKILL of the host side, after which the rig's watchdog reaches safe output within N
-// frames. No timing is asserted; the generous timeouts only stop a hung test.
+// frames. No timing is asserted; the generous timeouts only stop a hung test. The loops run on
+// CLOCK_MONOTONIC without SCHED_FIFO, on a machine that may be loaded: staleness budgets, read
+// timeouts and the rig's watchdog (where it is not the subject) are far above any scheduling
+// stall, and a budget that is the subject is tested in lock-step (host clock), where a stall of
+// either process loses no sample.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <poll.h>
@@ -68,7 +72,7 @@ std::vector<LogRecord> Drain(LogRing<LogRecord>& ring) {
 TEST(DeviceUdp, ClosedLoopMatchesTheInProcessSimBackendWithNoGap) {
   constexpr long kCycles = 2500;  // 5 s of rig time
   RigProcess rig(
-      {"--clock", "host", "--watchdog-frames", "1000", "--sine-hz", "2", "--sine-amp-m", "0.008"});
+      {"--clock", "host", "--watchdog-frames", "10000", "--sine-hz", "2", "--sine-amp-m", "0.008"});
   ASSERT_GT(rig.port(), 0);
   UdpBackendConfig uc;
   uc.box_port = rig.port();
@@ -78,7 +82,7 @@ TEST(DeviceUdp, ClosedLoopMatchesTheInProcessSimBackendWithNoGap) {
   MonotonicClock clock;
   LogRing<LogRecord> ring(kCycles);
   RtLoopConfig lc;
-  lc.paced_read_timeout_s = 2.0;  // lock-step: wait for the rig's answer
+  lc.paced_read_timeout_s = 10.0;  // lock-step: wait for the rig's answer, however late
   RtLoop loop(clock, udp, ctrl, cal, SupervisorConfig{}, &ring, lc);
   ASSERT_TRUE(udp.Configure().ok());
   ASSERT_TRUE(udp.Activate().ok());
@@ -132,7 +136,7 @@ TEST(DeviceUdp, ClosedLoopMatchesTheInProcessSimBackendWithNoGap) {
 TEST(DeviceUdp, PacketLossAndReorderingAreCountedAndNeverUsed) {
   constexpr long kCycles = 1000;  // 2 s at the rig's 500 Hz clock
   RigProcess rig(
-      {"--clock", "box", "--watchdog-frames", "50", "--drop-every", "50", "--swap-every", "70"});
+      {"--clock", "box", "--watchdog-frames", "2500", "--drop-every", "50", "--swap-every", "70"});
   ASSERT_GT(rig.port(), 0);
   UdpBackendConfig uc;
   uc.box_port = rig.port();
@@ -142,7 +146,9 @@ TEST(DeviceUdp, PacketLossAndReorderingAreCountedAndNeverUsed) {
   MonotonicClock clock;
   LogRing<LogRecord> ring(kCycles);
   SupervisorConfig sc;
-  sc.max_missed_samples = 25;  // tolerate the injected loss (and a loaded machine)
+  // Tolerate the injected loss and a stalled host (5 s: the box keeps sending meanwhile, so a
+  // stall is a gap in the sequence, counted as lost, never a fault here).
+  sc.max_missed_samples = 2500;
   RtLoopConfig lc;
   lc.paced_read_timeout_s = 0.05;
   RtLoop loop(clock, udp, ctrl, cal, sc, &ring, lc);
@@ -185,7 +191,11 @@ TEST(DeviceUdp, PacketLossAndReorderingAreCountedAndNeverUsed) {
 }
 
 TEST(DeviceUdp, AVanishedRigMakesTheHostSafeAfterTheStaleBudget) {
-  RigProcess rig({"--clock", "box", "--watchdog-frames", "50"});
+  // Lock-step (host clock): the rig answers every command, so until it vanishes no sample is
+  // lost however the processes are scheduled, and a cycle misses its sample only if the answer
+  // is 0.2 s late. With the budget of 5 the fault therefore needs the rig gone (or stalled for
+  // more than 1.2 s), and then comes on the 6th cycle without a sample.
+  RigProcess rig({"--clock", "host", "--watchdog-frames", "10000"});
   ASSERT_GT(rig.port(), 0);
   UdpBackendConfig uc;
   uc.box_port = rig.port();
@@ -197,7 +207,7 @@ TEST(DeviceUdp, AVanishedRigMakesTheHostSafeAfterTheStaleBudget) {
   SupervisorConfig sc;
   sc.max_missed_samples = 5;
   RtLoopConfig lc;
-  lc.paced_read_timeout_s = 0.01;
+  lc.paced_read_timeout_s = 0.2;
   RtLoop loop(clock, udp, ctrl, cal, sc, &ring, lc);
   ASSERT_TRUE(udp.Configure().ok());
   ASSERT_TRUE(udp.Activate().ok());
@@ -228,7 +238,9 @@ TEST(DeviceUdp, AVanishedRigMakesTheHostSafeAfterTheStaleBudget) {
 }
 
 TEST(DeviceUdp, SigkillOfTheHostDropsTheRigToSafeOutputWithinNFrames) {
-  constexpr int kWatchdogFrames = 20;  // 40 ms: a loaded test machine does not trip it early
+  // 1 s: a stall of the host on a loaded test machine does not trip it early; the frame count
+  // itself is what is checked.
+  constexpr int kWatchdogFrames = 500;
   RigProcess rig({"--clock", "box", "--watchdog-frames", std::to_string(kWatchdogFrames)});
   ASSERT_GT(rig.port(), 0);
   const pid_t host = fork();
@@ -240,7 +252,7 @@ TEST(DeviceUdp, SigkillOfTheHostDropsTheRigToSafeOutputWithinNFrames) {
     AdaptiveWeightedController ctrl(ShippedController());
     MonotonicClock clock;
     SupervisorConfig sc;
-    sc.max_missed_samples = 25;
+    sc.max_missed_samples = 2500;  // a stalled host must not fault and disable the drive early
     RtLoopConfig lc;
     lc.paced_read_timeout_s = 0.05;
     RtLoop loop(clock, udp, ctrl, cal, sc, nullptr, lc);
