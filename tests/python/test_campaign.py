@@ -187,9 +187,21 @@ def test_sensor_noise_axes_reach_the_controller():
         },
     }
     df = campaign.run_study(study, executor="serial", progress=False).results
-    quiet = df.query("displacement_noise_m == 0 and acceleration_noise_m_per_s2 == 0").iloc[0]
-    noisy = df.query("displacement_noise_m > 0 and acceleration_noise_m_per_s2 > 0").iloc[0]
+    assert len(df) == 4
+
+    def row(disp: bool, acc: bool):
+        q = f"(displacement_noise_m > 0) == {disp} and (acceleration_noise_m_per_s2 > 0) == {acc}"
+        return df.query(q).iloc[0]
+
+    quiet, noisy = row(False, False), row(True, True)
     # The noise changes what the controller does (its force), not the platform input.
     assert noisy["a_w_platform_m_per_s2"] == quiet["a_w_platform_m_per_s2"]
-    assert noisy["rms_force_N"] != quiet["rms_force_N"]
+    # Each axis on its own reaches the controller: 0.2 mm on the displacements and 0.2 m/s² on
+    # the accelerometer move the RMS force by several per cent (about 7 % and 50 %), far more
+    # than a rounding difference or a noise that is lost or scaled down on the way.
+    f0 = quiet["rms_force_N"]
+    for r in (row(True, False), row(False, True), noisy):
+        assert r["a_w_platform_m_per_s2"] == quiet["a_w_platform_m_per_s2"]
+        assert abs(r["rms_force_N"] - f0) > 0.02 * f0, (r["rms_force_N"], f0)
+    assert row(False, True)["rms_force_N"] > f0  # accelerometer noise passes to the actuator
     assert bool(noisy["stable"])

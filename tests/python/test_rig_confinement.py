@@ -12,6 +12,7 @@ import subprocess
 from pathlib import Path
 
 import pytest
+from rig_test_config import STALL_TOLERANT_SUPERVISOR
 
 from activeseat import rig
 
@@ -35,7 +36,8 @@ def daemon(tmp_path):
     cfg.write_text(
         f'backend = "sim"\ncontroller_file = "{ctrl / "ok.toml"}"\n'
         "[sim]\nsine_amplitude_m = 0.0\n[rt]\npriority = 0\n"
-        f'[log]\ndir = "{logs}"\n[control]\nsocket = "{sock}"\ncontroller_dir = "{ctrl}"\n'
+        + STALL_TOLERANT_SUPERVISOR
+        + f'[log]\ndir = "{logs}"\n[control]\nsocket = "{sock}"\ncontroller_dir = "{ctrl}"\n'
     )
     proc = rig.start_daemon(cfg, socket_path=sock)
     try:

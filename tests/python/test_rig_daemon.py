@@ -14,6 +14,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from rig_test_config import (
+    LOCK_STEP_READ_TIMEOUT_S,
+    LOCK_STEP_WATCHDOG_FRAMES,
+    STALL_TOLERANT_SUPERVISOR,
+)
 
 from activeseat import excitation as ex
 from activeseat import identify, io
@@ -50,13 +55,24 @@ def _call(sock_path: Path, request: dict, timeout_s: float = 20.0) -> dict:
             time.sleep(0.01)
 
 
+def _wait_cycles(client, n: int, timeout_s: float = 30.0) -> None:
+    """Polls status until the RT loop has run `n` more cycles (the deadline only stops a hang)."""
+    until = client.status()["cycle"] + n
+    deadline = time.monotonic() + timeout_s
+    while (cycle := client.status()["cycle"]) < until:
+        assert time.monotonic() < deadline, (
+            f"cycle {cycle} after {timeout_s} s, waiting for {until}"
+        )
+        time.sleep(0.01)
+
+
 def _run(tmp_path: Path, cycles: int, log_format: str) -> Path:
     """One daemon run of `cycles` cycles, armed, lock-step with the virtual rig; returns the log."""
     rig = subprocess.Popen(
         [
             str(_binary("activeseat-virtual-rig")),
             "--clock", "host",
-            "--watchdog-frames", "1000",
+            "--watchdog-frames", str(LOCK_STEP_WATCHDOG_FRAMES),
             "--sine-hz", str(SINE_HZ),
             "--sine-amp-m", str(SINE_AMP_M),
         ],
@@ -70,7 +86,7 @@ def _run(tmp_path: Path, cycles: int, log_format: str) -> Path:
         cfg.write_text(
             f'backend = "udp"\ncontroller_file = "{CONTROLLER}"\n'
             f"[udp]\nbox_port = {port}\n"
-            "[rt]\npriority = 0\npaced_read_timeout_s = 1.0\n"
+            f"[rt]\npriority = 0\npaced_read_timeout_s = {LOCK_STEP_READ_TIMEOUT_S}\n"
             f'[log]\ndir = "{tmp_path}"\nformat = "{log_format}"\nautostart = true\n'
         )
         daemon = subprocess.Popen(
@@ -174,7 +190,7 @@ def test_rig_client_drives_the_real_daemon(tmp_path):
     cfg.write_text(
         f'backend = "sim"\ncontroller_file = "{CONTROLLER}"\n'
         "[sim]\nsine_amplitude_m = 0.0\n[rt]\npriority = 0\n"
-        f'[log]\ndir = "{tmp_path}"\n[control]\nsocket = "{sock}"\n'
+        f'[log]\ndir = "{tmp_path}"\n[control]\nsocket = "{sock}"\n' + STALL_TOLERANT_SUPERVISOR
     )
     proc = rig.start_daemon(cfg, socket_path=sock)  # returns once the socket answers
     with rig.RigClient(sock) as client:
@@ -192,7 +208,9 @@ def test_rig_client_drives_the_real_daemon(tmp_path):
         client.wait_for("running")
         assert client.start_excitation("sine:2:1.0", duration_s=5.0)["name"] == "sine:2:1.0"
         assert client.status()["excitation"]["active"] is True
-        time.sleep(1.5)
+        # Past the switch-in (25 cycles ahead), the 1 s fade-in and one period at full amplitude,
+        # on the plant's clock: the loop's cycles (a sleep may pass without the loop running).
+        _wait_cycles(client, 25 + 500 + 250)
         client.stop_excitation()
         client.disarm()
         client.wait_for("idle")

@@ -11,6 +11,8 @@ import threading
 import time
 from pathlib import Path
 
+from rig_test_config import STALL_TOLERANT_SUPERVISOR
+
 from activeseat import rig
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -24,16 +26,29 @@ def _daemon(tmp_path: Path, extra: str = "") -> tuple[rig.RigProcess, Path]:
     cfg.write_text(
         f'backend = "sim"\ncontroller_file = "{CONTROLLER}"\n'
         "[sim]\nsine_amplitude_m = 0.0\n[rt]\npriority = 0\n"
-        f'[log]\ndir = "{tmp_path}"\n[control]\nsocket = "{sock}"\n{extra}'
+        + STALL_TOLERANT_SUPERVISOR
+        + f'[log]\ndir = "{tmp_path}"\n[control]\nsocket = "{sock}"\n{extra}'
     )
     return rig.start_daemon(cfg, socket_path=sock), sock
 
 
-def _connect(sock: Path) -> socket.socket:
-    s = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
-    s.settimeout(10.0)
-    s.connect(str(sock))
-    return s
+def _connect(sock: Path, timeout_s: float = 10.0) -> socket.socket:
+    """A connection, once the daemon has room in its listen backlog (16): a non-blocking AF_UNIX
+    connect fails with EAGAIN while the backlog is full, as when the daemon (on a loaded
+    machine) has not yet accepted the connections made just before; it is retried until the
+    deadline, which only stops a hung test."""
+    deadline = time.monotonic() + timeout_s
+    while True:
+        s = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+        s.settimeout(10.0)
+        try:
+            s.connect(str(sock))
+            return s
+        except BlockingIOError:
+            s.close()
+            if time.monotonic() > deadline:
+                raise
+            time.sleep(0.005)
 
 
 def _disarm_latency(sock: Path) -> float:

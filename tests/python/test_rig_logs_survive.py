@@ -12,6 +12,7 @@ import uuid
 from pathlib import Path
 
 import pytest
+from rig_test_config import STALL_TOLERANT_SUPERVISOR
 
 from activeseat import io, rig
 
@@ -25,7 +26,8 @@ def _config(tmp_path: Path, log_dir: Path, extra: str = "") -> tuple[Path, Path]
     cfg.write_text(
         f'backend = "sim"\ncontroller_file = "{CONTROLLER}"\n'
         "[sim]\nsine_hz = 2\nsine_amplitude_m = 0.004\n[rt]\npriority = 0\n"
-        f'[log]\ndir = "{log_dir}"\nflush_interval_s = 0.2\n{extra}'
+        + STALL_TOLERANT_SUPERVISOR
+        + f'[log]\ndir = "{log_dir}"\nflush_interval_s = 0.2\n{extra}'
         f'[control]\nsocket = "{sock}"\n'
     )
     return cfg, sock
@@ -50,7 +52,10 @@ def test_kill_9_while_logging_leaves_a_loadable_log(tmp_path, fmt):
             name = "killed.h5" if fmt == "hdf5" else "killed.csv"
             path = Path(client.start_log(name)["path"])
             _wait_records(client, 1500)
-            time.sleep(0.5)  # more than two flush intervals
+            # 250 more records, at least 0.5 s of the loop (it never runs ahead of real time):
+            # more than two flush intervals, also on a loaded machine, where a sleep may pass
+            # while the writer does not run.
+            _wait_records(client, 1750)
         proc.kill()
     finally:
         proc.stop()
