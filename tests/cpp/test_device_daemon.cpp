@@ -108,16 +108,22 @@ class Client {
   std::string buf_;
 };
 
-// Polls status until `done(result)` holds; false after `timeout_s` (only stops a hung test).
+// Polls `cmd` (status or stats) until `done(result)` holds; false after `timeout_s` (only stops
+// a hung test).
 template <typename Pred>
-bool WaitStatus(Client& c, Pred done, double timeout_s = 20.0) {
+bool WaitReply(Client& c, const std::string& cmd, Pred done, double timeout_s = 20.0) {
   const int polls = static_cast<int>(timeout_s / 0.005);
   for (int i = 0; i < polls; ++i) {
-    const json r = c.Cmd("status");
+    const json r = c.Cmd(cmd);
     if (r.is_object() && r["result"].is_object() && done(r["result"])) return true;
     usleep(5000);
   }
   return false;
+}
+
+template <typename Pred>
+bool WaitStatus(Client& c, Pred done) {
+  return WaitReply(c, "status", done);
 }
 
 // Waits until the daemon's state is `state`.
@@ -139,6 +145,21 @@ std::uint64_t Cycle(Client& c) {
 bool WaitCycles(Client& c, std::uint64_t n) {
   const std::uint64_t until = Cycle(c) + n;
   return WaitStatus(c, [&](const json& r) { return r["cycle"].get<std::uint64_t>() >= until; });
+}
+
+// New samples the daemon has taken from its backend (stats: the cycles without a stale read or
+// a read error); each is a distinct sample of the device, so on the udp backend n more of them
+// are at least n periods of the box's own clock. (The daemon's cycles are not: a box starved of
+// CPU skips slots, so its time falls behind, while the daemon's reads time out and count on.)
+std::uint64_t NewSamples(const json& stats) {
+  return stats["cycles"].get<std::uint64_t>() - stats["no_new_sample"].get<std::uint64_t>() -
+         stats["read_errors"].get<std::uint64_t>();
+}
+bool WaitNewSamples(Client& c, std::uint64_t n) {
+  const json r = c.Cmd("stats");
+  if (!r.is_object() || !r["result"].is_object()) return false;
+  const std::uint64_t until = NewSamples(r["result"]) + n;
+  return WaitReply(c, "stats", [&](const json& st) { return NewSamples(st) >= until; });
 }
 
 // Overrun budgets far above any scheduling stall (the defaults, 2 consecutive overruns or 10
@@ -987,14 +1008,15 @@ TEST(DeviceDaemonProcess, StartExcitationOnTheUdpBackendMovesTheVirtualRigsPlatf
   EXPECT_EQ(c.Cmd("status")["result"]["excitation"]["name"], "sine:2:1.5");
   EXPECT_EQ(c.Call({{"cmd", "start_excitation"}, {"excitation", "EM3"}})["error"]["code"],
             "rejected");
-  // Past the 1 s fade-in and one period at full amplitude: 750 cycles of the daemon are at
-  // least 1.5 s of the box's clock (the box keeps time while the daemon may be stalled).
-  ASSERT_TRUE(WaitCycles(c, 750));
+  // Past the 1 s fade-in and one period at full amplitude, on the box's clock: 750 new samples
+  // (a sleep, or the daemon's cycles, may pass while the box is starved and its time stands).
+  ASSERT_TRUE(WaitNewSamples(c, 750));
   ASSERT_EQ(c.Cmd("stop_excitation")["ok"], true);
   EXPECT_NE(rig.WaitFor("excitation sine:2:1.5 stopped"), "");
-  // The 0.5 s fade-out (the daemon counts it on its cycles, a lower bound of the box's time).
+  // The 0.5 s fade-out on the box's clock, and some samples at rest after it in the log; the
+  // daemon, which counts the fade-out on its own cycles, reports it over.
+  ASSERT_TRUE(WaitNewSamples(c, 400));
   EXPECT_TRUE(WaitStatus(c, [](const json& r) { return r["excitation"]["active"] == false; }));
-  EXPECT_TRUE(WaitCycles(c, 25));  // the last faded-out samples reach the log
   ASSERT_EQ(c.Cmd("shutdown")["ok"], true);
   EXPECT_EQ(d.Wait(), 0);
   const Columns col = ReadH5(OnlyLog(dir));
