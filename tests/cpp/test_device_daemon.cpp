@@ -3,9 +3,10 @@
 // for the closed loop, SIGTERM, SIGKILL and configuration errors. No timing is asserted; timeouts
 // only stop a hung test. These loops run on CLOCK_MONOTONIC without SCHED_FIFO, on a machine that
 // may be loaded: their overrun and staleness budgets and the rig watchdogs are set far above any
-// scheduling stall (seconds, not the default tens of ms), waits poll the daemon's own cycle count
-// with a deadline instead of sleeping, and gaps are reported, not asserted. The budgets
-// themselves are tested on the FakeClock (test_device_supervisor.cpp, test_device_rt_loop.cpp).
+// scheduling stall (seconds, not the default tens of ms), waits poll with a deadline instead of
+// sleeping (the daemon's cycles for the sim plant's time, its new samples for the box's), and
+// gaps are reported, not asserted. The budgets themselves are tested deterministically
+// (test_device_supervisor.cpp; test_device_rt_loop.cpp on the FakeClock).
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <hdf5.h>

@@ -4,8 +4,8 @@ Those daemons run their RT loop on CLOCK_MONOTONIC without SCHED_FIFO (`priority
 machine that may be loaded. The default overrun budget (2 consecutive overruns, or 10 missed
 cycles per 500) latches kFaultOverrun after a scheduling stall of about 22 ms, in any state, and
 a latched fault refuses arm and load_controller: a test about something else would fail. The
-budgets below are far above any stall; the budgets themselves are tested on the FakeClock
-(tests/cpp/test_device_supervisor.cpp, test_device_rt_loop.cpp).
+budgets below are far above any stall; the budgets themselves are tested deterministically
+(tests/cpp/test_device_supervisor.cpp; test_device_rt_loop.cpp on the FakeClock).
 """
 
 # A [supervisor] table for a daemon config (TOML).
