@@ -11,6 +11,8 @@ import threading
 import time
 from pathlib import Path
 
+from rig_test_config import STALL_TOLERANT_SUPERVISOR
+
 from activeseat import rig
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -24,7 +26,8 @@ def _daemon(tmp_path: Path, extra: str = "") -> tuple[rig.RigProcess, Path]:
     cfg.write_text(
         f'backend = "sim"\ncontroller_file = "{CONTROLLER}"\n'
         "[sim]\nsine_amplitude_m = 0.0\n[rt]\npriority = 0\n"
-        f'[log]\ndir = "{tmp_path}"\n[control]\nsocket = "{sock}"\n{extra}'
+        + STALL_TOLERANT_SUPERVISOR
+        + f'[log]\ndir = "{tmp_path}"\n[control]\nsocket = "{sock}"\n{extra}'
     )
     return rig.start_daemon(cfg, socket_path=sock), sock
 
