@@ -43,6 +43,24 @@ inline const char* SdpStatusName(SdpStatus status) {
   return "unknown";
 }
 
+/// Which SdpSolver implementation a caller that picks the backend from its options uses (see
+/// SolverFor() in sdp_backend.hpp). The backends share one contract (SdpStatus, SdpSolution).
+enum class SdpBackend {
+  kDsdp,  ///< DsdpSolver: DSDP 5.8, dual scaling (the default)
+  kIpm,   ///< IpmSolver: the Eigen primal-dual interior-point method (NT, Mehrotra)
+};
+
+/// Short lower-case name of `backend`: "dsdp" or "ipm".
+inline const char* SdpBackendName(SdpBackend backend) {
+  switch (backend) {
+    case SdpBackend::kDsdp:
+      return "dsdp";
+    case SdpBackend::kIpm:
+      return "ipm";
+  }
+  return "unknown";
+}
+
 /// Options of SdpSolver::Solve(). Defaults suit small, reasonably scaled LMIs (entries and
 /// solution of order 1e-3..1e3); scale the problem rather than loosening the tolerances.
 struct SdpOptions {
@@ -63,6 +81,9 @@ struct SdpOptions {
   /// matrix), a verified-feasible y is still reported kSolved if the relative gap is at most
   /// this (≥ gap_tolerance); otherwise the status is kNumericalTrouble.
   double accept_gap_tolerance = 1e-6;
+  /// Backend used by callers that choose the solver from the options (the synthesis functions,
+  /// through SolverFor()). A solver object called directly ignores this field.
+  SdpBackend backend = SdpBackend::kDsdp;
 };
 
 /// Throws ConfigError naming the offending field unless `options` are valid.

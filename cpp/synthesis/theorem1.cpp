@@ -13,6 +13,7 @@
 #include "synthesis/gamma_search.hpp"
 #include "synthesis/lmi_builder.hpp"
 #include "synthesis/lmi_margins.hpp"
+#include "synthesis/sdp_backend.hpp"
 
 namespace activeseat {
 namespace {
@@ -166,7 +167,7 @@ CertificationResult CheckTheorem1Once(const DesignSpec& spec, const GainVertices
     lmi.AddLmi(v.con_x, LmiRelation::kNegativeDefinite, "x_max");
   }
   lmi.Minimize(te);
-  const LmiSolution sol = lmi.Solve(DsdpSolver(), options);
+  const LmiSolution sol = lmi.Solve(SolverFor(options.backend), options);
   result.iterations = sol.sdp.iterations;
   result.solve_time_s = sol.sdp.solve_time_s;
   const std::string sdp_info = SdpInfo(sol);

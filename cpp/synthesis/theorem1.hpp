@@ -1,5 +1,6 @@
 // Theorem 1 of math.md §3.3: analysis of a given state-feedback gain u = K x for the delayed,
-// constrained, vertex-robust H∞ problem, as an SDP on the scaled system (§3.5), solved with DSDP.
+// constrained, vertex-robust H∞ problem, as an SDP on the scaled system (§3.5), solved with the
+// backend of SdpOptions::backend (DSDP by default; CertifyGain always uses DSDP).
 #pragma once
 
 #include <Eigen/Core>

@@ -10,10 +10,10 @@
 
 #include "common/config_error.hpp"
 #include "synthesis/augmented_system.hpp"
-#include "synthesis/dsdp_solver.hpp"
 #include "synthesis/gamma_search.hpp"
 #include "synthesis/lmi_builder.hpp"
 #include "synthesis/lmi_margins.hpp"
+#include "synthesis/sdp_backend.hpp"
 
 namespace activeseat {
 namespace {
@@ -184,7 +184,7 @@ SynthesisResult SolveTheorem2Impl(const PlantParams& plant, const DesignSpec& sp
     lmi.Minimize(te);
   }
 
-  const LmiSolution sol = lmi.Solve(DsdpSolver(), options);
+  const LmiSolution sol = lmi.Solve(SolverFor(options.backend), options);
   result.iterations = sol.sdp.iterations;
   result.solve_time_s = sol.sdp.solve_time_s;
   const std::string sdp_info = SdpInfo(sol);

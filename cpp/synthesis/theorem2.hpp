@@ -1,5 +1,6 @@
 // Theorem 2 of math.md §3.4: state-feedback synthesis u = K x for the delayed, constrained,
-// vertex-robust H∞ problem, as an SDP on the scaled system (§3.5), solved with DSDP.
+// vertex-robust H∞ problem, as an SDP on the scaled system (§3.5), solved with the backend of
+// SdpOptions::backend (DSDP by default).
 #pragma once
 
 #include "plant/plant_params.hpp"
