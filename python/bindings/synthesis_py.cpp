@@ -9,6 +9,7 @@
 
 #include "binding_util.hpp"
 #include "synthesis/dsdp_solver.hpp"
+#include "synthesis/ipm_solver.hpp"
 #include "synthesis/lmi_builder.hpp"
 #include "synthesis/sdp_problem.hpp"
 #include "synthesis/sdp_solver.hpp"
@@ -90,13 +91,18 @@ void DefineSynthesis(py::module_& m) {
       .value("numerical_trouble", SdpStatus::kNumericalTrouble)
       .value("iteration_limit", SdpStatus::kIterationLimit);
 
+  py::enum_<SdpBackend>(m, "SdpBackend", "SDP backend chosen by SdpOptions.backend.")
+      .value("dsdp", SdpBackend::kDsdp)
+      .value("ipm", SdpBackend::kIpm);
+
   py::class_<SdpOptions> so(m, "SdpOptions", "Options of an SDP solve.");
   DefKeywordInit(so);
   so.def_readwrite("gap_tolerance", &SdpOptions::gap_tolerance)
       .def_readwrite("max_iterations", &SdpOptions::max_iterations)
       .def_readwrite("y_bound", &SdpOptions::y_bound)
       .def_readwrite("feasibility_tolerance", &SdpOptions::feasibility_tolerance)
-      .def_readwrite("accept_gap_tolerance", &SdpOptions::accept_gap_tolerance);
+      .def_readwrite("accept_gap_tolerance", &SdpOptions::accept_gap_tolerance)
+      .def_readwrite("backend", &SdpOptions::backend);
   m.def("validate_sdp_options", py::overload_cast<const SdpOptions&>(&Validate), py::arg("options"),
         "Raise ValueError naming the field unless the options are valid.");
 
@@ -153,6 +159,8 @@ void DefineSynthesis(py::module_& m) {
           },
           py::arg("problem"), py::arg("options") = SdpOptions{});
   py::class_<DsdpSolver, SdpSolver>(m, "DsdpSolver", "DSDP 5.8 backend (quiet).").def(py::init<>());
+  py::class_<IpmSolver, SdpSolver>(m, "IpmSolver", "Eigen primal-dual interior-point backend.")
+      .def(py::init<>());
   m.def(
       "solve_sdp",
       [](const SdpProblem& p, const SdpOptions& o) {

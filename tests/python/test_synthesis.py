@@ -157,3 +157,44 @@ def test_shipped_default_controller_matches_a_fresh_synthesis(plant, default_des
     assert ref.theorem1_check(
         np.asarray(shipped.controller.K), lv1.gamma * 1.01, spec=rspec
     ).feasible
+
+
+# ---- The Eigen interior-point backend (SdpOptions.backend = ipm), issue 17 --------------------
+
+
+def _phi_margin(r):
+    return min(m.margin for m in r.margins if m.name.startswith("phi"))
+
+
+def test_ipm_backend_agrees_with_dsdp_and_cvxpy_on_the_nominal_problem(
+    plant, nominal, ref_gamma_min
+):
+    dsdp = _core.SdpOptions(backend=_core.SdpBackend.dsdp)
+    ipm = _core.SdpOptions(backend=_core.SdpBackend.ipm)
+    assert _core.SdpOptions().backend == _core.SdpBackend.dsdp  # DSDP stays the default
+    # The γ bound (one SDP optimum): both backends to 1e-4, and it bounds cvxpy's γ_min from below.
+    bd = _core.theorem2_gamma_bound(plant, nominal, 1.0, dsdp)
+    bi = _core.theorem2_gamma_bound(plant, nominal, 1.0, ipm)
+    assert bd.feasible, bd.message
+    assert bi.feasible, bi.message
+    assert bi.gamma == pytest.approx(bd.gamma, rel=1e-4)
+    assert bi.gamma == pytest.approx(ref_gamma_min.gamma_min, rel=0.01)
+    # The margin problem at γ = 1.2·γ_min: same verified margin; the IPM's gain passes cvxpy's
+    # Theorem 1.
+    gamma = 1.2 * ref_gamma_min.gamma_min
+    md = _core.solve_theorem2(plant, nominal, gamma, 1.0, dsdp)
+    mi = _core.solve_theorem2(plant, nominal, gamma, 1.0, ipm)
+    assert md.feasible, md.message
+    assert mi.feasible, mi.message
+    assert _phi_margin(mi) == pytest.approx(_phi_margin(md), rel=1e-4)
+    assert ref.theorem1_check(np.asarray(mi.K).ravel(), gamma, spec=ref.nominal_spec()).feasible
+    # A raw SDP through the bound IpmSolver: max t s.t. A − t·I ⪰ 0 is λ_min(A).
+    a = np.array([[2.0, 1.0], [1.0, 3.0]])
+    p = _core.SdpProblem(1)
+    b = p.add_block(2, "shift")
+    p.add_constant(b, a)
+    p.add_coefficient(b, 0, -np.eye(2))
+    p.set_objective(np.array([-1.0]))
+    s = _core.IpmSolver().solve(p)
+    assert s.status == _core.SdpStatus.solved, s.message
+    assert s.y[0] == pytest.approx(np.linalg.eigvalsh(a)[0], abs=1e-7)
