@@ -1,7 +1,10 @@
-// Tests of the offline design procedure (cpp/synthesis/controller_design.*). The reference is an
-// independent cvxpy/CLARABEL study of the same two passes (γ_min over ε, then the X-weighted
-// target-gain pass at γ = 2·γ_min, ε = 1) on IsolationDesignSpec's weights; its numbers are quoted
-// below. The isolating property itself is checked on the linear closed loop here.
+// Tests of the offline design procedure (cpp/synthesis/controller_design.*). The reference is the
+// independent cvxpy/CLARABEL implementation of the same two passes in tests/python/lmi_reference.py
+// (γ_min over ε, then the X-weighted target-gain pass at γ = 2·γ_min, ε = 1) on
+// IsolationDesignSpec's weights. The live comparison (reference vs the shipped default gain and a
+// live C++ design, full ε grid) is tests/python/test_reference_design.py; this C++ test cannot call
+// cvxpy and keeps the reference's numbers as regression data. The isolating property itself is
+// checked on the linear closed loop here.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -18,11 +21,14 @@
 namespace activeseat {
 namespace {
 
-// cvxpy reference (independent formulation of (32)–(33) and the target pass): γ_min = 1.00087
-// (best ε = 0.3 of {0.3, 1, 3}), K = [0.64912, 5.25472, −35.4403, −0.000227], level 1 γ = 1.2863.
+// Regression data, not golden values: the output of the cvxpy reference for this test's ε grid
+// {0.3, 1, 3}, printed by `PYTHONPATH=tests/python .venv/bin/python
+// tests/python/test_reference_design.py` (lmi_reference.design and theorem1_gamma_min, CLARABEL
+// 0.11, cvxpy 1.9): γ_min = 1.00087 (ε = 0.3), K = [0.636619, 5.25934, −35.4493, −0.000219480],
+// level 1 γ = 1.29158. Rerun it if the reference or the spec changes.
 constexpr double kRefGammaMin = 1.00087;
-const Eigen::RowVector4d kRefK(0.64912, 5.25472, -35.4403, -0.000227);
-constexpr double kRefLevel1Gamma = 1.2863;
+const Eigen::RowVector4d kRefK(0.636619, 5.25934, -35.4493, -0.000219480);
+constexpr double kRefLevel1Gamma = 1.29158;
 
 const ControllerDesign& Design() {
   static const ControllerDesign d = [] {
@@ -62,12 +68,15 @@ TEST(ControllerDesign, IsolationDesignMatchesTheCvxpyReference) {
   ASSERT_TRUE(d.ok()) << d.message;
   std::printf("%s\nK = [%g, %g, %g, %g], %.2f s\n", d.message.c_str(), d.K(0), d.K(1), d.K(2),
               d.K(3), d.total_time_s);
+  // 1 %: issue 19's standard for agreement with the reference (see test_reference_design.py).
   EXPECT_NEAR(d.gamma_min.gamma, kRefGammaMin, 0.01 * kRefGammaMin);
-  // Gains: the X-weighted objective has a unique optimum; compare each entry on the scale of K_t.
-  const Eigen::RowVector4d scale = d.target_gain.cwiseAbs().cwiseMax(1.0);
-  for (int i = 0; i < 4; ++i) EXPECT_NEAR(d.K(i), kRefK(i), 0.03 * scale(i)) << "K[" << i << "]";
+  // Gains: entries 1–3 relative to themselves; K_4 acts on x4, the low-passed relative
+  // displacement, i.e. on the same signal as K_1, and is compared on the scale of |K_1|.
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(d.K(i), kRefK(i), 0.01 * std::abs(kRefK(i))) << "K[" << i << "]";
+  EXPECT_NEAR(d.K(3), kRefK(3), 0.01 * std::abs(kRefK(0))) << "K[3]";
   ASSERT_TRUE(d.certification.level1.certified()) << d.certification.level1.message;
-  EXPECT_NEAR(d.certification.level1.gamma, kRefLevel1Gamma, 0.02 * kRefLevel1Gamma);
+  EXPECT_NEAR(d.certification.level1.gamma, kRefLevel1Gamma, 0.01 * kRefLevel1Gamma);
   EXPECT_EQ(d.certification.highest(), 1);
 }
 

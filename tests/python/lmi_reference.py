@@ -10,6 +10,8 @@ Contents
     vertex set (§3.5), with the scaling x = S x̃, w = W w̃.
   * `theorem2_feasible`, `gamma_min`: the synthesis LMIs (32)–(33), K = Y X⁻¹ (34), γ bisection over
     an ε grid.
+  * `isolation_target_gain`, `theorem2_target_gain`, `design`: the second pass of the design
+    (math.md §3.7 step 2): at γ = (1 + δ)·γ_min, the certified gain nearest an isolating target.
   * `theorem1_check`, `theorem1_gamma_min`: the analysis LMIs (15)–(16) for a fixed K.
   * `hinf_sweep`, `rightmost_root`, `posterior_check`: a-posteriori checks of a gain with the exact
     delay e^{−jωτ} (frequency sweep) and the characteristic roots of the delayed closed loop
@@ -236,6 +238,7 @@ class SynthesisResult:
     max_eig_phi: float = math.nan  # max over vertices of λ_max(Φ̄_i) at the returned point
     margin: float = math.nan  # t* of min t s.t. Φ̄_i ⪯ t I (the solver's value)
     solve_time_s: float = 0.0
+    mu: float = math.nan  # second pass: (K̃ − K̃_t) X (K̃ − K̃_t)ᵀ at the returned point
 
 
 def _sym(M):
@@ -317,15 +320,17 @@ class _Theorem2Problem:
         )
         self.problem = cp.Problem(cp.Minimize(self.t), cons)
 
-    def phi_numeric(self, s: System, X, Zb, Y, N1, N2, gamma, tau, eps) -> np.ndarray:
-        """Φ̄_i of (32) evaluated at numeric decision variables (for the a-posteriori check)."""
+    @staticmethod
+    def phi_numeric(s: System, X, Zb, Y, N1, N2, gamma, tau, eps, bmat=np.block) -> np.ndarray:
+        """Φ̄_i of (32) at numeric γ, τ̄, ε: with numbers for the a-posteriori check, or with
+        cvxpy variables and `bmat` = cp.bmat for a problem with γ, τ̄, ε fixed."""
         A, B, E, C, D = s.A, s.B, s.E, s.C, s.D
         n, nw, nz = N_STATE, N_DIST, C.shape[0]
         r11 = A @ X + X @ A.T + N1 + N1.T
         r12 = B @ Y - N1 + N2.T
         r15, r25, r35 = tau * X @ A.T, tau * Y.T @ B.T, tau * E.T
         Z = np.zeros
-        return np.block(
+        return bmat(
             [
                 [r11, r12, E, tau * N1, r15, X @ C.T],
                 [r12.T, -N2 - N2.T, Z((n, nw)), tau * N2, r25, Y.T @ D.T],
@@ -469,6 +474,128 @@ def gamma_min(
 
 
 # ------------------------------------------------------------------------------------------------
+# The second pass of the design (math.md §3.7 step 2): the certified gain nearest a target
+# ------------------------------------------------------------------------------------------------
+#
+# Pass 1 gives γ_min. At the relaxed level γ = (1 + δ)·γ_min the LMIs (32)–(33) have many
+# solutions, and each gives a certified gain K̃ = Y X⁻¹. The second pass picks, among them, the one
+# nearest a target gain K_t in the metric of the Lyapunov matrix: with K̃_t = K_t S (u = K x =
+# K S x̃) the distance is (K̃ − K̃_t) X (K̃ − K̃_t)ᵀ = (Y − K̃_t X) X⁻¹ (Y − K̃_t X)ᵀ, which is ≤ μ iff
+#     [ μ            Y − K̃_t X ]
+#     [ (Y − K̃_t X)ᵀ     X     ]  ⪰ 0        (Schur complement on X ≻ 0),
+# linear in (μ, X, Y). So: minimise μ over (X, Z̄, Y, N̄1, N̄2, μ) subject to that block and to
+# (32)–(33) imposed strictly (⪯ −STRICT_MARGIN·I, X, Z̄ ⪰ STRICT_MARGIN·I). γ, τ̄ and ε are
+# numbers here, so every block is affine in the variables and the problem is one convex SDP.
+
+
+def isolation_target_gain(
+    spec: Spec, c_sky: float = 1500.0, c_cancel: float = 250.0, k_u_ref: float | None = None
+) -> np.ndarray:
+    """The isolating target [V/m, V·s/m, V·s²/m, V/m] of the isolation mode, from its physics.
+
+    The actuator force is k̄·u with k̄ = k_u(h0) (eq. 39 at mid-stroke, unless `k_u_ref`).
+    * Cancelling c_cancel of the passive relative damping c_s·ẋ takes a force +c_cancel·ẋ:
+      K_2 = c_cancel / k̄.
+    * Skyhook damping −c_sky·v_abs: the filter state obeys ẋ3 = −k2 ω_c x3 + ρ k1 ω_c a with
+      a = ẍ + ẍ_b the absolute acceleration (variant B; variant A has the pole ρ-scaled), so
+      above k2 ω_c, x3 ≈ ρ k1 ω_c v_abs and, at ρ = 1, −c_sky·v_abs = −c_sky·x3 / (k1 ω_c):
+      K_3 = −c_sky / (k̄ k1 ω_c).
+    K_1 = K_4 = 0."""
+    k_bar = scissor_force_gain(H0_M) if k_u_ref is None else k_u_ref
+    return np.array([0.0, c_cancel / k_bar, -c_sky / (k_bar * spec.k1 * spec.omega_c), 0.0])
+
+
+def theorem2_target_gain(
+    gamma: float, eps: float, K_target, spec: Spec, tau_bar: float | None = None
+) -> SynthesisResult:
+    """The second pass at (γ, τ̄, ε): min μ s.t. (K̃ − K̃_t) X (K̃ − K̃_t)ᵀ ≤ μ and (32)–(33) strictly
+    (see the section comment). `K_target` is physical (unscaled); the result's K too, and its
+    `mu` is μ* (scaled units). feasible iff every LMI holds at the returned point by eigenvalues."""
+    tau = spec.tau_bar if tau_bar is None else tau_bar
+    if not tau > 0:
+        raise ValueError("tau_bar must be > 0")
+    # The optimum lies on the boundary of the strict LMIs, where CLARABEL's ~1e-9 residuals can
+    # cross it: they are imposed with 10× the margin that the a-posteriori check requires.
+    n, m = N_STATE, 10 * STRICT_MARGIN
+    systems = [scale(s, spec) for s in vertices(spec)]
+    Kt = np.asarray(K_target, dtype=float).reshape(1, n) @ np.diag(spec.S)  # K̃_t = K_t S
+    X = cp.Variable((n, n), symmetric=True)
+    Zb = cp.Variable((n, n), symmetric=True)
+    Y, N1, N2 = cp.Variable((1, n)), cp.Variable((n, n)), cp.Variable((n, n))
+    mu = cp.Variable((1, 1))
+    phi = _Theorem2Problem.phi_numeric
+    cons = [X >> m * np.eye(n), Zb >> m * np.eye(n)]
+    for s in systems:
+        P = _sym(phi(s, X, Zb, Y, N1, N2, gamma, tau, eps, bmat=cp.bmat))
+        cons.append(P << -m * np.eye(P.shape[0]))
+    # (33) with β = γ² w_max: β K̃ X K̃ᵀ ≤ u_max² and β C̃_x X C̃_xᵀ ≤ x_max², as Schur blocks.
+    rb = math.sqrt(gamma**2 * spec.w_max)
+    xc = X @ systems[0].Cx.T
+    for row, lim in ((Y, spec.u_max), (xc.T, spec.x_max)):
+        blk = cp.bmat([[-X, rb * row.T], [rb * row, -np.array([[lim**2]])]])
+        cons.append(_sym(blk) << -m * np.eye(n + 1))
+    R = Y - Kt @ X
+    cons.append(_sym(cp.bmat([[mu, R], [R.T, X]])) >> 0)
+    prob = cp.Problem(cp.Minimize(mu[0, 0]), cons)
+    res = SynthesisResult(False, "", gamma, eps, tau)
+    if not _solve(prob):
+        res.status = prob.status or "solver_error"
+        return res
+    res.status = prob.status
+    res.solve_time_s = prob.solver_stats.solve_time or 0.0
+    Xv, Zv = _sym(X.value), _sym(Zb.value)
+    Yv, N1v, N2v = Y.value, N1.value, N2.value
+    res.max_eig_phi = float(
+        max(
+            np.linalg.eigvalsh(_sym(phi(s, Xv, Zv, Yv, N1v, N2v, gamma, tau, eps)))[-1]
+            for s in systems
+        )
+    )
+    Ks = Yv @ np.linalg.inv(Xv)
+    beta = gamma**2 * spec.w_max
+    Cx = systems[0].Cx
+    ok = (
+        res.max_eig_phi < -0.5 * STRICT_MARGIN
+        and min(np.linalg.eigvalsh(Xv)[0], np.linalg.eigvalsh(Zv)[0]) > 0
+        and beta * (Ks @ Xv @ Ks.T).item() <= spec.u_max**2 * (1 + 1e-6)
+        and beta * (Cx @ Xv @ Cx.T).item() <= spec.x_max**2 * (1 + 1e-6)
+    )
+    res.feasible = bool(ok)
+    if not ok:
+        res.status += " (a-posteriori check failed)"
+    res.X, res.Zb, res.K_scaled = Xv, Zv, Ks
+    res.K = Ks @ np.diag(1.0 / np.asarray(spec.S))
+    res.mu = float(((Ks - Kt) @ Xv @ (Ks - Kt).T).item())
+    return res
+
+
+@dataclass
+class DesignResult:
+    pass1: GammaMinResult  # γ_min over the ε grid
+    gamma: float  # γ of the second pass, (1 + δ)·γ_min
+    pass2: SynthesisResult  # the target-gain pass at (γ, ε₂)
+    K_target: np.ndarray
+
+
+def design(
+    spec: Spec,
+    K_target,
+    delta: float = 1.0,
+    eps2: float = 1.0,
+    eps_grid=None,
+    rel_tol: float = 1e-3,
+) -> DesignResult:
+    """The two-pass design of math.md §3.7: γ_min (gamma_min over `eps_grid`), then
+    theorem2_target_gain at γ = (1 + δ)·γ_min and ε = `eps2`."""
+    g = gamma_min(spec, eps_grid=eps_grid, rel_tol=rel_tol)
+    if not math.isfinite(g.gamma_min):
+        raise RuntimeError("pass 1: no feasible γ")
+    gamma = (1.0 + delta) * g.gamma_min
+    r = theorem2_target_gain(gamma, eps2, K_target, spec)
+    return DesignResult(g, gamma, r, np.asarray(K_target, dtype=float).ravel())
+
+
+# ------------------------------------------------------------------------------------------------
 # Theorem 1 (analysis with K fixed), eqs. (15)–(16)
 # ------------------------------------------------------------------------------------------------
 
@@ -503,7 +630,7 @@ def _phi1(P, Z, N1, N2, g, Kt, s: System, tau_bar: float, bmat):
     )  # fmt: skip
 
 
-def _theorem1(K, spec: Spec, tau_bar: float, gamma: float | None):
+def _theorem1(K, spec: Spec, tau_bar: float, gamma: float | None, constraints: bool = True):
     """(15)–(16) with P, Z, N1, N2 free. With γ given: min t s.t. Φ_i ⪯ t I (feasible iff
     t* < 0, re-checked by eigenvalues). With γ None: min g = γ² s.t. Φ_i ⪯ −margin·I."""
     n = N_STATE
@@ -522,9 +649,11 @@ def _theorem1(K, spec: Spec, tau_bar: float, gamma: float | None):
         cons.append(phi << bound * np.eye(phi.shape[0]))
     # (16) ⇔ P ⪰ (β/u_max²) KᵀK and P ⪰ (β/x_max²) C_xᵀC_x (Schur complement, β > 0): linear
     # in (P, β), hence in g = γ² for β = γ² w_max.
+    # Without `constraints`, (15) alone: the H∞ certificate whatever the input and stroke limits.
     Cx = systems[0].Cx
-    cons.append(P - (g * spec.w_max / spec.u_max**2) * (Kt.T @ Kt) >> 0)
-    cons.append(P - (g * spec.w_max / spec.x_max**2) * (Cx.T @ Cx) >> 0)
+    if constraints:
+        cons.append(P - (g * spec.w_max / spec.u_max**2) * (Kt.T @ Kt) >> 0)
+        cons.append(P - (g * spec.w_max / spec.x_max**2) * (Cx.T @ Cx) >> 0)
     prob = cp.Problem(cp.Minimize(g if gamma is None else t), cons)
     ok = _solve(prob)
     if not ok:
@@ -536,9 +665,10 @@ def _theorem1(K, spec: Spec, tau_bar: float, gamma: float | None):
     )
     beta = gv * spec.w_max
     Pi = np.linalg.inv(vals[0])
-    cons_ok = beta * (Kt @ Pi @ Kt.T).item() <= spec.u_max**2 * (1 + 1e-6) and beta * (
-        Cx @ Pi @ Cx.T
-    ).item() <= spec.x_max**2 * (1 + 1e-6)
+    cons_ok = not constraints or (
+        beta * (Kt @ Pi @ Kt.T).item() <= spec.u_max**2 * (1 + 1e-6)
+        and beta * (Cx @ Pi @ Cx.T).item() <= spec.x_max**2 * (1 + 1e-6)
+    )
     pos = np.linalg.eigvalsh(vals[0])[0] > 0 and np.linalg.eigvalsh(vals[1])[0] > 0
     return (
         prob,
@@ -548,13 +678,18 @@ def _theorem1(K, spec: Spec, tau_bar: float, gamma: float | None):
 
 
 def theorem1_check(
-    K, gamma: float, tau_bar: float | None = None, spec: Spec | None = None
+    K,
+    gamma: float,
+    tau_bar: float | None = None,
+    spec: Spec | None = None,
+    constraints: bool = True,
 ) -> AnalysisResult:
     """Theorem 1 at a given γ: feasibility of (15)–(16) for the fixed (unscaled) gain K, over all
-    vertices of `spec`, for every time-varying delay τ(t) ∈ [0, τ̄]."""
+    vertices of `spec`, for every time-varying delay τ(t) ∈ [0, τ̄]; (15) alone if not
+    `constraints`. The result's margin t* > 0 proves that no certificate exists at this γ."""
     spec = spec or nominal_spec()
     tau_bar = spec.tau_bar if tau_bar is None else tau_bar
-    prob, out, _ = _theorem1(K, spec, tau_bar, gamma)
+    prob, out, _ = _theorem1(K, spec, tau_bar, gamma, constraints)
     if out is None:
         return AnalysisResult(False, prob.status or "solver_error", gamma)
     worst, ok, _, t = out

@@ -206,3 +206,28 @@ def test_destabilising_gains_fail_the_checks(spec):
     assert ref.rightmost_root(v.A, v.B @ K_sky[None], spec.tau_bar) > 0
     assert not ref.posterior_check(K_sky, spec).stable
     assert not ref.theorem1_check(K_sky, 10.0, spec=spec).feasible
+
+
+def test_target_gain_pass_returns_a_reachable_target_and_certifies_an_unreachable_one(design, spec):
+    """Consequences of the second pass (min μ ≥ (K̃ − K̃_t) X (K̃ − K̃_t)ᵀ over (32)–(33)): a target
+    that is itself a certified gain at γ is returned (μ* = 0 forces K̃ = K̃_t since X ≻ 0), and for
+    a target outside the certified set (3× the pass-1 gain) the pass returns a gain that Theorem 1
+    certifies at γ, with μ* > 0 and no farther than the pass-1 point, which is feasible for it.
+    (CLARABEL stops with a SolverError on some far targets, e.g. K_t = [0, −100, 0, 0]: the
+    reference then reports solver_error, which a test would see as not feasible.)"""
+    g, gamma_des, r = design
+    reach = ref.theorem2_target_gain(gamma_des, g.eps, r.K, spec)
+    assert reach.feasible, reach.status
+    assert reach.mu < 1e-6  # CLARABEL's tolerances ~1e-9 on the scaled variables
+    np.testing.assert_allclose(reach.K, r.K, rtol=1e-3, atol=1e-3 * np.abs(r.K).max())
+    K_far = 3.0 * r.K.ravel()
+    far = ref.theorem2_target_gain(gamma_des, g.eps, K_far, spec)
+    assert far.feasible, far.status
+    assert far.mu > 1e-2
+    assert ref.theorem1_check(far.K, gamma_des, spec=spec).feasible
+    # The pass-1 point (X_r, Y_r, …) meets (32)–(33) with margin 2e-3 ≫ 1e-7, so it is a
+    # candidate of the pass: the optimum is at most its distance (1e-6 for solver tolerance).
+    assert r.max_eig_phi < -10 * ref.STRICT_MARGIN
+    Kt = K_far[None] @ np.diag(spec.S)
+    dist = ((r.K_scaled - Kt) @ r.X @ (r.K_scaled - Kt).T).item()
+    assert far.mu <= dist * (1 + 1e-6)

@@ -74,8 +74,9 @@ def test_default_design_is_certified_at_levels_1_and_3(default_design):
     assert d.ok, d.design.message
     levels = d.certification.levels
     assert 1 in levels and 3 in levels, d.summary()
-    # The independent cvxpy study found no common-Lyapunov certificate over the full box with
-    # rho in [0.1, 1] at any gamma, even without the constraints: level 2 must not be claimed.
+    # Level 2 must not be claimed: the cvxpy reference's Theorem 1 finds no certificate over the
+    # full box (rho in [0.1, 1]) for the shipped gain, even without the constraints, at any gamma
+    # (live: test_reference_design.py::test_reference_finds_no_level2_certificate_...).
     assert 2 not in levels, d.summary()
     post = d.certification.posterior
     assert post.all_stable and post.hinf_within_gamma and post.within_limits
