@@ -490,7 +490,9 @@ struct LogRow {
   double t, a, x;
 };
 
-// data/rig_logs/plant_random_500hz.csv: time, platform acceleration, deformation (recorded input).
+// data/rig_logs/plant_random_500hz.csv: time, platform acceleration, deformation. A simulate()
+// output (tools/make_rig_logs.py), used here only as a realistic input signal, not as measured
+// data.
 std::vector<LogRow> RecordedLog() {
   std::ifstream in(std::string(ACTIVESEAT_DATA_DIR) + "/rig_logs/plant_random_500hz.csv");
   std::vector<LogRow> rows;

@@ -1,6 +1,7 @@
 """`activeseat fit` end to end on the shipped synthetic rig logs: the params TOML it writes loads
-and carries values within 3 standard errors of the true values recorded in the logs (made by
-activeseat.simulate, an independent implementation of the model), the report table and the
+and carries values within 3 standard errors of the true values recorded in the logs (regression data
+made by the library's own simulator, activeseat.simulate, through tools/make_rig_logs.py; the
+independent check of a log is test_rig_logs_model.py), the report table and the
 overlay plot are produced, and bad arguments fail with a message. Also the alternative inputs:
 component logs that record the suspension height instead of the deformation, and plant logs driven
 by a measured actuator force instead of the command."""

@@ -1,8 +1,13 @@
 """Identification from the shipped synthetic rig logs (activeseat.identify), by the Ceres NIST rule
 on noisy data: every fitted parameter within 3 standard errors of the true value recorded in the
-log (made by activeseat.simulate, an independent model implementation), from the default start
-and from a far one. The noise-free 4-digit checks and the Jacobian checks are in
-tests/cpp/test_ident.cpp."""
+log, from the default start and from a far one. The noise-free 4-digit checks and the Jacobian
+checks are in tests/cpp/test_ident.cpp.
+
+The logs are regression data, not independent data: tools/make_rig_logs.py made them with the
+library's own simulator (activeseat.simulate) plus sensor noise. A fit that recovers their truth
+shows that the identification model agrees with that simulator, not with a rig. The independent
+checks are test_rig_logs_model.py (a component log against the documented friction and Bouc–Wen
+equations written out there) and test_identify_inputs.py (identify.simulate against SciPy)."""
 
 from __future__ import annotations
 
