@@ -7,7 +7,8 @@ The logs are regression data, not independent data: tools/make_rig_logs.py made 
 library's own simulator (activeseat.simulate) plus sensor noise. A fit that recovers their truth
 shows that the identification model agrees with that simulator, not with a rig. The independent
 checks are test_rig_logs_model.py (a component log against the documented friction and Bouc–Wen
-equations written out there) and test_identify_inputs.py (identify.simulate against SciPy)."""
+equations, and a plant log against the 1-DOF seat equation integrated by SciPy, both written out
+there) and test_identify_inputs.py (identify.simulate against SciPy)."""
 
 from __future__ import annotations
 
