@@ -10,6 +10,7 @@ import shutil
 from pathlib import Path
 
 import pytest
+from rig_test_config import STALL_TOLERANT_SUPERVISOR
 
 from activeseat import _core, rig
 
@@ -42,7 +43,8 @@ def _daemon(tmp_path: Path, ctrl: Path, first: str, allow: bool | None = None):
     cfg.write_text(
         f'backend = "sim"\ncontroller_file = "{ctrl / first}"\n'
         "[sim]\nsine_amplitude_m = 0.0\n[rt]\npriority = 0\n"
-        f'[log]\ndir = "{tmp_path}"\n[control]\nsocket = "{sock}"\ncontroller_dir = "{ctrl}"\n'
+        + STALL_TOLERANT_SUPERVISOR
+        + f'[log]\ndir = "{tmp_path}"\n[control]\nsocket = "{sock}"\ncontroller_dir = "{ctrl}"\n'
         + extra
     )
     return rig.start_daemon(cfg, socket_path=sock), sock
