@@ -109,6 +109,48 @@ bool ReadPeerCredentials(int fd, PeerCredentials* out) {
   return true;
 }
 
+namespace {
+std::string SocketDirectory(const std::string& socket_path) {
+  const auto slash = socket_path.find_last_of('/');
+  if (slash == std::string::npos) return ".";
+  if (slash == 0) return "/";
+  return socket_path.substr(0, slash);
+}
+}  // namespace
+
+void EnsureSocketDirectory(const std::string& socket_path) {
+  const std::string dir = SocketDirectory(socket_path);
+  struct stat st {};
+  if (::stat(dir.c_str(), &st) == 0) {
+    if (!S_ISDIR(st.st_mode))
+      throw ConfigError("control.socket",
+                        "= \"" + socket_path + "\" (" + dir + " is not a directory)");
+    return;
+  }
+  const int stat_errno = errno;
+  if (stat_errno == ENOENT && ::mkdir(dir.c_str(), 0750) == 0) {
+    ::chmod(dir.c_str(), 0750);  // whatever the umask
+    return;
+  }
+  const int err = stat_errno == ENOENT ? errno : stat_errno;
+  if (err == EEXIST) return;  // created meanwhile (another daemon starting)
+  throw ConfigError("control.socket", "= \"" + socket_path + "\" (cannot create its directory " +
+                                          dir + ": " + std::strerror(err) +
+                                          "; create it, mode 0750 and owned by the daemon's user "
+                                          "(systemd: RuntimeDirectory=activeseat), or set "
+                                          "[control].socket to a directory the daemon owns)");
+}
+
+std::string SocketDirectoryWarning(const std::string& socket_path) {
+  const std::string dir = SocketDirectory(socket_path);
+  struct stat st {};
+  if (::stat(dir.c_str(), &st) != 0 || !(st.st_mode & S_IWOTH)) return "";
+  return "control.socket = \"" + socket_path + "\": its directory " + dir +
+         " is writable by every user, so a local user can create a socket of that name first and "
+         "receive the operator's commands; use a directory only the daemon's user can write (the "
+         "default /run/activeseat)";
+}
+
 std::string HandleRequestLine(ControlHandler& handler, const std::string& line,
                               const PeerCredentials& peer) {
   json req = json::parse(line, nullptr, /*allow_exceptions=*/false);
@@ -140,6 +182,7 @@ void ControlServer::Start() {
   const std::string& path = settings_.socket;
   if (path.empty() || path.size() >= sizeof(sockaddr_un::sun_path))
     throw ConfigError("control.socket", "= \"" + path + "\" (empty or too long)");
+  EnsureSocketDirectory(path);
   struct stat st {};
   if (::lstat(path.c_str(), &st) == 0) {
     if (!S_ISSOCK(st.st_mode))

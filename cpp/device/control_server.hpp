@@ -67,6 +67,18 @@ bool PeerAllowed(const ControlSettings& settings, uid_t owner_uid, const PeerCre
 /// /proc/<pid>/status. False if SO_PEERCRED fails.
 bool ReadPeerCredentials(int fd, PeerCredentials* out);
 
+/// Makes sure the directory of the socket `socket_path` exists: if it is missing, creates it
+/// (one level, mode 0750, owned by the daemon's user: the default /run/activeseat). Throws
+/// ConfigError("control.socket", ...) naming the path, the directory and the reason if it is not
+/// a directory or cannot be created (e.g. a daemon that is not root cannot create a folder in
+/// /run: create it beforehand, or systemd's RuntimeDirectory=activeseat).
+void EnsureSocketDirectory(const std::string& socket_path);
+
+/// A warning ("" if none) when the directory of `socket_path` is writable by other users (such
+/// as /tmp): a local user can then create a socket of that name before the daemon does and
+/// receive the operator's commands (socket squatting; RigClient checks the server's uid).
+std::string SocketDirectoryWarning(const std::string& socket_path);
+
 /// The reply line (without '\n') to one request line: framing and validation of the contract
 /// (JSON object with a string "cmd"; "id" echoed, null if absent), then the handler.
 std::string HandleRequestLine(ControlHandler& handler, const std::string& line,
@@ -104,7 +116,8 @@ class ControlServer {
   ControlServer(const ControlServer&) = delete;
   ControlServer& operator=(const ControlServer&) = delete;
 
-  /// Creates the socket (mode 0660; a stale socket file nobody listens on is removed; throws
+  /// Creates the socket's directory if it is missing (EnsureSocketDirectory: mode 0750), then
+  /// the socket (mode 0660; a stale socket file nobody listens on is removed; throws
   /// ConfigError("control.socket", ...) if a daemon listens on it or it cannot be bound) and
   /// starts the threads.
   void Start();

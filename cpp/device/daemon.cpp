@@ -154,6 +154,8 @@ int Daemon::Run(int signal_fd) {
     std::fprintf(opt_.events, "activeseatd: error: %s\n", e.what());
     return kDaemonFailure;
   }
+  const std::string squat = SocketDirectoryWarning(server_.path());
+  if (!squat.empty()) Event("warning: " + squat);
   IoBackend& be = *backend_.backend;
   BackendResult r = be.Configure();
   if (r.ok()) r = be.Activate();

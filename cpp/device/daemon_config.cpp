@@ -348,8 +348,8 @@ void ParseLog(Table t, LogSettings& l, const std::string& base_dir) {
                       "= " + std::to_string(l.reserve_bytes) + " (must be in [0, 2^30])");
 }
 
-void ParseControl(Table t, ControlSettings& c, const LogSettings& log,
-                  const std::string& controller_dir, const std::string& base_dir) {
+void ParseControl(Table t, ControlSettings& c, const std::string& controller_dir,
+                  const std::string& base_dir) {
   const bool has_socket = t.Get("socket", c.socket);
   const bool has_dir = t.Get("controller_dir", c.controller_dir);
   t.Get("idle_timeout_s", c.idle_timeout_s);
@@ -361,7 +361,7 @@ void ParseControl(Table t, ControlSettings& c, const LogSettings& log,
   t.Finish();
   if (has_socket && c.socket.empty())
     throw ConfigError("control.socket", "= \"\" (must not be empty)");
-  c.socket = has_socket ? Resolve(base_dir, c.socket) : log.dir + "/activeseatd.sock";
+  c.socket = has_socket ? Resolve(base_dir, c.socket) : kDefaultControlSocket;
   if (has_dir && c.controller_dir.empty())
     throw ConfigError("control.controller_dir", "= \"\" (must not be empty)");
   c.controller_dir = has_dir ? Resolve(base_dir, c.controller_dir) : controller_dir;
@@ -467,7 +467,7 @@ DaemonConfig ParseDaemonConfig(const std::string& text, const std::string& origi
     ParseLog(t.Sub("log"), d.log, base_dir);
     const auto slash = d.controller_path.rfind('/');
     ParseControl(
-        t.Sub("control"), d.control, d.log,
+        t.Sub("control"), d.control,
         slash == std::string::npos || slash == 0 ? "/" : d.controller_path.substr(0, slash),
         base_dir);
 

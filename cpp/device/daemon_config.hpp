@@ -67,7 +67,10 @@
 //                                      write and kept free by every flush [bytes], 0..1 GiB
 //
 //   [control]                          (optional) the control socket (docs/rig.md, contract)
-//   socket = "..."                     path (default <log.dir>/activeseatd.sock)
+//   socket = "..."                     path (default /run/activeseat/activeseatd.sock); a missing
+//                                      directory is created (one level, mode 0750); a directory
+//                                      writable by every user (/tmp) gets a warning at start:
+//                                      a local user could create the socket there first
 //   controller_dir = "..."             load_controller reads files only from here (default:
 //                                      the directory of controller_file)
 //   idle_timeout_s = 10                a connection without a request for this long is closed
@@ -127,9 +130,15 @@ struct LogSettings {
   std::int64_t reserve_bytes = 256 * 1024;  ///< space kept free next to an open log [bytes]
 };
 
+/// The directory of the default control socket: owned by the daemon's user, created 0750 if
+/// missing (world-writable folders such as /tmp let a local user squat the socket name).
+inline constexpr const char* kDefaultSocketDir = "/run/activeseat";
+/// The default [control].socket.
+inline constexpr const char* kDefaultControlSocket = "/run/activeseat/activeseatd.sock";
+
 /// [control].
 struct ControlSettings {
-  std::string socket;            ///< resolved path (default <log.dir>/activeseatd.sock)
+  std::string socket;            ///< resolved path (default kDefaultControlSocket)
   std::string controller_dir;    ///< load_controller reads only files in it (default: the
                                  ///< directory of controller_file)
   double idle_timeout_s = 10.0;  ///< a connection without a request for this long is closed

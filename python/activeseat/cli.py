@@ -197,14 +197,14 @@ def _cmd_fit(args: argparse.Namespace) -> int:
 def _cmd_rig(args: argparse.Namespace) -> int:
     import os
 
-    from activeseat.rig import RigClient, RigError
+    from activeseat.rig import RigClient, RigError, RigPeerError
 
     path = args.socket or os.environ.get("ACTIVESEAT_SOCKET")
     if not path:
         raise ValueError("rig: --socket is not given and ACTIVESEAT_SOCKET is not set")
     action = args.action
     try:
-        with RigClient(path, timeout_s=args.timeout) as client:
+        with RigClient(path, timeout_s=args.timeout, expected_uids=args.expected_uid) as client:
             if action in ("status", "stats", "arm", "disarm", "reset", "shutdown"):
                 result = getattr(client, action)()
             elif action == "log":
@@ -224,7 +224,7 @@ def _cmd_rig(args: argparse.Namespace) -> int:
     except RigError as exc:
         print(f"activeseat: rig {action}: {exc.code}: {exc.message}", file=sys.stderr)
         return 2 if isinstance(exc, ValueError) else 1
-    except (ConnectionError, TimeoutError) as exc:
+    except (ConnectionError, TimeoutError, RigPeerError) as exc:
         print(f"activeseat: rig {action}: {exc}", file=sys.stderr)
         return 1
     print(json.dumps(result, indent=2, ensure_ascii=False))
@@ -356,6 +356,14 @@ def main(argv: list[str] | None = None) -> int:
     )
     rig.add_argument("--socket", help="the daemon's control socket ([control] socket)")
     rig.add_argument("--timeout", type=float, default=5.0, help="reply timeout [s] (default: 5)")
+    rig.add_argument(
+        "--expected-uid",
+        type=int,
+        action="append",
+        metavar="UID",
+        help="the uid the daemon runs as (repeatable; default: root or the current user); a "
+        "server running as another uid is refused before anything is sent",
+    )
     rig_sub = rig.add_subparsers(dest="action", required=True)
     for name, text in (
         ("status", "state, faults, backend, controller, logging"),

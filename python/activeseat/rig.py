@@ -14,7 +14,7 @@ Example::
 
     from activeseat import rig
 
-    with rig.RigClient("/run/activeseatd/control.sock") as client:
+    with rig.RigClient("/run/activeseat/activeseatd.sock") as client:
         print(client.status()["state"])
         client.arm()
         client.start_log("sweep.h5")
@@ -29,6 +29,7 @@ import os
 import shutil
 import signal
 import socket
+import struct
 import subprocess
 import sys
 import threading
@@ -36,6 +37,9 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
+
+#: The daemon's default control socket (``[control] socket``; its directory is created 0750).
+DEFAULT_SOCKET = "/run/activeseat/activeseatd.sock"
 
 #: The daemon's states (``status()["state"]``).
 STATES = ("idle", "armed", "running", "disarming", "fault")
@@ -62,6 +66,57 @@ class RigRequestError(RigError, ValueError):
     ``invalid_argument``): the message names the offending field and value."""
 
 
+class RigPeerError(PermissionError):
+    """The process listening on the control socket runs as a uid the client does not expect
+    (socket squatting: another local user created the socket first). Raised by
+    :class:`RigClient` right after connecting, before any request is sent. ``socket_path``,
+    ``uid``, ``pid`` and ``expected_uids`` say who was found where."""
+
+    def __init__(self, socket_path, uid: int, pid: int, expected_uids: frozenset[int]):
+        want = ", ".join(str(u) for u in sorted(expected_uids))
+        super().__init__(
+            f"socket_path = '{socket_path}': the server is not the rig daemon's user: its peer "
+            f"uid is {uid} (pid {pid}), expected uid {want}; another user may have created this "
+            f"socket first. Nothing was sent. If the daemon runs as uid {uid}, pass "
+            f"expected_uid={uid} (CLI: --expected-uid {uid})"
+        )
+        self.socket_path = socket_path
+        self.uid = uid
+        self.pid = pid
+        self.expected_uids = expected_uids
+
+
+def _check_uid(name: str, u) -> int:
+    if isinstance(u, bool) or not isinstance(u, int) or not (0 <= u <= 0x7FFFFFFF):
+        raise ValueError(f"{name} = {u!r} (must be a uid, an integer in [0, 2^31))")
+    return u
+
+
+def _expected_uids(expected_uid, expected_uids) -> frozenset[int]:
+    """The uids RigClient accepts as the server's: ``expected_uid`` and/or ``expected_uids``, or
+    by default root and the current user."""
+    if expected_uid is None and expected_uids is None:
+        return frozenset({0, os.getuid()})
+    uids = set()
+    if expected_uid is not None:
+        uids.add(_check_uid("expected_uid", expected_uid))
+    if expected_uids is not None:
+        if isinstance(expected_uids, (str, bytes)) or not hasattr(expected_uids, "__iter__"):
+            raise TypeError(f"expected_uids = {expected_uids!r} (must be a collection of uids)")
+        uids.update(_check_uid("expected_uids", u) for u in expected_uids)
+        if expected_uid is None and not uids:
+            raise ValueError("expected_uids = [] (must name at least one uid)")
+    return frozenset(uids)
+
+
+def peer_credentials(sock: socket.socket) -> tuple[int, int, int]:
+    """``(pid, uid, gid)`` of the process at the other end of the connected AF_UNIX socket
+    ``sock`` (SO_PEERCRED: the server's credentials when it called ``listen``)."""
+    raw = sock.getsockopt(socket.SOL_SOCKET, socket.SO_PEERCRED, struct.calcsize("3i"))
+    pid, uid, gid = struct.unpack("3i", raw)
+    return pid, uid, gid
+
+
 def _connect_unix(sock: socket.socket, path, timeout_s: float) -> None:
     """``sock.connect(path)``, retried while the daemon's listen queue is full: a Unix socket
     with a timeout fails at once with EAGAIN then instead of waiting (Linux), so the attempt is
@@ -80,15 +135,31 @@ def _connect_unix(sock: socket.socket, path, timeout_s: float) -> None:
 class RigClient:
     """A client of the daemon's control socket (a Unix domain socket speaking JSON lines).
 
-    ``socket_path`` is the daemon's ``[control] socket``. ``timeout_s`` bounds the wait for each
-    reply; a daemon that does not answer in time raises ``TimeoutError``, one that is gone raises
-    ``ConnectionError``. The client is not thread-safe; use one per thread.
+    ``socket_path`` is the daemon's ``[control] socket`` (default :data:`DEFAULT_SOCKET`).
+    ``timeout_s`` bounds the wait for each reply; a daemon that does not answer in time raises
+    ``TimeoutError``, one that is gone raises ``ConnectionError``. The client is not
+    thread-safe; use one per thread.
+
+    Right after connecting, the client checks who listens: the server's SO_PEERCRED uid must be
+    ``expected_uid`` or one of ``expected_uids`` (default: root or the current user, the usual
+    set-ups of the daemon); otherwise it closes the connection without sending anything and
+    raises :class:`RigPeerError` naming the socket and the server's uid and pid. That stops a
+    local user who created the socket first (socket squatting) from receiving the operator's
+    commands and answering them with a forged ``{"ok": true}``.
     """
 
-    def __init__(self, socket_path: str | os.PathLike, timeout_s: float = 5.0):
+    def __init__(
+        self,
+        socket_path: str | os.PathLike = DEFAULT_SOCKET,
+        timeout_s: float = 5.0,
+        *,
+        expected_uid: int | None = None,
+        expected_uids: Sequence[int] | None = None,
+    ):
         self.socket_path = Path(socket_path)
         if not (timeout_s > 0):
             raise ValueError(f"timeout_s = {timeout_s!r} (must be > 0)")
+        self.expected_uids = _expected_uids(expected_uid, expected_uids)
         self.timeout_s = float(timeout_s)
         self._ids = itertools.count(1)
         self._buf = b""
@@ -107,6 +178,20 @@ class RigClient:
                 f"socket_path = '{self.socket_path}': the daemon did not accept the connection "
                 f"within timeout_s = {self.timeout_s:g} s (its listen queue stayed full)"
             ) from None
+        try:
+            pid, uid, _ = peer_credentials(self._sock)
+        except OSError as e:
+            self._sock.close()
+            raise ConnectionError(
+                f"socket_path = '{self.socket_path}': cannot read the server's credentials "
+                f"(SO_PEERCRED: {e.strerror})"
+            ) from None
+        if uid not in self.expected_uids:
+            self._sock.close()
+            raise RigPeerError(self.socket_path, uid, pid, self.expected_uids)
+        #: The server's pid and uid (SO_PEERCRED).
+        self.server_pid = pid
+        self.server_uid = uid
 
     # -- plumbing -------------------------------------------------------------------------------
 
@@ -412,6 +497,9 @@ def start_daemon(
             return proc
         except (ConnectionError, TimeoutError, FileNotFoundError):
             pass
+        except RigPeerError:  # another user's process listens there: not our daemon
+            proc.stop()
+            raise
         if time.monotonic() > deadline:
             proc.stop()
             raise TimeoutError(f"activeseatd: no control socket at {socket_path} in {timeout_s} s")

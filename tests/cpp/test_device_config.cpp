@@ -48,7 +48,7 @@ TEST(DeviceConfig, MinimalFileGetsTheDocumentedDefaults) {
   EXPECT_DOUBLE_EQ(c.rt.paced_read_timeout_s, 1.5 * c.rt.period_s);
   EXPECT_EQ(c.loop.paced_read_timeout_s, c.rt.paced_read_timeout_s);
   EXPECT_EQ(c.log.dir, kData + "/.");
-  EXPECT_EQ(c.control.socket, kData + "/./activeseatd.sock");
+  EXPECT_EQ(c.control.socket, "/run/activeseat/activeseatd.sock");
   EXPECT_TRUE(c.control.allow_owner);
   EXPECT_TRUE(c.control.allow_root);
   EXPECT_EQ(c.log.format, LogFormat::kHdf5);
@@ -330,6 +330,8 @@ TEST(DeviceConfig, TheShippedExamplesLoad) {
     SCOPED_TRACE(name);
     const DaemonConfig c = LoadDaemonConfig(kData + "/rig/" + name);
     EXPECT_EQ(c.origin, kData + "/rig/" + name);
+    // Not in a world-writable folder (issue 18 item 10: socket squatting).
+    EXPECT_EQ(c.control.socket, kDefaultControlSocket);
   }
 }
 

@@ -30,7 +30,8 @@ namespace {
 
 using json = nlohmann::json;
 
-// In a directory of this test (0750): the server refuses a world-writable one such as /tmp.
+// In a directory of this test (0750): a world-writable one such as /tmp would let another user
+// squat the socket name (SocketDirectoryWarning).
 std::string SocketPath(const std::string& name) {
   const std::string dir = "/tmp/as_sock_" + std::to_string(::getpid());
   ::mkdir(dir.c_str(), 0750);
@@ -408,6 +409,69 @@ TEST(DeviceSocket, AStaleSocketIsReplacedButALiveOneIsRefused) {
   EXPECT_THROW(third.Start(), ConfigError);
   EXPECT_EQ(::access(f.c_str(), F_OK), 0);
   std::remove(f.c_str());
+}
+
+// Issue 18 item 10: the socket's directory (default /run/activeseat) is created 0750 when it is
+// missing; a path whose directory cannot be one is a clear error naming control.socket.
+TEST(DeviceSocket, AMissingSocketDirectoryIsCreated0750) {
+  FakeHandler h;
+  const std::string dir = SocketPath("made_here");
+  ::rmdir(dir.c_str());
+  ASSERT_NE(::access(dir.c_str(), F_OK), 0);
+  ControlSettings s;
+  s.socket = dir + "/activeseatd.sock";
+  const mode_t old = ::umask(0);  // the mode must not depend on the umask
+  ControlServer server(s, h);
+  server.Start();
+  ::umask(old);
+  struct stat st {};
+  ASSERT_EQ(::stat(dir.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISDIR(st.st_mode));
+  EXPECT_EQ(st.st_mode & 07777, 0750u);
+  EXPECT_EQ(st.st_uid, ::getuid());
+  Conn c(server.path());
+  ASSERT_TRUE(c.connected());
+  EXPECT_EQ(c.Request({{"cmd", "echo"}})["ok"], true);
+  EXPECT_EQ(SocketDirectoryWarning(server.path()), "");
+  server.Stop();
+  EXPECT_EQ(::rmdir(dir.c_str()), 0);
+}
+
+TEST(DeviceSocket, ASocketDirectoryThatCannotBeCreatedIsAClearError) {
+  FakeHandler h;
+  const std::string file = SocketPath("a_file");
+  std::FILE* fp = std::fopen(file.c_str(), "w");
+  ASSERT_NE(fp, nullptr);
+  std::fclose(fp);
+  for (const std::string& path : {file + "/s.sock", file + "/sub/s.sock"}) {
+    ControlSettings s;
+    s.socket = path;
+    ControlServer server(s, h);
+    try {
+      server.Start();
+      ADD_FAILURE() << "started on " << path;
+    } catch (const ConfigError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(e.field(), "control.socket");
+      EXPECT_NE(what.find(path), std::string::npos) << what;
+      EXPECT_TRUE(what.find("not a directory") != std::string::npos ||
+                  what.find("cannot create its directory") != std::string::npos)
+          << what;
+    }
+  }
+  std::remove(file.c_str());
+}
+
+TEST(DeviceSocket, AWorldWritableSocketDirectoryGetsASquattingWarning) {
+  const std::string dir = SocketPath("open_dir");
+  ::mkdir(dir.c_str(), 0750);
+  ::chmod(dir.c_str(), 01777);  // like /tmp
+  const std::string w = SocketDirectoryWarning(dir + "/s.sock");
+  EXPECT_NE(w.find(dir), std::string::npos) << w;
+  EXPECT_NE(w.find("writable by every user"), std::string::npos) << w;
+  ::chmod(dir.c_str(), 0750);
+  EXPECT_EQ(SocketDirectoryWarning(dir + "/s.sock"), "");
+  ::rmdir(dir.c_str());
 }
 
 // The real daemon (sim backend, in-process, real time) under random and mutated requests.

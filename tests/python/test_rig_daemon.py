@@ -88,6 +88,7 @@ def _run(tmp_path: Path, cycles: int, log_format: str) -> Path:
             f"[udp]\nbox_port = {port}\n"
             f"[rt]\npriority = 0\npaced_read_timeout_s = {LOCK_STEP_READ_TIMEOUT_S}\n"
             f'[log]\ndir = "{tmp_path}"\nformat = "{log_format}"\nautostart = true\n'
+            f'[control]\nsocket = "{tmp_path / "activeseatd.sock"}"\n'
         )
         daemon = subprocess.Popen(
             [str(_binary("activeseatd")), "--config", str(cfg), "--cycles", str(cycles)],
