@@ -86,6 +86,11 @@ class IoBackend {
   /// Sends the safe output: zero command, drive disabled. Idempotent, allowed in every state
   /// after configure. RT-safe.
   virtual WriteStatus write_safe() noexcept = 0;
+  /// Called by the RT loop in the cycle that takes an operator's reset while the supervisor is
+  /// in fault, before that cycle's read: a backend whose device model can itself be faulted
+  /// (the sim backend's plant after a divergence) brings it back to rest here, so the reset
+  /// can clear the fault. Returns true if it reset something. Default: nothing. RT-safe.
+  virtual bool ResetFault() noexcept { return false; }
   virtual BackendCapabilities caps() const noexcept = 0;
   /// Short name, e.g. "sim", "udp".
   virtual std::string name() const = 0;

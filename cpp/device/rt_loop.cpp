@@ -70,6 +70,14 @@ const LogRecord& RtLoop::RunCycle() noexcept {
       std::clamp<std::int64_t>(latency / cfg_.jitter_bin_ns, 0, kJitterBins - 1);
   ++stats_.jitter_histogram[static_cast<std::size_t>(bin)];
 
+  // An operator's reset while in fault first resets a device model that can itself be faulted
+  // (the sim plant after a divergence), so that this cycle's sample can clear the fault.
+  const auto request =
+      static_cast<SupervisorRequest>(request_.exchange(0, std::memory_order_acq_rel));
+  if (request == SupervisorRequest::kReset && supervisor_.state() == SupervisorState::kFault &&
+      backend_.ResetFault())
+    ++stats_.backend_resets;
+
   // Read and calibrate.
   const ReadStatus rs = backend_.read(sample_, read_timeout_ns_);
   if (rs == ReadStatus::kOk) {
@@ -107,7 +115,7 @@ const LogRecord& RtLoop::RunCycle() noexcept {
   in.command_V = ctrl_out_.command_V;
   in.missed_cycles = missed;
   in.last_write = last_write_;
-  in.request = static_cast<SupervisorRequest>(request_.exchange(0, std::memory_order_acq_rel));
+  in.request = request;
   if (stop_after_disarm_.load(std::memory_order_acquire)) in.request = SupervisorRequest::kDisarm;
   const SupervisorOutput sup = supervisor_.Step(in);
   if (in.request != SupervisorRequest::kNone) {

@@ -79,7 +79,8 @@ struct RtLoopStats {
   std::uint64_t no_new_sample = 0;   ///< reads that brought nothing new
   std::uint64_t read_errors = 0;
   std::uint64_t write_errors = 0;
-  std::uint64_t log_overflows = 0;  ///< records the log ring refused (never silent)
+  std::uint64_t log_overflows = 0;   ///< records the log ring refused (never silent)
+  std::uint64_t backend_resets = 0;  ///< IoBackend::ResetFault calls that reset the device model
   std::int64_t max_latency_ns = 0;
   std::int64_t max_exec_ns = 0;
   std::array<std::uint64_t, kJitterBins> jitter_histogram{};  ///< counts of latency_ns per bin
@@ -91,7 +92,9 @@ struct RtLoopStats {
 ///     whole periods late, the missed periods are counted and skipped (the slot jumps forward,
 ///     never a burst of catch-up cycles). Paced backends (caps().paces_loop): no sleep, the read
 ///     waits up to paced_read_timeout_s for the device's sample.
-///  2. read, then Calibration::Apply; the host timestamp is the loop clock at reception.
+///  2. A reset request (Request) taken while the supervisor is in fault first calls
+///     IoBackend::ResetFault (the sim backend brings its plant back to rest), then read, then
+///     Calibration::Apply; the host timestamp is the loop clock at reception.
 ///  3. The controller is stepped once per new sample (a new sequence number) with time
 ///     t = seq-advance·T_s; otherwise its previous request is held.
 ///  4. Supervisor::Step with the request posted by Request() (one per cycle).

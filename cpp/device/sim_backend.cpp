@@ -127,6 +127,25 @@ WriteStatus SimBackend::write(const Command& command) noexcept {
   return WriteStatus::kOk;
 }
 
+bool SimBackend::ResetFault() noexcept {
+  if (!configured() || !integ_) return false;
+  // read() integrates [t_{k-1}, t_k) before it returns sample k = k_: restart from rest at
+  // t_{k-1} (t_0 before the first sample), with no command in the delay line.
+  const double T = cfg_.sample_time_s;
+  const double t = k_ > 0 ? static_cast<double>(k_ - 1) * T : 0.0;
+  for (double& u : history_) u = 0.0;
+  u_hold_ = 0.0;
+  enabled_ = false;
+  const PlantState rest{};
+  const FrictionMode mode = plant_->uses_friction_modes()
+                                ? plant_->ModeAtRest(rest, 0.0, excitation_.Evaluate(t))
+                                : FrictionMode::kSlipPositive;
+  integ_->Reset(t, rest, mode);
+  healthy_ = true;
+  ++plant_resets_;
+  return true;
+}
+
 WriteStatus SimBackend::write_safe() noexcept {
   if (!configured()) return WriteStatus::kNotReady;
   enabled_ = false;

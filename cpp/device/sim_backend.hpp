@@ -49,6 +49,14 @@ class SimBackend final : public IoBackend {
   ReadStatus read(SensorSample& sample, std::int64_t timeout_ns) noexcept override;
   WriteStatus write(const Command& command) noexcept override;
   WriteStatus write_safe() noexcept override;
+  /// Brings the plant back to rest (relative state 0: the seat at its mid position, still,
+  /// following the platform), the delayed commands and the held command to 0 V, and the
+  /// backend healthy again, at the current plant time (the sample clock and the platform motion
+  /// go on; the next sample is the next in sequence). The supervisor's reset can then clear a
+  /// read_error of a diverged plant. RT-safe (no allocation). Returns true once configured.
+  bool ResetFault() noexcept override;
+  /// Resets done by ResetFault.
+  std::uint64_t plant_resets() const noexcept { return plant_resets_; }
   BackendCapabilities caps() const noexcept override { return {false, false}; }
   std::string name() const override { return "sim"; }
 
@@ -59,7 +67,7 @@ class SimBackend final : public IoBackend {
   /// Samples produced so far.
   std::uint64_t samples() const noexcept { return k_; }
   /// False once the integrator failed or the state left the physical range; read() then
-  /// reports kError.
+  /// reports kError until ResetFault.
   bool healthy() const noexcept { return healthy_; }
 
  protected:
@@ -81,6 +89,7 @@ class SimBackend final : public IoBackend {
   double u_hold_ = 0.0;
   bool enabled_ = false;
   bool healthy_ = true;
+  std::uint64_t plant_resets_ = 0;
 };
 
 }  // namespace activeseat

@@ -133,6 +133,65 @@ TEST(DeviceSim, BackendCycleAllocatesNothing) {
   EXPECT_EQ(loop.supervisor().state(), SupervisorState::kRunning);
 }
 
+// Issue 18 item 7: a plant that diverged (here: forced into a state that leaves the scissor's
+// range within one period) faults the supervisor with read_error, and the fault persists while
+// the plant model is broken; the operator's reset brings the sim plant back to rest in the same
+// cycle (allocation-free), so the reset clears the fault and the seat can be armed again.
+TEST(DeviceSim, ResetBringsADivergedPlantBackToRestAndClearsTheFault) {
+  const BandLimitedRandomExcitation exc(Road());
+  SimBackendConfig bc;
+  bc.initial_state[kDeformationRate] = 1e3;  // 2 m per period: out of the scissor's range
+  SimBackend backend(bc, exc);
+  Calibration cal(bc.calibration);
+  AdaptiveWeightedController ctrl(ShippedController());
+  FakeClock clock;
+  LogRing<LogRecord> ring(4096);
+  RtLoop loop(clock, backend, ctrl, cal, SupervisorConfig{}, &ring, RtLoopConfig{});
+  ASSERT_TRUE(backend.Configure().ok());
+  ASSERT_TRUE(backend.Activate().ok());
+  loop.Run(20);
+  EXPECT_FALSE(backend.healthy());
+  EXPECT_EQ(loop.supervisor().state(), SupervisorState::kFault);
+  EXPECT_NE(loop.supervisor().latched_faults() & kFaultReadError, 0u);
+  EXPECT_GT(loop.stats().read_errors, 0u);
+  const std::uint32_t last_seq = loop.RunCycle().sample.seq;  // the last good sample's
+  EXPECT_EQ(backend.plant_resets(), 0u);
+
+  loop.Request(SupervisorRequest::kReset);
+  LogRecord r;
+  {
+    test_support::AllocationCounter count;
+    r = loop.RunCycle();
+    EXPECT_EQ(count.count(), 0);
+  }
+  EXPECT_TRUE(backend.healthy());
+  EXPECT_EQ(backend.plant_resets(), 1u);
+  EXPECT_EQ(loop.stats().backend_resets, 1u);
+  EXPECT_EQ(r.read_status, ReadStatus::kOk);
+  EXPECT_EQ(r.state, SupervisorState::kIdle);
+  EXPECT_EQ(r.latched_faults, 0u);
+  EXPECT_EQ(r.sample.seq, last_seq + 1);  // the sample clock went on
+  EXPECT_EQ(backend.held_command_V(), 0.0);
+  // At rest after one period from rest: the stroke is a small fraction of a millimetre.
+  EXPECT_LT(std::fabs(backend.state()[kDeformation]), 1e-3);
+
+  // The rig is usable again: idle for a while, then armed and running without a fault.
+  loop.Run(250);
+  EXPECT_EQ(loop.supervisor().state(), SupervisorState::kIdle);
+  loop.Request(SupervisorRequest::kArm);
+  loop.Run(1500);
+  EXPECT_EQ(loop.supervisor().state(), SupervisorState::kRunning);
+  EXPECT_EQ(loop.supervisor().latched_faults(), 0u);
+  EXPECT_TRUE(backend.healthy());
+  EXPECT_LT(std::fabs(backend.state()[kDeformation]), bc.plant.scissor.arm_length_m);
+  EXPECT_EQ(backend.plant_resets(), 1u);
+  // A reset request in a state without a fault does not reset the plant.
+  loop.Request(SupervisorRequest::kReset);
+  loop.RunCycle();
+  EXPECT_EQ(backend.plant_resets(), 1u);
+  EXPECT_EQ(loop.supervisor().state(), SupervisorState::kRunning);
+}
+
 TEST(DeviceSim, RealClockSmokeRunRecordsJitterWithoutJudgingIt) {
   // 0.5 s at 500 Hz on CLOCK_MONOTONIC. The statistics are recorded, never asserted against a
   // bound (CI machines wake several ms late); only their bookkeeping is checked.
