@@ -27,6 +27,7 @@ const char* kUsage =
     "  --duration-s T       stop after T s of rig time (run until SIGTERM/SIGINT)\n"
     "  --drop-every K       drop sample frames with seq a multiple of K (off)\n"
     "  --swap-every K       send sample seq+1 before seq for seq a multiple of K (off)\n"
+    "  --session N          session id in the sample frames (default: random at start)\n"
     "  --sine-hz F          platform sine frequency (2)\n"
     "  --sine-amp-m X       platform sine amplitude [m] (0.005)\n"
     "  --delay-ms D         actuation delay (the plant's tau_bar)\n"
@@ -81,6 +82,8 @@ int main(int argc, char** argv) {
         cfg.drop_every = integer(a);
       else if (a == "--swap-every")
         cfg.swap_every = integer(a);
+      else if (a == "--session")
+        cfg.session = static_cast<std::uint32_t>(integer(a));
       else if (a == "--sine-hz")
         cfg.sine_hz = num(a);
       else if (a == "--sine-amp-m")

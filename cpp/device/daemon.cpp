@@ -52,14 +52,25 @@ std::string UncertifiedReason(const ControllerFile& file) {
   return "";
 }
 
+namespace {
+json UdpCounters(const UdpBackendStats& u, std::uint32_t session) {
+  return {{"frames_received", u.frames_received}, {"delivered", u.delivered},
+          {"bad_frames", u.bad_frames},           {"late", u.late},
+          {"superseded", u.superseded},           {"seq_jumps", u.seq_jumps},
+          {"foreign_session", u.foreign_session}, {"resyncs", u.resyncs},
+          {"commands_sent", u.commands_sent},     {"send_errors", u.send_errors},
+          {"receive_errors", u.receive_errors},   {"session", session}};
+}
+}  // namespace
+
 std::vector<std::string> FaultNames(std::uint32_t f) {
   static const char* names[] = {
-      "estop",  "device_watchdog", "sensor_invalid", "sensor_range", "stale",      "rate",
-      "stroke", "command",         "overrun",        "read_error",   "write_error"};
+      "estop",  "device_watchdog", "sensor_invalid", "sensor_range", "stale",       "rate",
+      "stroke", "command",         "overrun",        "read_error",   "write_error", "link"};
   std::vector<std::string> v;
-  for (int i = 0; i < 11; ++i)
+  for (int i = 0; i < 12; ++i)
     if (f & (1u << i)) v.push_back(names[i]);
-  for (int i = 11; i < 32; ++i)
+  for (int i = 12; i < 32; ++i)
     if (f & (1u << i)) v.push_back("bit" + std::to_string(i));
   return v;
 }
@@ -212,6 +223,7 @@ int Daemon::Run(int signal_fd) {
       }
     }
     if (shutdown_requested_.load() || loop_done_.load()) break;
+    LinkEvents();
   }
   shutdown_requested_.store(true);  // commands that change state are refused from now on
   Shutdown();
@@ -222,6 +234,29 @@ int Daemon::Run(int signal_fd) {
     return kDaemonLogFailed;
   }
   return kDaemonOk;
+}
+
+// Events for what the udp link saw since the last call (a box session change, a sequence jump),
+// and a summary line of its counters with `summary`.
+void Daemon::LinkEvents(bool summary) {
+  if (!backend_.udp) return;
+  std::lock_guard<std::mutex> lk(link_mu_);
+  const UdpBackendStats u = backend_.udp->published_stats();
+  if (u.foreign_session > link_seen_.foreign_session || u.seq_jumps > link_seen_.seq_jumps ||
+      u.resyncs > link_seen_.resyncs)
+    Event("udp link: " + std::to_string(u.foreign_session - link_seen_.foreign_session) +
+          " frames of another box session, " + std::to_string(u.seq_jumps - link_seen_.seq_jumps) +
+          " beyond the sequence window, " + std::to_string(u.resyncs - link_seen_.resyncs) +
+          " resynchronisations (box session " + std::to_string(backend_.udp->session()) +
+          "); the supervisor faults (link) until reset");
+  link_seen_ = u;
+  if (summary)
+    Event("udp link counters: frames_received " + std::to_string(u.frames_received) +
+          ", delivered " + std::to_string(u.delivered) + ", bad_frames " +
+          std::to_string(u.bad_frames) + ", late " + std::to_string(u.late) + ", superseded " +
+          std::to_string(u.superseded) + ", seq_jumps " + std::to_string(u.seq_jumps) +
+          ", foreign_session " + std::to_string(u.foreign_session) + ", resyncs " +
+          std::to_string(u.resyncs));
 }
 
 void Daemon::Shutdown() {
@@ -242,6 +277,7 @@ void Daemon::Shutdown() {
   }
   rt_thread_.Join();
   server_.Stop();
+  LinkEvents(/*summary=*/true);                          // into the open log's events too
   const BackendResult r = backend_.backend->Shutdown();  // deactivates first: safe output
   Event("stopped after " + std::to_string(loop_->stats().cycles) + " cycles; backend " +
         backend_.backend->name() + " shut down (" + r.message + "), safe output written");
@@ -426,6 +462,8 @@ json Daemon::Status() {
                    {"error", log_error.empty() ? json(nullptr) : json(log_error)}};
   const std::string exc = ActiveExcitation();
   st["excitation"] = {{"active", !exc.empty()}, {"name", exc.empty() ? json(nullptr) : json(exc)}};
+  if (backend_.udp)
+    st["udp"] = UdpCounters(backend_.udp->published_stats(), backend_.udp->session());
   st["uptime_s"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   st["version"] = Version();
@@ -450,6 +488,8 @@ json Daemon::Stats() {
       {"counts", std::vector<std::uint64_t>(s.jitter_histogram.begin(), s.jitter_histogram.end())}};
   j["latency_ns"] = {
       {"p50", s.latency_p50_ns}, {"p99", s.latency_p99_ns}, {"max", s.max_latency_ns}};
+  if (backend_.udp)
+    j["udp"] = UdpCounters(backend_.udp->published_stats(), backend_.udp->session());
   return j;
 }
 
@@ -595,6 +635,7 @@ json Daemon::StartLog(const json& req, const PeerCredentials* peer) {
 
 json Daemon::StopLog(const PeerCredentials* peer) {
   if (!writer_.file_status().active) throw ControlError("rejected", "no log is open");
+  LinkEvents(/*summary=*/true);
   Event("stop_log", peer);  // recorded in the file's events
   const TelemetryFileStatus st = writer_.Close();
   if (!st.ok)

@@ -107,6 +107,9 @@ class Daemon final : public ControlHandler {
   /// loop cycles count the box's time also when it runs faster or slower than the wall clock).
   double box_excitation_end_s_ = 0.0;
   std::string ActiveExcitation();
+  void LinkEvents(bool summary = false);
+  std::mutex link_mu_;
+  UdpBackendStats link_seen_;  // under link_mu_
   std::int32_t BoxExcitationRequest(bool start, const std::string& spec, double duration_s);
 };
 

@@ -401,6 +401,7 @@ void ParseUdp(Table t, DaemonConfig& d) {
   t.Get("box_port", d.udp.box_port);
   t.Get("local_address", d.udp.local_address);
   t.Get("local_port", d.udp.local_port);
+  t.Get("seq_window", d.udp.seq_window);
   t.Finish();
   d.udp.safe_dac_counts = Calibration(d.calibration).CommandToCounts(0.0);
   if (d.backend == BackendKind::kUdp || t.present()) Prefixed("udp.", [&] { Validate(d.udp); });

@@ -21,7 +21,10 @@
 //   sine_amplitude_m = 0.0             (optional) its amplitude [m], >= 0 (0 = platform at rest);
 //                                      1 s fade-in, as activeseat-virtual-rig
 //   [udp]                              UdpBackendConfig (required for backend = "udp")
-//   box_address = "127.0.0.1"; box_port = 40000 (required); local_address; local_port
+//   box_address = "127.0.0.1"; box_port = 40000 (required); local_address; local_port;
+//   seq_window = 1000                  (optional) largest sequence step [frames] of one stream,
+//                                      1..2^30: a frame further away, or of another box session,
+//                                      is dropped and faults the supervisor (link) until reset
 //   [comedi]                           ComediBackendConfig (device/daq_channel_map.hpp; required
 //                                      for backend = "comedi"; that backend is built only when
 //                                      comedilib is found): device, use_card_calibration,

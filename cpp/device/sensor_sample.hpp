@@ -22,8 +22,12 @@ enum SensorChannel : int {
 /// the raw value lies in the channel's valid window and is not the sensor's error value); bits from
 /// 8 up are reported by the I/O device itself.
 enum SampleStatusBit : std::uint32_t {
-  kStatusChannelValid0 = 1u << 0,   ///< channel 0 valid; channel c is bit c
-  kStatusAllChannelsValid = 0xFu,   ///< mask of the four channel-valid bits
+  kStatusChannelValid0 = 1u << 0,  ///< channel 0 valid; channel c is bit c
+  kStatusAllChannelsValid = 0xFu,  ///< mask of the four channel-valid bits
+  /// Host side (udp backend): the link saw a sample of another box session or a sequence jump
+  /// beyond the window since the last reset (UdpBackend); the supervisor faults (kFaultLink).
+  kStatusLinkFault = 1u << 4,
+  kStatusHostBits = 0xFFu,          ///< bits 0..7 are the host's (a box's values there are ignored)
   kStatusEstop = 1u << 8,           ///< the e-stop input is asserted (device side)
   kStatusWatchdogBitten = 1u << 9,  ///< the device watchdog has dropped to safe output
   kStatusDacClamped = 1u << 10,     ///< the device clamped the DAC value it was sent

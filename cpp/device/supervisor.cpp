@@ -99,6 +99,7 @@ std::uint32_t Supervisor::Check(const SupervisorInput& in, bool enabled,
   if (*new_sample) {
     ++stats_.new_samples;
     if (s.status & kStatusEstop) f |= kFaultEstop;
+    if (s.status & kStatusLinkFault) f |= kFaultLink;
     if (enabled && (s.status & kStatusWatchdogBitten)) f |= kFaultDeviceWatchdog;
     const double dt = static_cast<double>(have_sample_ ? gap : 1) * cfg_.sample_time_s;
     for (int c = 0; c < kNumSensorChannels; ++c) {

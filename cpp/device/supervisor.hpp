@@ -31,6 +31,7 @@ enum FaultBit : std::uint32_t {
   kFaultOverrun = 1u << 8,         ///< the overrun budget is exhausted
   kFaultReadError = 1u << 9,       ///< the backend's read failed
   kFaultWriteError = 1u << 10,     ///< the backend's write failed while the drive was enabled
+  kFaultLink = 1u << 11,  ///< the device link restarted or jumped (kStatusLinkFault: udp session)
 };
 
 /// Limits and budgets of the checks. Defaults: the nominal rig of data/params/paper_nominal.toml

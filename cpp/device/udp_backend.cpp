@@ -40,6 +40,9 @@ void Validate(const UdpBackendConfig& c) {
   if (c.local_port < 0 || c.local_port > 65535)
     throw ConfigError("local_port",
                       "= " + std::to_string(c.local_port) + " (must be in [0, 65535])");
+  if (c.seq_window < 1 || c.seq_window > (1LL << 30))
+    throw ConfigError("seq_window",
+                      "= " + std::to_string(c.seq_window) + " (must be in [1, 2^30] frames)");
 }
 
 UdpBackend::UdpBackend(const UdpBackendConfig& config) : cfg_(config) { Validate(cfg_); }
@@ -116,7 +119,8 @@ WriteStatus UdpBackend::Send(std::uint32_t flags, std::int32_t counts,
 WriteStatus UdpBackend::write(const Command& c) noexcept {
   if (!active()) return WriteStatus::kNotActive;
   return Send(c.drive_enable ? kCommandDriveEnable : 0u,
-              c.drive_enable ? c.dac_counts : cfg_.safe_dac_counts, c.echo_sample_seq);
+              c.drive_enable ? c.dac_counts : cfg_.safe_dac_counts,
+              c.echo_sample_seq - seq_offset_);  // the box's own number
 }
 
 WriteStatus UdpBackend::write_safe() noexcept {
@@ -152,9 +156,50 @@ bool UdpBackend::Drain(SampleFrame* newest, bool* have) noexcept {
       continue;
     }
     ++stats_.frames_received;
-    if (have_delivered_ && static_cast<std::int32_t>(f.seq - last_delivered_) <= 0) {
-      ++stats_.late;
-      continue;
+    const std::int64_t window = cfg_.seq_window;
+    // Within the window after the candidate (the last frame that jumped): a confirmed jump.
+    const bool follows_candidate = have_candidate_ && f.session == candidate_session_ &&
+                                   static_cast<std::int32_t>(f.seq - candidate_seq_) > 0 &&
+                                   static_cast<std::int32_t>(f.seq - candidate_seq_) <= window;
+    bool resync = false;
+    if (!have_session_) {
+      have_session_ = true;
+      session_ = f.session;
+    } else if (f.session != session_) {
+      ++stats_.foreign_session;
+      link_fault_ = true;
+      if (!follows_candidate) {
+        have_candidate_ = true;
+        candidate_session_ = f.session;
+        candidate_seq_ = f.seq;
+        continue;
+      }
+      resync = true;
+    } else if (have_delivered_) {
+      const std::int32_t d = static_cast<std::int32_t>(f.seq - last_delivered_);
+      if (d > window || d < -window) {
+        ++stats_.seq_jumps;
+        link_fault_ = true;
+        if (!follows_candidate) {
+          have_candidate_ = true;
+          candidate_session_ = f.session;
+          candidate_seq_ = f.seq;
+          continue;
+        }
+        resync = true;
+      } else if (d <= 0) {
+        ++stats_.late;
+        continue;
+      }
+    }
+    if (resync) {
+      ++stats_.resyncs;
+      session_ = f.session;
+      have_delivered_ = false;
+      have_candidate_ = false;
+      if (*have) ++stats_.superseded;  // a frame of the old stream in this drain
+      *have = false;
+      resync_pending_ = true;
     }
     if (*have) {
       ++stats_.superseded;  // one of the two is dropped
@@ -181,6 +226,39 @@ std::uint32_t UdpBackend::SendExcitation(bool start, const std::string& spec, do
   return n == static_cast<ssize_t>(buf.size()) ? f.seq : 0;
 }
 
+void UdpBackend::Publish() noexcept {
+  const std::uint64_t v[kPublished] = {
+      stats_.frames_received, stats_.delivered,   stats_.bad_frames,      stats_.late,
+      stats_.superseded,      stats_.seq_jumps,   stats_.foreign_session, stats_.resyncs,
+      stats_.commands_sent,   stats_.send_errors, stats_.receive_errors};
+  for (int i = 0; i < kPublished; ++i) pub_[i].store(v[i], std::memory_order_relaxed);
+}
+
+UdpBackendStats UdpBackend::published_stats() const noexcept {
+  std::uint64_t v[kPublished];
+  for (int i = 0; i < kPublished; ++i) v[i] = pub_[i].load(std::memory_order_relaxed);
+  UdpBackendStats s;
+  s.frames_received = v[0];
+  s.delivered = v[1];
+  s.bad_frames = v[2];
+  s.late = v[3];
+  s.superseded = v[4];
+  s.seq_jumps = v[5];
+  s.foreign_session = v[6];
+  s.resyncs = v[7];
+  s.commands_sent = v[8];
+  s.send_errors = v[9];
+  s.receive_errors = v[10];
+  return s;
+}
+
+bool UdpBackend::ResetFault() noexcept {
+  const bool had = link_fault_;
+  link_fault_ = false;
+  have_candidate_ = false;
+  return had;
+}
+
 bool UdpBackend::excitation_reply(std::uint32_t* echo_seq, std::int32_t* status) const noexcept {
   const std::uint64_t v = exc_reply_.load(std::memory_order_acquire);
   if (v == 0) return false;
@@ -195,22 +273,35 @@ ReadStatus UdpBackend::read(SensorSample& s, std::int64_t timeout_ns) noexcept {
   SampleFrame f;
   bool have = false;
   for (;;) {
-    if (!Drain(&f, &have)) return ReadStatus::kError;
+    if (!Drain(&f, &have)) {
+      Publish();
+      return ReadStatus::kError;
+    }
     if (have) break;
     const std::int64_t left = deadline - MonotonicNs();
-    if (left <= 0) return ReadStatus::kNoNewSample;
+    if (left <= 0) {
+      Publish();
+      return ReadStatus::kNoNewSample;
+    }
     pollfd p{fd_, POLLIN, 0};
     timespec ts{static_cast<time_t>(left / 1000000000LL), static_cast<long>(left % 1000000000LL)};
     if (::ppoll(&p, 1, &ts, nullptr) < 0 && errno != EINTR) return ReadStatus::kError;
   }
+  if (resync_pending_) {  // the loop's numbers continue from the last delivered one
+    resync_pending_ = false;
+    seq_offset_ = last_out_ + 1 - f.seq;
+  }
   have_delivered_ = true;
   last_delivered_ = f.seq;
+  last_out_ = f.seq + seq_offset_;
   ++stats_.delivered;
-  s.seq = f.seq;
+  Publish();
+  s.seq = last_out_;
   s.t_device_ns = f.t_ns;
   s.t_host_ns = MonotonicNs();
   s.last_command_seq = f.last_command_seq;
-  s.status = f.status & ~static_cast<std::uint32_t>(kStatusAllChannelsValid);
+  s.status = f.status & ~static_cast<std::uint32_t>(kStatusHostBits);
+  if (link_fault_) s.status |= kStatusLinkFault;
   for (int i = 0; i < kNumSensorChannels; ++i) s.raw_counts[i] = f.raw[i];
   return ReadStatus::kOk;
 }

@@ -92,7 +92,7 @@ void EncodeCommand(const CommandFrame& f,
 
 void EncodeSample(const SampleFrame& f, std::array<std::uint8_t, kSampleFrameSize>& out) noexcept {
   std::uint8_t* p = out.data();
-  PutHeader(p, FrameType::kSample, f.seq, f.flags, f.t_ns);
+  PutHeader(p, FrameType::kSample, f.seq, f.session, f.t_ns);
   Put32(p + 24, f.last_command_seq);
   Put32(p + 28, f.status);
   for (int i = 0; i < 4; ++i) Put32(p + 32 + 4 * i, static_cast<std::uint32_t>(f.raw[i]));
@@ -108,8 +108,11 @@ FrameStatus DecodeCommand(const std::uint8_t* p, std::size_t n, CommandFrame* ou
 }
 
 FrameStatus DecodeSample(const std::uint8_t* p, std::size_t n, SampleFrame* out) noexcept {
-  const FrameStatus s = DecodeHeader(p, n, kSampleFrameSize, FrameType::kSample, out);
+  const FrameStatus s = CheckHeader(p, n, kSampleFrameSize, FrameType::kSample);
   if (s != FrameStatus::kOk) return s;
+  out->seq = Get32(p + 8);
+  out->session = Get32(p + 12);
+  out->t_ns = static_cast<std::int64_t>(Get64(p + 16));
   out->last_command_seq = Get32(p + 24);
   out->status = Get32(p + 28);
   for (int i = 0; i < 4; ++i) out->raw[i] = static_cast<std::int32_t>(Get32(p + 32 + 4 * i));

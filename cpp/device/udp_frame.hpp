@@ -8,7 +8,10 @@
 //   4      2     version     kFrameVersion (1)
 //   6      2     type        1 = command (host → box), 2 = sample (box → host)
 //   8      4     seq         sender's sequence number, +1 per frame (wraps at 2^32)
-//   12     4     flags       command: bit 0 drive_enable, bit 1 reset_watchdog; sample: 0
+//   12     4     flags       command: bit 0 drive_enable, bit 1 reset_watchdog; sample: the
+//                            box's session id, a nonzero number the box draws at each start (0:
+//                            a box without sessions); the host resynchronises to a new session
+//                            only through a fault and the operator's reset (udp_backend.hpp)
 //   16     8     t_ns        sender's clock at sending (command) or sampling (sample) [ns], int64
 //   24     ...   payload
 //     command (8 bytes):  24 u32 echo_sample_seq (the sample the command was computed from)
@@ -107,7 +110,7 @@ struct CommandFrame {
 /// Box → host.
 struct SampleFrame {
   std::uint32_t seq = 0;
-  std::uint32_t flags = 0;
+  std::uint32_t session = 0;  ///< the box's session id (the header's flags field; 0 = none)
   std::int64_t t_ns = 0;
   std::uint32_t last_command_seq = 0;
   std::uint32_t status = 0;

@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <random>
 
 #include "common/config_error.hpp"
 #include "device/clock.hpp"
@@ -74,9 +75,16 @@ VirtualRig::VirtualRig(const VirtualRigConfig& config, std::FILE* events)
   socklen_t len = sizeof sa;
   ::getsockname(fd_, reinterpret_cast<sockaddr*>(&sa), &len);
   port_ = ntohs(sa.sin_port);
-  std::fprintf(events_, "virtual-rig: listening on %s:%d (clock %s, %g Hz, watchdog %d frames)\n",
-               cfg_.address.c_str(), port_, cfg_.clock == RigClockMode::kBox ? "box" : "host",
-               cfg_.rate_hz, cfg_.watchdog_frames);
+  session_ = cfg_.session;
+  if (session_ == 0) {
+    std::random_device rd;
+    while (session_ == 0) session_ = static_cast<std::uint32_t>(rd());
+  }
+  std::fprintf(
+      events_,
+      "virtual-rig: listening on %s:%d (clock %s, %g Hz, watchdog %d frames, session %u)\n",
+      cfg_.address.c_str(), port_, cfg_.clock == RigClockMode::kBox ? "box" : "host", cfg_.rate_hz,
+      cfg_.watchdog_frames, session_);
   std::fflush(events_);
 }
 
@@ -209,6 +217,7 @@ void VirtualRig::Apply(bool got, std::uint32_t flags, std::int32_t counts) {
 void VirtualRig::SendFrame(const SensorSample& s) {
   SampleFrame f;
   f.seq = s.seq;
+  f.session = session_;
   f.t_ns = s.t_device_ns;
   f.last_command_seq = last_cmd_seq_;
   f.status = (enabled_ ? kStatusDriveEnabled : 0u) | (bitten_ ? kStatusWatchdogBitten : 0u);

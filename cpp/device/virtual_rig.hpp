@@ -46,6 +46,9 @@ struct VirtualRigConfig {
   double sine_hz = 2.0;             ///< [Hz], > 0
   double sine_amplitude_m = 0.005;  ///< [m], >= 0
   SimBackendConfig sim;             ///< the plant, its actuation delay and the converters
+  /// The session id in every sample frame (udp_frame.hpp); 0 (default) = a random nonzero one
+  /// drawn at start, so a restarted rig is a new session to the host.
+  std::uint32_t session = 0;
 };
 
 /// Throws ConfigError naming the first invalid field.
@@ -74,7 +77,8 @@ struct VirtualRigStats {
 /// added to the platform sine (PlatformMix, switched in two ticks ahead of the plant's clock,
 /// faded out over 0.5 s on a stop). Events are printed as single lines on `events` (stderr in the
 /// executable), e.g.
-///   virtual-rig: listening on 127.0.0.1:40123
+///   virtual-rig: listening on 127.0.0.1:40123 (clock box, 500 Hz, watchdog 3 frames,
+///     session 2864434397)
 ///   virtual-rig: drive enabled at tick 512
 ///   virtual-rig: watchdog bitten at tick 2310 after 3 missed frames (last command at tick 2307):
 ///     output safe, held 0 V, drive disabled
@@ -89,6 +93,8 @@ class VirtualRig {
   /// Runs until `stop` becomes true or duration_s of rig time has passed. Returns 0.
   int Run(const std::atomic<bool>& stop);
   const VirtualRigStats& stats() const noexcept { return stats_; }
+  /// The session id this run sends.
+  std::uint32_t session() const noexcept { return session_; }
 
  private:
   bool Receive(bool* got, std::uint32_t* flags, std::int32_t* counts);
@@ -116,6 +122,7 @@ class VirtualRig {
   bool held_swap_ = false;
   SensorSample swap_sample_;
   VirtualRigStats stats_;
+  std::uint32_t session_ = 0;
 };
 
 }  // namespace activeseat

@@ -64,7 +64,7 @@ TEST(DeviceConfig, EveryTableIsRead) {
             "log_ring_capacity = 1024\n"
             "[sim]\ndelay_s = 0.004\nsubsteps = 4\nsine_hz = 3\n"
             "sine_amplitude_m = 0.002\n"
-            "[udp]\nbox_address = \"10.0.0.2\"\nbox_port = 4000\n"
+            "[udp]\nbox_address = \"10.0.0.2\"\nbox_port = 4000\nseq_window = 250\n"
             "[calibration.seat_displacement]\nsi_per_volt = -0.05\n"
             "[calibration.output]\npolarity = -1\noffset_V = 0.25\n"
             "[supervisor]\nu_max_V = 5\nstroke_soft_limit_m = 0.02\n"
@@ -85,6 +85,7 @@ TEST(DeviceConfig, EveryTableIsRead) {
   EXPECT_EQ(c.sim_sine_amplitude_m, 0.002);
   EXPECT_EQ(c.udp.box_address, "10.0.0.2");
   EXPECT_EQ(c.udp.box_port, 4000);
+  EXPECT_EQ(c.udp.seq_window, 250);
   EXPECT_EQ(c.calibration.channels[kChannelSeatDisplacement].si_per_volt, -0.05);
   EXPECT_EQ(c.sim.calibration.channels[kChannelSeatDisplacement].si_per_volt, -0.05);
   EXPECT_EQ(c.calibration.output.polarity, -1.0);
@@ -171,6 +172,8 @@ TEST(DeviceConfig, EveryInvalidKeyAndValueIsNamed) {
       {"[udp]\nbox_port = 1\nlocal_port = -1\n", "udp.local_port", "-1"},
       {"[udp]\nbox_port = 1\nlocal_address = \"x\"\n", "udp.local_address", "x"},
       {"[udp]\nbox_port = 1\nport = 4\n", "udp.port", "4"},
+      {"[udp]\nbox_port = 1\nseq_window = 0\n", "udp.seq_window", "0"},
+      {"[udp]\nbox_port = 1\nseq_window = 2000000000\n", "udp.seq_window", "2000000000"},
       // [calibration]
       {"[calibration.seat_displacement]\nsi_per_volt = 0\n",
        "calibration.seat_displacement.si_per_volt", "0"},
