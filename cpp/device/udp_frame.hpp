@@ -10,8 +10,8 @@
 //   8      4     seq         sender's sequence number, +1 per frame (wraps at 2^32)
 //   12     4     flags       command: bit 0 drive_enable, bit 1 reset_watchdog; sample: the
 //                            box's session id, a nonzero number the box draws at each start (0:
-//                            a box without sessions); the host resynchronises to a new session
-//                            only through a fault and the operator's reset (udp_backend.hpp)
+//                            a box without sessions); a new session (a restarted box) faults
+//                            the host's supervisor until the operator's reset (udp_backend.hpp)
 //   16     8     t_ns        sender's clock at sending (command) or sampling (sample) [ns], int64
 //   24     ...   payload
 //     command (8 bytes):  24 u32 echo_sample_seq (the sample the command was computed from)
