@@ -21,7 +21,10 @@
 //   sine_amplitude_m = 0.0             (optional) its amplitude [m], >= 0 (0 = platform at rest);
 //                                      1 s fade-in, as activeseat-virtual-rig
 //   [udp]                              UdpBackendConfig (required for backend = "udp")
-//   box_address = "127.0.0.1"; box_port = 40000 (required); local_address; local_port
+//   box_address = "127.0.0.1"; box_port = 40000 (required); local_address; local_port;
+//   seq_window = 1000                  (optional) largest sequence step [frames] of one stream,
+//                                      1..2^30: a frame further away, or of another box session,
+//                                      is dropped and faults the supervisor (link) until reset
 //   [comedi]                           ComediBackendConfig (device/daq_channel_map.hpp; required
 //                                      for backend = "comedi"; that backend is built only when
 //                                      comedilib is found): device, use_card_calibration,
@@ -67,7 +70,10 @@
 //                                      write and kept free by every flush [bytes], 0..1 GiB
 //
 //   [control]                          (optional) the control socket (docs/rig.md, contract)
-//   socket = "..."                     path (default <log.dir>/activeseatd.sock)
+//   socket = "..."                     path (default /run/activeseat/activeseatd.sock); a missing
+//                                      directory is created (one level, mode 0750); a directory
+//                                      writable by every user (/tmp) gets a warning at start:
+//                                      a local user could create the socket there first
 //   controller_dir = "..."             load_controller reads files only from here (default:
 //                                      the directory of controller_file)
 //   idle_timeout_s = 10                a connection without a request for this long is closed
@@ -127,9 +133,15 @@ struct LogSettings {
   std::int64_t reserve_bytes = 256 * 1024;  ///< space kept free next to an open log [bytes]
 };
 
+/// The directory of the default control socket: owned by the daemon's user, created 0750 if
+/// missing (world-writable folders such as /tmp let a local user squat the socket name).
+inline constexpr const char* kDefaultSocketDir = "/run/activeseat";
+/// The default [control].socket.
+inline constexpr const char* kDefaultControlSocket = "/run/activeseat/activeseatd.sock";
+
 /// [control].
 struct ControlSettings {
-  std::string socket;            ///< resolved path (default <log.dir>/activeseatd.sock)
+  std::string socket;            ///< resolved path (default kDefaultControlSocket)
   std::string controller_dir;    ///< load_controller reads only files in it (default: the
                                  ///< directory of controller_file)
   double idle_timeout_s = 10.0;  ///< a connection without a request for this long is closed
