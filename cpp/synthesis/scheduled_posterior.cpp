@@ -1,7 +1,12 @@
 #include "synthesis/scheduled_posterior.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <exception>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "common/config_error.hpp"
 #include "synthesis/augmented_system.hpp"
@@ -41,12 +46,40 @@ PosteriorCheckResult CheckPosteriorScheduled(const GainVertices& K_vertices, con
     specs.push_back(s);
   }
   if (specs.empty()) specs.push_back(spec);
+  // The frozen checks are independent: they run on up to hardware_concurrency threads and are
+  // merged below in grid order, so the result does not depend on the number of threads.
+  const auto t_start = std::chrono::steady_clock::now();
+  const size_t n_jobs = specs.size() * sigma_grid.size();
+  std::vector<PosteriorCheckResult> results(n_jobs);
+  std::vector<std::exception_ptr> errors(n_jobs);
+  std::atomic<size_t> next{0};
+  auto worker = [&] {
+    for (size_t i; (i = next.fetch_add(1)) < n_jobs;) {
+      try {
+        const double sigma = sigma_grid[i % sigma_grid.size()];
+        results[i] =
+            CheckPosterior(FrozenGain(K_vertices, sigma), specs[i / sigma_grid.size()], options);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+  };
+  const size_t n_threads =
+      std::min<size_t>(n_jobs, std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (size_t k = 1; k < n_threads; ++k) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+
   PosteriorCheckResult out;
   int severity = -1;  // 0 passed, 1 not converged, 2 failed
   double worst_sigma = 1.0, worst_rho = NAN;
+  size_t i = 0;
   for (size_t j = 0; j < specs.size(); ++j)
     for (double sigma : sigma_grid) {
-      PosteriorCheckResult r = CheckPosterior(FrozenGain(K_vertices, sigma), specs[j], options);
+      const PosteriorCheckResult& r = results[i++];
       const int sev = r.status == PosteriorStatus::kFailed         ? 2
                       : r.status == PosteriorStatus::kNotConverged ? 1
                                                                    : 0;
@@ -78,11 +111,11 @@ PosteriorCheckResult CheckPosteriorScheduled(const GainVertices& K_vertices, con
       }
       out.vertices.insert(out.vertices.end(), r.vertices.begin(), r.vertices.end());
       out.covered_count += r.covered_count;
-      out.elapsed_s += r.elapsed_s;
       out.stability_time_s += r.stability_time_s;
       out.hinf_time_s += r.hinf_time_s;
       out.peak_time_s += r.peak_time_s;
     }
+  out.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   out.K = K_vertices.front();
   out.message =
       "frozen sigma grid of " + std::to_string(sigma_grid.size()) + " points in [" +

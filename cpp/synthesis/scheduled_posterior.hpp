@@ -20,8 +20,11 @@ Eigen::RowVector4d FrozenGain(const GainVertices& K_vertices, double sigma);
 /// and 1), merged into one result: the vertices of every point in grid order, the worst status
 /// (failed > not converged > passed), every flag the AND and every maximum the maximum over the
 /// grid. K is K(1) = K_vertices[0]; the message names the worst point. A constant gain (one
-/// vertex) without a ρ grid is CheckPosterior itself. Throws as CheckPosterior and FrozenGain,
-/// and ConfigError ("rho_grid[j]") for a ρ outside the spec's interval.
+/// vertex) without a ρ grid is CheckPosterior itself. The grid points are checked on up to
+/// std::thread::hardware_concurrency() threads and merged in grid order (the result does not
+/// depend on the thread count); elapsed_s is the wall time, the per-check times are summed over
+/// the points. Throws as CheckPosterior and FrozenGain, and ConfigError ("rho_grid[j]") for a ρ
+/// outside the spec's interval.
 PosteriorCheckResult CheckPosteriorScheduled(const GainVertices& K_vertices, const DesignSpec& spec,
                                              const PosteriorCheckOptions& options = {},
                                              std::vector<double> sigma_grid = {},

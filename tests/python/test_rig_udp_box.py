@@ -174,6 +174,7 @@ def run(tmp_path_factory):
         f"[udp]\nbox_port = {box.port}\n"
         f"[rt]\npriority = 0\npaced_read_timeout_s = {LOCK_STEP_READ_TIMEOUT_S}\n"
         f'[log]\ndir = "{tmp}"\nformat = "csv"\nautostart = true\n'
+        f'[control]\nsocket = "{tmp / "activeseatd.sock"}"\n'
         + STALL_TOLERANT_SUPERVISOR
         + "".join(_table(f"calibration.{n}", c) for n, c in CHANNELS.items())
         + _table("calibration.output", OUTPUT)
