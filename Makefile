@@ -8,7 +8,7 @@ BUILD_DIR := build/py
 APT_LIST := tools/apt-packages.txt
 STAMP_DEPS := $(VENV)/.deps-stamp
 
-.PHONY: all deps venv build test test-cpp test-py demo bench format lint clean
+.PHONY: all deps venv build test test-cpp test-py demo bench format lint mutate clean
 
 all: build
 
@@ -56,6 +56,10 @@ format:
 
 lint:
 	$(VENV)/bin/ruff check python tests bench tools
+
+# Mutation check (issue 19; TESTING.md): each curated bug must make the C++ suite fail.
+mutate: build
+	python3 tools/mutate.py --markdown
 
 clean:
 	rm -rf build out
