@@ -21,11 +21,36 @@ from activeseat import reproduce
 
 pytestmark = pytest.mark.slow
 
+#: The README's stroke-safety table for the scheduled law K(σ): headline row → (index of the
+#: number in its measured value, band). Values measured on the full run: R 46.8 / 45.5 %, T at
+#: 6.9 Hz 0.581 (seat 0.519), random max contact 0.03 % and 45.2 mm, EM3 42.9 mm, VDV 0.680, SEAT
+#: 0.627, EM5 27.4 mm, VDV 0.666, SEAT 0.644, 1 impact to 1.5 g, harm 2.56×, 383 N.
 SCHEDULED_HEADLINE = {
-    # name prefix → the measured value's first number must lie in this band (README table).
-    "R(2.5–3 Hz) vs conventional seat, fundamental": (42.0, 52.0),  # 46.8 %
-    "R(2.5–3 Hz) vs conventional seat, total r.m.s.": (41.0, 51.0),  # 45.5 %
+    "R(2.5–3 Hz) vs conventional seat, fundamental": (0, 43.0, 51.0),
+    "R(2.5–3 Hz) vs conventional seat, total r.m.s.": (0, 42.0, 50.0),
+    "T(f) total r.m.s. ≤ conventional seat at 4–10 Hz": (1, 0.55, 0.61),
+    "random 0.5–10 Hz up to 2 m/s²: no end-stop contact, peak |x| ≤ 40 mm": (1, 43.0, 47.5),
+    "EM3: no end-stop contact, peak |x| ≤ 40 mm": (1, 41.0, 45.0),
+    "EM3: VDV ≤ 0.6× conventional seat": (0, 0.63, 0.73),
+    "EM3: SEAT ≤ 0.5× conventional seat": (0, 0.58, 0.68),
+    "EM5: no end-stop contact, peak |x| ≤ 40 mm": (1, 25.0, 30.0),
+    "EM5: VDV ≤ 0.6× conventional seat": (0, 0.62, 0.72),
+    "EM5: SEAT ≤ 0.5× conventional seat": (0, 0.60, 0.69),
+    "half-sine shocks up to 1.5 g: no end-stop contact": (0, 0, 2),
+    "no harm: SEAT and VDV within 10 % of the constant-K law where it never touches": (
+        0,
+        2.2,
+        2.9,
+    ),
+    "peak |F_a| ≤ 400 N everywhere": (0, 360.0, 400.0),
 }
+
+
+def _numbers(text: str) -> list[float]:
+    """The numbers in a headline value, in order ("worst 6.9 Hz: 0.581 vs 0.519" → 6.9, …)."""
+    import re
+
+    return [float(m) for m in re.findall(r"-?\d+(?:\.\d+)?", text.replace("–", " "))]
 
 
 @pytest.fixture(scope="module")
@@ -79,8 +104,8 @@ def test_certificate_and_random_input_figures(full_run):
 def test_stroke_section_headline_of_the_scheduled_law(full_run):
     out, res = full_run
     rows = {r["name"]: r for r in res["stroke_safety"]["headline"]}
-    for name, (lo, hi) in SCHEDULED_HEADLINE.items():
-        value = float(rows[name]["value"].split("–")[0].split()[0])
+    for name, (index, lo, hi) in SCHEDULED_HEADLINE.items():
+        value = _numbers(rows[name]["value"])[index]
         assert lo <= value <= hi, (name, rows[name]["value"])
     # The targets the README lists as met: peak force (383 N), EM5 without contact (27.4 mm).
     assert rows["peak |F_a| ≤ 400 N everywhere"]["met"]
