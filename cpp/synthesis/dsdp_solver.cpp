@@ -13,6 +13,8 @@
 #include <utility>
 #include <vector>
 
+#include "synthesis/sdp_verdict.hpp"
+
 namespace activeseat {
 
 namespace {
@@ -59,18 +61,6 @@ const char* SolutionTypeName(int type) {
       return "INFEASIBLE";
   }
   return "UNKNOWN_TYPE";
-}
-
-// The largest power of two ≤ v (1 for v = 0): dividing by it is exact.
-double PowerOfTwoBelow(double v) {
-  if (!(v > 0.0) || !std::isfinite(v)) return 1.0;
-  return std::ldexp(1.0, std::ilogb(v));
-}
-
-std::string Sci(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.3e", v);
-  return buf;
 }
 
 // One data matrix in DSDP's packed lower-triangular sparse format (index r(r+1)/2 + c).
@@ -328,89 +318,28 @@ SdpSolution DsdpSolver::Solve(const SdpProblem& problem, const SdpOptions& optio
         std::abs(run.pobj - run.dobj) / (1.0 + std::abs(run.pobj) + std::abs(run.dobj));
   if (m_used == 0) s.relative_gap = 0.0;
 
-  auto finish = [&](SdpStatus status, std::string message) {
-    s.status = status;
-    s.message = std::move(message);
-    s.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return s;
-  };
   if (!run.failed_call.empty())
-    return finish(SdpStatus::kNumericalTrouble,
-                  "DSDP: " + run.failed_call + " returned error " + std::to_string(run.info));
+    return WithSdpStatus(std::move(s), SdpStatus::kNumericalTrouble,
+                         "DSDP: " + run.failed_call + " returned error " + std::to_string(run.info),
+                         t0);
   if (!have_y || !s.y.allFinite())
-    return finish(SdpStatus::kNumericalTrouble, "DSDP returned no finite y");
-
-  s.objective = problem.ObjectiveValue(s.y);
-  s.block_min_eigenvalues = problem.BlockMinEigenvalues(s.y);
-  s.block_scales.resize(problem.num_blocks());
-  for (int b = 0; b < problem.num_blocks(); ++b) s.block_scales(b) = problem.BlockScale(b);
-  // Feasibility relative to each block's data scale; "worst" is the block with the largest
-  // relative violation.
-  auto violation = [&](int b) {
-    const double lam = s.block_min_eigenvalues(b);
-    if (std::isnan(lam)) return std::numeric_limits<double>::infinity();
-    return s.block_scales(b) > 0.0 ? -lam / s.block_scales(b) : -lam;
-  };
-  bool feasible = true, constant_block_violated = false;
-  int worst = 0;
-  for (int b = 0; b < problem.num_blocks(); ++b) {
-    const bool ok = violation(b) <= options.feasibility_tolerance;
-    feasible = feasible && ok;
-    if (!ok && !problem.BlockHasVariables(b)) constant_block_violated = true;
-    if (violation(b) > violation(worst)) worst = b;
-  }
-  const bool at_bound = s.y.cwiseAbs().maxCoeff() >= 0.999 * options.y_bound;
-
-  std::string detail;
-  if (m_used > 0) {
-    detail = std::string("DSDP stop reason ") + StopReasonName(run.reason) + ", solution type " +
-             SolutionTypeName(run.type) + ", " + std::to_string(run.iterations) +
-             " iterations, relative gap " + Sci(s.relative_gap) + ", r " + Sci(run.r) + "; ";
-  } else {
-    detail = "no block involves a variable, DSDP not called; ";
-  }
-  std::string block_name = "block " + std::to_string(worst);
-  if (!problem.block_name(worst).empty()) block_name += " '" + problem.block_name(worst) + "'";
-  detail += "min block eigenvalue " + Sci(s.block_min_eigenvalues(worst)) + " (" + block_name + ")";
-
-  if (feasible) {
-    if (at_bound || run.type == DSDP_UNBOUNDED)
-      return finish(SdpStatus::kUnbounded,
-                    "unbounded: y reached the safeguard bound |y_i| = " + Sci(options.y_bound) +
-                        " (objective unbounded below, or y_bound too small); " + detail);
-    if (m_used == 0 || run.reason == DSDP_CONVERGED)
-      return finish(SdpStatus::kSolved, "solved: " + detail);
-    if (run.reason == DSDP_MAX_IT)
-      return finish(SdpStatus::kIterationLimit,
-                    "iteration limit reached (y is feasible, maybe not optimal); " + detail);
-    if (s.relative_gap <= options.accept_gap_tolerance)
-      return finish(SdpStatus::kSolved,
-                    "solved (DSDP stopped early, y verified feasible, gap within "
-                    "accept_gap_tolerance): " +
-                        detail);
-    return finish(SdpStatus::kNumericalTrouble,
-                  "numerical trouble: y is feasible but the gap is not closed; " + detail);
-  }
-  if (constant_block_violated)
-    return finish(SdpStatus::kInfeasible,
-                  "infeasible: a block without variables is not positive semidefinite; " + detail);
-  // Infeasibility is only reported with a verified certificate (DSDP's flags alone are not
-  // reliable on badly scaled data, and the y box can cause them).
-  s.infeasibility_radius = InfeasibilityRadius(data, run.x);
-  const std::string certificate =
-      "; DSDP's primal X excludes every y with max|y_i| < " + Sci(s.infeasibility_radius);
-  if (s.infeasibility_radius >= options.y_bound)
-    return finish(SdpStatus::kInfeasible, "infeasible: " + detail + certificate);
-  if (at_bound)
-    return finish(SdpStatus::kNumericalTrouble,
-                  "numerical trouble: y is infeasible and reached the safeguard bound |y_i| = " +
-                      Sci(options.y_bound) + " (increase y_bound or scale the problem); " + detail +
-                      certificate);
-  if (run.reason == DSDP_MAX_IT)
-    return finish(SdpStatus::kIterationLimit,
-                  "iteration limit reached (y infeasible); " + detail + certificate);
-  return finish(SdpStatus::kNumericalTrouble,
-                "numerical trouble: y infeasible; " + detail + certificate);
+    return WithSdpStatus(std::move(s), SdpStatus::kNumericalTrouble, "DSDP returned no finite y",
+                         t0);
+  SdpRunOutcome outcome;
+  outcome.backend = "DSDP";
+  outcome.ran = m_used > 0;
+  outcome.converged = run.reason == DSDP_CONVERGED;
+  outcome.iteration_limit = run.reason == DSDP_MAX_IT;
+  outcome.says_unbounded = run.type == DSDP_UNBOUNDED;
+  outcome.certificate_name = "DSDP's primal X";
+  outcome.detail = m_used > 0 ? std::string("DSDP stop reason ") + StopReasonName(run.reason) +
+                                    ", solution type " + SolutionTypeName(run.type) + ", " +
+                                    std::to_string(run.iterations) + " iterations, relative gap " +
+                                    SdpSci(s.relative_gap) + ", r " + SdpSci(run.r) + "; "
+                              : "no block involves a variable, DSDP not called; ";
+  return FinishSdpSolution(
+      problem, options, outcome, [&] { return InfeasibilityRadius(data, run.x); }, t0,
+      std::move(s));
 }
 
 }  // namespace activeseat

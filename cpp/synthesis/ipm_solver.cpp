@@ -10,24 +10,14 @@
 #include <utility>
 #include <vector>
 
+#include "synthesis/sdp_verdict.hpp"
+
 namespace activeseat {
 
 namespace {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
-
-// The largest power of two ≤ v (1 for v = 0 or non-finite): dividing by it is exact.
-double PowerOfTwoBelow(double v) {
-  if (!(v > 0.0) || !std::isfinite(v)) return 1.0;
-  return std::ldexp(1.0, std::ilogb(v));
-}
-
-std::string Sci(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.3e", v);
-  return buf;
-}
 
 std::string Ms(double seconds) {
   char buf[32];
@@ -235,91 +225,34 @@ SdpSolution IpmSolver::SolveProfiled(const SdpProblem& problem, const SdpOptions
   s.relative_gap = any ? run.relative_gap : 0.0;
   if (profile != nullptr) *profile = prof;
 
-  auto finish = [&](SdpStatus status, std::string message) {
-    s.status = status;
-    s.message = std::move(message);
-    s.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return s;
-  };
   if (!s.y.allFinite())
-    return finish(SdpStatus::kNumericalTrouble,
-                  std::string("IPM returned no finite y (stop ") + IpmStopName(run.stop) + ")");
-
-  s.objective = problem.ObjectiveValue(s.y);
-  s.block_min_eigenvalues = problem.BlockMinEigenvalues(s.y);
-  s.block_scales.resize(problem.num_blocks());
-  for (int b = 0; b < problem.num_blocks(); ++b) s.block_scales(b) = problem.BlockScale(b);
-  auto violation = [&](int b) {
-    const double lam = s.block_min_eigenvalues(b);
-    if (std::isnan(lam)) return std::numeric_limits<double>::infinity();
-    return s.block_scales(b) > 0.0 ? -lam / s.block_scales(b) : -lam;
-  };
-  bool feasible = true, constant_block_violated = false;
-  int worst = 0;
-  for (int b = 0; b < problem.num_blocks(); ++b) {
-    const bool ok = violation(b) <= options.feasibility_tolerance;
-    feasible = feasible && ok;
-    if (!ok && !problem.BlockHasVariables(b)) constant_block_violated = true;
-    if (violation(b) > violation(worst)) worst = b;
-  }
-  const bool at_bound = s.y.cwiseAbs().maxCoeff() >= 0.999 * options.y_bound;
-
-  std::string detail;
+    return WithSdpStatus(
+        std::move(s), SdpStatus::kNumericalTrouble,
+        std::string("IPM returned no finite y (stop ") + IpmStopName(run.stop) + ")", t0);
+  SdpRunOutcome outcome;
+  outcome.backend = "IPM";
+  outcome.ran = any;
+  outcome.converged = run.stop == IpmStop::kConverged;
+  outcome.iteration_limit = run.stop == IpmStop::kIterationLimit;
+  outcome.says_infeasible =
+      run.stop == IpmStop::kDualInfeasible || run.stop == IpmStop::kPrimalInfeasible;
+  outcome.certificate_name = "the IPM's dual Z";
   if (any) {
-    detail = std::string("IPM stop ") + IpmStopName(run.stop) +
-             (run.detail.empty() ? "" : " (" + run.detail + ")") + ", " +
-             std::to_string(iterations) + " iterations in " + std::to_string(runs) +
-             " run(s), relative gap " + Sci(s.relative_gap) + ", residuals " +
-             Sci(run.primal_residual) + " / " + Sci(run.dual_residual) + ", tau " + Sci(run.tau) +
-             ", kappa " + Sci(run.kappa) + ray_note + "; kernel time [ms]: scaling " +
-             Ms(prof.scaling_s) + ", schur " + Ms(prof.schur_s) + ", cholesky " +
-             Ms(prof.factor_s) + ", directions " + Ms(prof.solve_s) + ", steps " + Ms(prof.step_s) +
-             ", total " + Ms(prof.total_s) + "; ";
+    outcome.detail =
+        std::string("IPM stop ") + IpmStopName(run.stop) +
+        (run.detail.empty() ? "" : " (" + run.detail + ")") + ", " + std::to_string(iterations) +
+        " iterations in " + std::to_string(runs) + " run(s), relative gap " +
+        SdpSci(s.relative_gap) + ", residuals " + SdpSci(run.primal_residual) + " / " +
+        SdpSci(run.dual_residual) + ", tau " + SdpSci(run.tau) + ", kappa " + SdpSci(run.kappa) +
+        ray_note + "; kernel time [ms]: scaling " + Ms(prof.scaling_s) + ", schur " +
+        Ms(prof.schur_s) + ", cholesky " + Ms(prof.factor_s) + ", directions " + Ms(prof.solve_s) +
+        ", steps " + Ms(prof.step_s) + ", total " + Ms(prof.total_s) + "; ";
   } else {
-    detail = "no block involves a variable, IPM not run; ";
+    outcome.detail = "no block involves a variable, IPM not run; ";
   }
-  std::string block_name = "block " + std::to_string(worst);
-  if (!problem.block_name(worst).empty()) block_name += " '" + problem.block_name(worst) + "'";
-  detail += "min block eigenvalue " + Sci(s.block_min_eigenvalues(worst)) + " (" + block_name + ")";
-
-  if (feasible) {
-    if (at_bound)
-      return finish(SdpStatus::kUnbounded,
-                    "unbounded: y reached the safeguard bound |y_i| = " + Sci(options.y_bound) +
-                        " (objective unbounded below, or y_bound too small); " + detail);
-    if (!any || run.stop == IpmStop::kConverged)
-      return finish(SdpStatus::kSolved, "solved: " + detail);
-    if (run.stop == IpmStop::kIterationLimit)
-      return finish(SdpStatus::kIterationLimit,
-                    "iteration limit reached (y is feasible, maybe not optimal); " + detail);
-    if (run.stop != IpmStop::kDualInfeasible && run.stop != IpmStop::kPrimalInfeasible &&
-        s.relative_gap <= options.accept_gap_tolerance)
-      return finish(SdpStatus::kSolved,
-                    "solved (IPM stopped early, y verified feasible, gap within "
-                    "accept_gap_tolerance): " +
-                        detail);
-    return finish(SdpStatus::kNumericalTrouble,
-                  "numerical trouble: y is feasible but the gap is not closed; " + detail);
-  }
-  if (constant_block_violated)
-    return finish(SdpStatus::kInfeasible,
-                  "infeasible: a block without variables is not positive semidefinite; " + detail);
-  // Infeasibility only with a certificate verified on the original data.
-  s.infeasibility_radius = InfeasibilityRadius(problem, red, run.z);
-  const std::string certificate =
-      "; the IPM's dual Z excludes every y with max|y_i| < " + Sci(s.infeasibility_radius);
-  if (s.infeasibility_radius >= options.y_bound)
-    return finish(SdpStatus::kInfeasible, "infeasible: " + detail + certificate);
-  if (at_bound)
-    return finish(SdpStatus::kNumericalTrouble,
-                  "numerical trouble: y is infeasible and reached the safeguard bound |y_i| = " +
-                      Sci(options.y_bound) + " (increase y_bound or scale the problem); " + detail +
-                      certificate);
-  if (run.stop == IpmStop::kIterationLimit)
-    return finish(SdpStatus::kIterationLimit,
-                  "iteration limit reached (y infeasible); " + detail + certificate);
-  return finish(SdpStatus::kNumericalTrouble,
-                "numerical trouble: y infeasible; " + detail + certificate);
+  return FinishSdpSolution(
+      problem, options, outcome, [&] { return InfeasibilityRadius(problem, red, run.z); }, t0,
+      std::move(s));
 }
 
 }  // namespace activeseat
