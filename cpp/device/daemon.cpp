@@ -94,7 +94,8 @@ Daemon::Daemon(const DaemonConfig& config, const DaemonOptions& options)
   controller_name_ = controller_->name();
   controller_text_ = cfg_.controller_text;
   controller_uncertified_ = UncertifiedReason(cfg_.controller);
-  controller_level_ = CertifiedLevel(cfg_.controller);
+  controller_level_ =
+      controller_uncertified_.empty() ? cfg_.controller.certificate.highest_level : 0;
   wake_fd_ = ::eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
   writer_.SetErrorStream(opt_.events);
   TelemetryFileOptions fo;
@@ -546,7 +547,7 @@ json Daemon::LoadController(const json& req, const PeerCredentials& peer) {
     Prefixed(path + ": ", [&] { CheckRigController(file.controller, cfg_.calibration.output); });
     next = std::make_unique<AdaptiveWeightedController>(file.controller);
     uncertified = UncertifiedReason(file);
-    level = CertifiedLevel(file);
+    level = uncertified.empty() ? file.certificate.highest_level : 0;  // CertifiedLevel
   } catch (const ConfigError& e) {
     Event(std::string("load_controller failed, the old controller keeps running: ") + e.what(),
           &peer);

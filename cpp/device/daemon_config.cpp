@@ -230,6 +230,14 @@ void ParseCalibration(Table t, CalibrationConfig& c) {
   Prefixed(t.Key(""), [&] { Validate(c); });
 }
 
+// A command limit `u_V` (config key `key`) the DAC can put out.
+void RequireWithinDac(const std::string& key, double u_V, const OutputCalibration& output) {
+  const double fs = DacFullScaleV(output);
+  if (u_V > fs)
+    throw ConfigError(key, "= " + FormatValue(u_V) + " (above the DAC's range of ±" +
+                               FormatValue(fs) + " V, [calibration.output])");
+}
+
 // The supervisor's limits against the rig (the values Validate accepts as positive numbers).
 void CheckRigSupervisor(const SupervisorConfig& s, const OutputCalibration& output) {
   for (const auto& [key, v] : {std::pair{"stroke_soft_limit_m", s.stroke_soft_limit_m},
@@ -238,11 +246,7 @@ void CheckRigSupervisor(const SupervisorConfig& s, const OutputCalibration& outp
       throw ConfigError(std::string("supervisor.") + key,
                         "= " + FormatValue(v) + " (at most " + FormatValue(kMaxRigStrokeM) +
                             " m: a seat suspension's stroke is a few hundred mm)");
-  const double fs = DacFullScaleV(output);
-  if (s.u_max_V > fs)
-    throw ConfigError("supervisor.u_max_V", "= " + FormatValue(s.u_max_V) +
-                                                " (above the DAC's range of ±" + FormatValue(fs) +
-                                                " V, [calibration.output])");
+  RequireWithinDac("supervisor.u_max_V", s.u_max_V, output);
 }
 
 }  // namespace
@@ -263,11 +267,7 @@ void CheckRigController(const AdaptiveWeightedConfig& c, const OutputCalibration
   if (c.gain_schedule != GainSchedule::kConstant)
     for (int i = 0; i < 4; ++i)
       gain("controller.K_stroke[" + std::to_string(i) + "]", c.K_stroke[i]);
-  const double fs = DacFullScaleV(output);
-  if (c.u_max_V > fs)
-    throw ConfigError("controller.u_max_V", "= " + FormatValue(c.u_max_V) +
-                                                " (above the DAC's range of ±" + FormatValue(fs) +
-                                                " V, [calibration.output])");
+  RequireWithinDac("controller.u_max_V", c.u_max_V, output);
   if (c.friction_compensation_V > c.u_max_V)
     throw ConfigError("controller.friction_compensation_V",
                       "= " + FormatValue(c.friction_compensation_V) +

@@ -553,27 +553,11 @@ class CsvFile final : public TelemetryFile {
 
 }  // namespace
 
-std::unique_ptr<TelemetryFile> TelemetryFile::Create(const std::string& path, LogFormat format,
-                                                     const json& meta, double period_s,
-                                                     const TelemetryFileOptions& options) {
-  struct stat sb {};
-  if (::lstat(path.c_str(), &sb) == 0)
-    throw ConfigError("path", "= \"" + path + "\" (exists; logs are never overwritten)");
-  if (format == LogFormat::kHdf5) {
-    auto f = std::unique_ptr<Hdf5File>(new Hdf5File(path, period_s, options));
-    try {
-      f->Open(meta);
-    } catch (...) {
-      f->Discard();
-      throw;
-    }
-    return f;
-  }
-  if (path.size() < 4 || path.compare(path.size() - 4, 4, ".csv") != 0)
-    throw ConfigError("path", "= \"" + path + "\" (a CSV log's name ends in .csv)");
-  if (::lstat((path + ".part").c_str(), &sb) == 0)
-    throw ConfigError("path", "= \"" + path + "\" (" + path + ".part exists)");
-  auto f = std::unique_ptr<CsvFile>(new CsvFile(path, period_s, options));
+namespace {
+
+// `f` opened with `meta`; if opening fails, what it created is removed and the error goes on.
+template <class F>
+std::unique_ptr<TelemetryFile> OpenOrDiscard(std::unique_ptr<F> f, const json& meta) {
   try {
     f->Open(meta);
   } catch (...) {
@@ -581,6 +565,23 @@ std::unique_ptr<TelemetryFile> TelemetryFile::Create(const std::string& path, Lo
     throw;
   }
   return f;
+}
+
+}  // namespace
+
+std::unique_ptr<TelemetryFile> TelemetryFile::Create(const std::string& path, LogFormat format,
+                                                     const json& meta, double period_s,
+                                                     const TelemetryFileOptions& options) {
+  struct stat sb {};
+  if (::lstat(path.c_str(), &sb) == 0)
+    throw ConfigError("path", "= \"" + path + "\" (exists; logs are never overwritten)");
+  if (format == LogFormat::kHdf5)
+    return OpenOrDiscard(std::unique_ptr<Hdf5File>(new Hdf5File(path, period_s, options)), meta);
+  if (path.size() < 4 || path.compare(path.size() - 4, 4, ".csv") != 0)
+    throw ConfigError("path", "= \"" + path + "\" (a CSV log's name ends in .csv)");
+  if (::lstat((path + ".part").c_str(), &sb) == 0)
+    throw ConfigError("path", "= \"" + path + "\" (" + path + ".part exists)");
+  return OpenOrDiscard(std::unique_ptr<CsvFile>(new CsvFile(path, period_s, options)), meta);
 }
 
 }  // namespace activeseat

@@ -161,12 +161,19 @@ bool UdpBackend::Drain(SampleFrame* newest, bool* have) noexcept {
     const bool follows_candidate = have_candidate_ && f.session == candidate_session_ &&
                                    static_cast<std::int32_t>(f.seq - candidate_seq_) > 0 &&
                                    static_cast<std::int32_t>(f.seq - candidate_seq_) <= window;
-    bool resync = false;
     if (!have_session_) {
       have_session_ = true;
       session_ = f.session;
-    } else if (f.session != session_) {
-      ++stats_.foreign_session;
+    }
+    // A frame of another session, or one more than the window away from the last delivered one:
+    // counted, a link fault, and the stream switches to it only once a second frame follows it.
+    const bool foreign = f.session != session_;
+    const std::int32_t d =
+        have_delivered_ ? static_cast<std::int32_t>(f.seq - last_delivered_) : std::int32_t{1};
+    const bool jump = !foreign && (d > window || d < -window);
+    bool resync = false;
+    if (foreign || jump) {
+      ++(foreign ? stats_.foreign_session : stats_.seq_jumps);
       link_fault_ = true;
       if (!follows_candidate) {
         have_candidate_ = true;
@@ -175,22 +182,9 @@ bool UdpBackend::Drain(SampleFrame* newest, bool* have) noexcept {
         continue;
       }
       resync = true;
-    } else if (have_delivered_) {
-      const std::int32_t d = static_cast<std::int32_t>(f.seq - last_delivered_);
-      if (d > window || d < -window) {
-        ++stats_.seq_jumps;
-        link_fault_ = true;
-        if (!follows_candidate) {
-          have_candidate_ = true;
-          candidate_session_ = f.session;
-          candidate_seq_ = f.seq;
-          continue;
-        }
-        resync = true;
-      } else if (d <= 0) {
-        ++stats_.late;
-        continue;
-      }
+    } else if (d <= 0) {
+      ++stats_.late;
+      continue;
     }
     if (resync) {
       ++stats_.resyncs;

@@ -94,9 +94,11 @@ inline std::string JoinNames(const std::vector<std::string>& names) {
 
 constexpr bool kOptional = true;
 
-// The [controller] fields that shape the law (the certificate digest covers them).
+// The [controller] fields, in file order: the filter and ρ (VisitFilter), u_max (VisitLaw and
+// VisitConfig) and the gain schedule (VisitSchedule) shape the law, and the certificate digest
+// covers them (VisitLaw); VisitConfig adds the runtime fields between them.
 template <class C, class V>
-inline void VisitLaw(C& c, V&& v) {
+inline void VisitFilter(C& c, V&& v) {
   const char* s = "controller";
   v(s, "K", c.K, false);
   v(s, "sample_time_s", c.sample_time_s, false);
@@ -111,12 +113,24 @@ inline void VisitLaw(C& c, V&& v) {
   v(s, "b_rho_m", c.b_rho_m, false);
   v(s, "adaptive_rho", c.adaptive_rho, false);
   v(s, "fixed_rho", c.fixed_rho, false);
-  v(s, "u_max_V", c.u_max_V, false);
+}
+
+template <class C, class V>
+inline void VisitSchedule(C& c, V&& v) {
+  const char* s = "controller";
   v(s, "gain_schedule", c.gain_schedule, kOptional);
   v(s, "K_stroke", c.K_stroke, kOptional);
   v(s, "schedule_width_m", c.schedule_width_m, kOptional);
   v(s, "schedule_exponent", c.schedule_exponent, kOptional);
   v(s, "stopping_deceleration_m_per_s2", c.stopping_deceleration_m_per_s2, kOptional);
+}
+
+// The fields that shape the law (the certificate digest covers them).
+template <class C, class V>
+inline void VisitLaw(C& c, V&& v) {
+  VisitFilter(c, v);
+  v("controller", "u_max_V", c.u_max_V, false);
+  VisitSchedule(c, v);
 }
 
 // The keys a version-1 file does not have.
@@ -141,19 +155,7 @@ inline const std::set<std::string>& Version2Keys() {
 template <class C, class V>
 inline void VisitConfig(C& c, V&& v) {
   const char* s = "controller";
-  v(s, "K", c.K, false);
-  v(s, "sample_time_s", c.sample_time_s, false);
-  v(s, "omega_c_rad_per_s", c.omega_c_rad_per_s, false);
-  v(s, "k1", c.k1, false);
-  v(s, "k2", c.k2, false);
-  v(s, "k3", c.k3, false);
-  v(s, "k4", c.k4, false);
-  v(s, "filter_variant", c.filter_variant, false);
-  v(s, "rho_form", c.rho_form, false);
-  v(s, "a_rho", c.a_rho, false);
-  v(s, "b_rho_m", c.b_rho_m, false);
-  v(s, "adaptive_rho", c.adaptive_rho, false);
-  v(s, "fixed_rho", c.fixed_rho, false);
+  VisitFilter(c, v);
   v(s, "rate_filter_hz", c.rate_filter_hz, false);
   v(s, "acceleration_source", c.acceleration_source, false);
   v(s, "friction_compensation_V", c.friction_compensation_V, true);
@@ -162,11 +164,7 @@ inline void VisitConfig(C& c, V&& v) {
   v(s, "slew_rate_V_per_s", c.slew_rate_V_per_s, false);
   v(s, "enable_ramp_s", c.enable_ramp_s, false);
   v(s, "start_enabled", c.start_enabled, false);
-  v(s, "gain_schedule", c.gain_schedule, kOptional);
-  v(s, "K_stroke", c.K_stroke, kOptional);
-  v(s, "schedule_width_m", c.schedule_width_m, kOptional);
-  v(s, "schedule_exponent", c.schedule_exponent, kOptional);
-  v(s, "stopping_deceleration_m_per_s2", c.stopping_deceleration_m_per_s2, kOptional);
+  VisitSchedule(c, v);
 }
 
 template <class D, class V>

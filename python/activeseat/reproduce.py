@@ -177,16 +177,12 @@ def _copy_runtime_fields(src, dst) -> None:
         setattr(dst, name, getattr(src, name))
 
 
-def constant_k_controller_file(f, params):
-    """The paper's constant-K adaptive design for the comparison: ``f`` itself if its law is
-    constant-K, otherwise the isolation mode of ``DesignController`` on ``f``'s spec (the same
-    target at σ = 1, one gain), with ``f``'s runtime fields (feed-forward, limits)."""
-    if f.controller.gain_schedule == _core.GainSchedule.constant:
-        return f
-    plant = params if isinstance(params, PlantParams) else load_params(params)
-    o = f.design.options
-    options = synthesis.DesignOptions(
-        mode=synthesis.DesignMode.isolation,
+def _baseline_options(o, mode):
+    """The design options of a baseline compared with a design made with options ``o``: the same
+    γ tolerance, δ, second-pass ε and isolation target, design mode ``mode``, no full-box
+    certification."""
+    return synthesis.DesignOptions(
+        mode=mode,
         gamma_rel_tol=o.gamma_rel_tol,
         delta=o.delta,
         second_pass_epsilon=o.second_pass_epsilon,
@@ -194,6 +190,16 @@ def constant_k_controller_file(f, params):
         damping_cancellation_N_s_per_m=o.damping_cancellation_N_s_per_m,
         certify_full_box=False,
     )
+
+
+def constant_k_controller_file(f, params):
+    """The paper's constant-K adaptive design for the comparison: ``f`` itself if its law is
+    constant-K, otherwise the isolation mode of ``DesignController`` on ``f``'s spec (the same
+    target at σ = 1, one gain), with ``f``'s runtime fields (feed-forward, limits)."""
+    if f.controller.gain_schedule == _core.GainSchedule.constant:
+        return f
+    plant = params if isinstance(params, PlantParams) else load_params(params)
+    options = _baseline_options(f.design.options, synthesis.DesignMode.isolation)
     design = _core.design_controller(plant, f.design_spec, options)
     if not design.ok:
         raise RuntimeError(f"constant-K design failed: {design.message}")
@@ -229,18 +235,10 @@ def fixed_weight_controller_file(f, params):
     plant = params if isinstance(params, PlantParams) else load_params(params)
     spec = synthesis.fixed_weight_spec(f.design_spec)
     o = f.design.options
+    # The ρ ≡ 1 baseline is a constant-K law: a scheduled design's baseline is its isolation mode
+    # (the same target at σ = 1).
     scheduled = o.mode == synthesis.DesignMode.scheduled
-    options = synthesis.DesignOptions(
-        # The ρ ≡ 1 baseline is a constant-K law: a scheduled design's baseline is its isolation
-        # mode (the same target at σ = 1).
-        mode=synthesis.DesignMode.isolation if scheduled else o.mode,
-        gamma_rel_tol=o.gamma_rel_tol,
-        delta=o.delta,
-        second_pass_epsilon=o.second_pass_epsilon,
-        skyhook_N_s_per_m=o.skyhook_N_s_per_m,
-        damping_cancellation_N_s_per_m=o.damping_cancellation_N_s_per_m,
-        certify_full_box=False,
-    )
+    options = _baseline_options(o, synthesis.DesignMode.isolation if scheduled else o.mode)
     design = _core.design_controller(plant, spec, options)
     if not design.ok:
         raise RuntimeError(f"fixed-weight design failed: {design.message}")

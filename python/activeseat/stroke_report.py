@@ -57,8 +57,8 @@ def stroke_headline(
         )
         hi = (f >= 4.0 - 1e-9) & (f <= 10.0 + 1e-9)
         excess = c_new.rms_ratio[hi] - c_seat.rms_ratio[hi]
-        k = int(np.argmax(excess)) if excess.size else -1
-        if k >= 0:
+        if excess.size:  # the curves have points in 4–10 Hz
+            k = int(np.argmax(excess))
             rows.append(
                 _row(
                     "T(f) total r.m.s. ≤ conventional seat at 4–10 Hz",

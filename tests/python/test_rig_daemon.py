@@ -5,9 +5,7 @@ cases at the C++ level are in tests/cpp/test_device_daemon.cpp."""
 
 from __future__ import annotations
 
-import json
 import re
-import socket
 import subprocess
 import time
 from pathlib import Path
@@ -18,6 +16,7 @@ from rig_test_config import (
     LOCK_STEP_READ_TIMEOUT_S,
     LOCK_STEP_WATCHDOG_FRAMES,
     STALL_TOLERANT_SUPERVISOR,
+    call_when_up,
 )
 
 from activeseat import excitation as ex
@@ -32,27 +31,6 @@ SINE_HZ, SINE_AMP_M = 1.5, 0.008
 
 def _binary(name: str) -> Path:
     return find_executable(name)  # FileNotFoundError (a failure, not a skip) if not built
-
-
-def _call(sock_path: Path, request: dict, timeout_s: float = 20.0) -> dict:
-    deadline = time.monotonic() + timeout_s
-    while True:
-        try:
-            with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as s:
-                s.settimeout(timeout_s)
-                s.connect(str(sock_path))
-                s.sendall((json.dumps(request) + "\n").encode())
-                buf = b""
-                while not buf.endswith(b"\n"):
-                    chunk = s.recv(65536)
-                    if not chunk:
-                        break
-                    buf += chunk
-                return json.loads(buf)
-        except (FileNotFoundError, ConnectionRefusedError):
-            if time.monotonic() > deadline:
-                raise
-            time.sleep(0.01)
 
 
 def _wait_cycles(client, n: int, timeout_s: float = 30.0) -> None:
@@ -95,7 +73,7 @@ def _run(tmp_path: Path, cycles: int, log_format: str) -> Path:
             stderr=subprocess.PIPE,
             text=True,
         )
-        reply = _call(tmp_path / "activeseatd.sock", {"id": 1, "cmd": "arm"})
+        reply = call_when_up(tmp_path / "activeseatd.sock", {"id": 1, "cmd": "arm"})
         assert reply["ok"], reply
         assert reply["id"] == 1
         _, err = daemon.communicate(timeout=120)

@@ -25,19 +25,17 @@ file failed (errors 6.9e-6 m against a 2.0e-6 m bound, 0.092 V against 1.5e-4 V)
 
 from __future__ import annotations
 
-import json
 import math
 import socket
 import struct
 import subprocess
 import threading
-import time
 import zlib
 from pathlib import Path
 
 import numpy as np
 import pytest
-from rig_test_config import LOCK_STEP_READ_TIMEOUT_S, STALL_TOLERANT_SUPERVISOR
+from rig_test_config import LOCK_STEP_READ_TIMEOUT_S, STALL_TOLERANT_SUPERVISOR, call_when_up
 
 from activeseat import io
 from activeseat.rig import find_executable
@@ -139,26 +137,6 @@ class Box:
             self.sock.sendto(body + struct.pack("<I", zlib.crc32(body)), addr)
 
 
-def _call(sock_path: Path, request: dict, timeout_s: float = 20.0) -> dict:
-    deadline = time.monotonic() + timeout_s
-    while True:
-        try:
-            with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as s:
-                s.settimeout(timeout_s)
-                s.connect(str(sock_path))
-                s.sendall((json.dumps(request) + "\n").encode())
-                buf = b""
-                while not buf.endswith(b"\n"):
-                    chunk = s.recv(65536)
-                    if not chunk:
-                        break
-                    buf += chunk
-                return json.loads(buf)
-        except (FileNotFoundError, ConnectionRefusedError):
-            assert time.monotonic() < deadline, "no control socket"
-            time.sleep(0.01)
-
-
 def _table(name: str, d: dict) -> str:
     return f"[{name}]\n" + "".join(f"{k} = {v!r}\n" for k, v in d.items())
 
@@ -185,7 +163,7 @@ def run(tmp_path_factory):
             stderr=subprocess.PIPE,
             text=True,
         )
-        reply = _call(tmp / "activeseatd.sock", {"id": 1, "cmd": "arm"})
+        reply = call_when_up(tmp / "activeseatd.sock", {"id": 1, "cmd": "arm"})
         assert reply["ok"], reply
         _, err = daemon.communicate(timeout=120)
         assert daemon.returncode == 0, err
