@@ -78,35 +78,61 @@ else()
   message(STATUS "comedilib not found: the comedi backend is not built")
 endif()
 
-# ---- core library: one folder per area under cpp/ -------------------------------------------
-file(GLOB ACTIVESEAT_CORE_SOURCES CONFIGURE_DEPENDS
-     ${CMAKE_CURRENT_SOURCE_DIR}/cpp/common/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/cpp/plant/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/cpp/sim/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/cpp/metrics/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/cpp/runtime/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/cpp/synthesis/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/cpp/ident/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/cpp/device/*.cpp)
-# cpp/device/comedi_*.cpp need comedilib; without it they are left out (ACTIVESEAT_HAVE_COMEDI).
-if(NOT COMEDI_FOUND)
-  list(FILTER ACTIVESEAT_CORE_SOURCES EXCLUDE REGEX "/cpp/device/comedi_[^/]*\\.cpp$")
-endif()
+# ---- core library: one static library per layer, one folder per layer under cpp/ ---------------
+# Layers point only down (README "Layers"): each layer compiles against an include view that
+# holds its own folder and the folders of the layers below it (symbolic links under
+# <build>/layers/<layer>/), so an upward #include fails to compile. The ctest `layering` checks
+# the views against this table.
 configure_file(cmake/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp @ONLY)
-list(APPEND ACTIVESEAT_CORE_SOURCES ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp)
-add_library(activeseat_core STATIC ${ACTIVESEAT_CORE_SOURCES})
-target_include_directories(activeseat_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
-target_compile_options(activeseat_core PRIVATE -Wall -Wextra -Wno-unused-parameter)
+set(ACTIVESEAT_LAYERS "")
+function(activeseat_layer name)
+  cmake_parse_arguments(PARSE_ARGV 1 L "" "" "DEPENDS;PRIVATE_LIBS;EXTRA_SOURCES")
+  set(view ${CMAKE_CURRENT_BINARY_DIR}/layers/${name})
+  set(visible ${name})
+  foreach(dep IN LISTS L_DEPENDS)
+    list(APPEND visible ${dep} ${ACTIVESEAT_LAYER_${dep}_VISIBLE})
+  endforeach()
+  list(REMOVE_DUPLICATES visible)
+  set(ACTIVESEAT_LAYER_${name}_VISIBLE ${visible} PARENT_SCOPE)
+  file(REMOVE_RECURSE ${view})
+  file(MAKE_DIRECTORY ${view})
+  foreach(folder IN LISTS visible)
+    file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/cpp/${folder} ${view}/${folder} SYMBOLIC)
+  endforeach()
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/${name}/*.cpp)
+  if(name STREQUAL "device" AND NOT COMEDI_FOUND)
+    # cpp/device/comedi_*.cpp need comedilib; without it they are left out (ACTIVESEAT_HAVE_COMEDI).
+    list(FILTER sources EXCLUDE REGEX "/cpp/device/comedi_[^/]*\\.cpp$")
+  endif()
+  add_library(activeseat_${name} STATIC ${sources} ${L_EXTRA_SOURCES})
+  target_include_directories(activeseat_${name} PUBLIC ${view})
+  target_compile_options(activeseat_${name} PRIVATE -Wall -Wextra -Wno-unused-parameter)
+  list(TRANSFORM L_DEPENDS PREPEND activeseat_ OUTPUT_VARIABLE dep_targets)
+  target_link_libraries(activeseat_${name} PUBLIC ${dep_targets} PRIVATE ${L_PRIVATE_LIBS})
+  set(ACTIVESEAT_LAYERS ${ACTIVESEAT_LAYERS} ${name} PARENT_SCOPE)
+endfunction()
+
+activeseat_layer(common EXTRA_SOURCES ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp)
+target_link_libraries(activeseat_common PUBLIC Eigen3::Eigen)
+activeseat_layer(plant DEPENDS common PRIVATE_LIBS tomlplusplus::tomlplusplus)
+activeseat_layer(metrics DEPENDS plant)
 # SUNDIALS stays private: on Debian 13 its headers pull <mpi.h>; no public header includes them.
-target_link_libraries(activeseat_core
-  PUBLIC Eigen3::Eigen
-  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
-          DSDP::dsdp tomlplusplus::tomlplusplus Threads::Threads Ceres::ceres
-          activeseat_hdf5 nlohmann_json::nlohmann_json)
+activeseat_layer(sim DEPENDS metrics PRIVATE_LIBS SUNDIALS::cvode SUNDIALS::nvecserial
+                 SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
+activeseat_layer(runtime DEPENDS sim)
+activeseat_layer(synthesis DEPENDS runtime PRIVATE_LIBS DSDP::dsdp Threads::Threads)
+activeseat_layer(controller_files DEPENDS synthesis PRIVATE_LIBS tomlplusplus::tomlplusplus)
+activeseat_layer(ident DEPENDS plant PRIVATE_LIBS Ceres::ceres)
+activeseat_layer(device DEPENDS controller_files
+                 PRIVATE_LIBS tomlplusplus::tomlplusplus activeseat_hdf5 nlohmann_json::nlohmann_json
+                              Threads::Threads)
 if(COMEDI_FOUND)
-  target_link_libraries(activeseat_core PRIVATE PkgConfig::COMEDI)
-  target_compile_definitions(activeseat_core PUBLIC ACTIVESEAT_HAVE_COMEDI=1)
+  target_link_libraries(activeseat_device PRIVATE PkgConfig::COMEDI)
+  target_compile_definitions(activeseat_device PUBLIC ACTIVESEAT_HAVE_COMEDI=1)
 endif()
+# Everything above the layers (bindings, daemon, tests, benchmarks) links the whole core.
+add_library(activeseat_core INTERFACE)
+target_link_libraries(activeseat_core INTERFACE activeseat_device activeseat_ident)
 
 # ---- device executables -------------------------------------------------------------------------
 # activeseat-virtual-rig: the UDP I/O box simulator (cpp/device/virtual_rig.hpp, docs/rig.md).
@@ -133,6 +159,18 @@ if(ACTIVESEAT_BUILD_TESTS)
     ACTIVESEATD="$<TARGET_FILE:activeseatd>")
   add_dependencies(activeseat_tests activeseat-virtual-rig activeseatd)
   gtest_discover_tests(activeseat_tests DISCOVERY_TIMEOUT 60)
+  # The layer table for the `layering` test (cmake/check_layers.cmake).
+  set(_as_table "set(LAYERS ${ACTIVESEAT_LAYERS})\nset(VIEWS_DIR ${CMAKE_CURRENT_BINARY_DIR}/layers)\n")
+  foreach(_as_layer IN LISTS ACTIVESEAT_LAYERS)
+    string(APPEND _as_table "set(VISIBLE_${_as_layer} ${ACTIVESEAT_LAYER_${_as_layer}_VISIBLE})\n")
+  endforeach()
+  get_target_property(_as_eigen_dirs Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+  list(TRANSFORM _as_eigen_dirs PREPEND -I)
+  string(APPEND _as_table "set(EXTRA_INCLUDES ${_as_eigen_dirs})\n")
+  string(APPEND _as_table "set(SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})\nset(CXX ${CMAKE_CXX_COMPILER})\n")
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/layers/table.cmake "${_as_table}")
+  add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DTABLE=${CMAKE_CURRENT_BINARY_DIR}/layers/table.cmake
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_layers.cmake)
 endif()
 
 # ---- benchmarks ----------------------------------------------------------------------------------

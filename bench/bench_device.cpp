@@ -26,7 +26,7 @@
 #include "device/udp_backend.hpp"
 #include "plant/random_excitation.hpp"
 #include "runtime/adaptive_weighted_controller.hpp"
-#include "synthesis/controller_file.hpp"
+#include "controller_files/controller_file.hpp"
 
 namespace activeseat {
 namespace {

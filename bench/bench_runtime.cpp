@@ -17,10 +17,10 @@
 #include "plant/scissor.hpp"
 #include "plant/seat_plant.hpp"
 #include "runtime/adaptive_weighted_controller.hpp"
-#include "runtime/controller.hpp"
+#include "sim/controller.hpp"
 #include "runtime/deformation_feedback_controller.hpp"
 #include "sim/simulator.hpp"
-#include "synthesis/controller_file.hpp"
+#include "controller_files/controller_file.hpp"
 #include "synthesis/design_spec.hpp"
 
 namespace activeseat {

@@ -10,7 +10,7 @@
 //
 //   format_version = 1                 (optional) integer, the only supported version
 //   backend = "sim" | "udp" | "comedi" | "replay"      required; its table below is used
-//   controller_file = "..."            required: a controller file (synthesis/controller_file.hpp);
+//   controller_file = "..."            required: a controller file (controller_files/controller_file.hpp);
 //                                      its sample time must equal rt.period_s
 //
 //   [sim]                              (optional) SimBackendConfig: the simulated rig
@@ -98,7 +98,7 @@
 #include "device/sim_backend.hpp"
 #include "device/supervisor.hpp"
 #include "device/udp_backend.hpp"
-#include "synthesis/controller_file.hpp"
+#include "controller_files/controller_file.hpp"
 
 namespace activeseat {
 

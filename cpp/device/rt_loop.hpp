@@ -12,7 +12,7 @@
 #include "device/log_ring.hpp"
 #include "device/supervisor.hpp"
 #include "runtime/adaptive_weighted_controller.hpp"
-#include "runtime/controller.hpp"
+#include "sim/controller.hpp"
 
 namespace activeseat {
 

@@ -8,12 +8,6 @@
 namespace activeseat {
 namespace {
 
-double SumSquares(const std::vector<double>& a) {
-  double s = 0.0;
-  for (double v : a) s += v * v;
-  return s;
-}
-
 /// a_w r.m.s. that must be non-zero because it divides a ratio.
 double NonZeroRms(const std::vector<double>& a_w) {
   const double r = Rms(a_w);
@@ -22,31 +16,6 @@ double NonZeroRms(const std::vector<double>& a_w) {
 }
 
 }  // namespace
-
-void RequireSignal(const std::string& field, const std::vector<double>& x, std::size_t min_size) {
-  if (x.size() < min_size) {
-    throw ConfigError(field, "has " + std::to_string(x.size()) + " samples (needs at least " +
-                                 std::to_string(min_size) + ")");
-  }
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    if (!std::isfinite(x[i])) {
-      throw ConfigError(field, "[" + std::to_string(i) + "] = " + FormatValue(x[i]) +
-                                   " (must be finite)");
-    }
-  }
-}
-
-double Rms(const std::vector<double>& a) {
-  RequireSignal("a", a);
-  return std::sqrt(SumSquares(a) / static_cast<double>(a.size()));
-}
-
-double Peak(const std::vector<double>& a) {
-  RequireSignal("a", a);
-  double p = 0.0;
-  for (double v : a) p = std::max(p, std::abs(v));
-  return p;
-}
 
 double WeightedRms(const std::vector<double>& a, double fs_hz, Weighting weighting,
                    Discretization method) {

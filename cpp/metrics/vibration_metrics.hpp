@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "common/dsp.hpp"  // RequireSignal, Rms, Peak
 #include "metrics/iso2631_weighting.hpp"
 
 namespace activeseat {
@@ -27,23 +28,10 @@ inline constexpr double kWbvVdvActionValue = 9.1;
 /// Directive 2002/44/EC whole-body VDV limit value 21 m/s^1.75.
 inline constexpr double kWbvVdvLimitValue = 21.0;
 
-/// Throws ConfigError naming `field` unless `x` has at least `min_size` samples, all finite.
-void RequireSignal(const std::string& field, const std::vector<double>& x,
-                   std::size_t min_size = 1);
-
-/// Unweighted r.m.s. a_rms = [(1/N) Σ a[n]²]^½ [unit of a].
-/// @throws ConfigError if `a` is empty or not finite.
-double Rms(const std::vector<double>& a);
-
-/// Peak value max_n |a[n]| [unit of a].
-/// @throws ConfigError if `a` is empty or not finite.
-double Peak(const std::vector<double>& a);
-
 /// Weighted r.m.s. a_w = [(1/T) ∫₀ᵀ a_w²(t) dt]^½ (ISO 2631-1 Eq. 1) of acceleration `a` [m/s²]
 /// sampled at fs_hz [Hz]: weights with WeightingFilter from zero state, then takes Rms(). [m/s²]
 /// @throws ConfigError on an empty/non-finite `a` or an invalid fs_hz.
-double WeightedRms(const std::vector<double>& a, double fs_hz,
-                   Weighting weighting = Weighting::kWk,
+double WeightedRms(const std::vector<double>& a, double fs_hz, Weighting weighting = Weighting::kWk,
                    Discretization method = Discretization::kPrewarpedBilinear);
 
 /// Integration of the running r.m.s.

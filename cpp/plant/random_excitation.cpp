@@ -4,7 +4,7 @@
 #include <utility>
 
 #include "common/config_error.hpp"
-#include "metrics/vibration_metrics.hpp"
+#include "common/dsp.hpp"
 #include "plant/spectral_synthesis.hpp"
 
 namespace activeseat {

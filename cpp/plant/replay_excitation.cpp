@@ -9,7 +9,7 @@
 #include <utility>
 
 #include "common/config_error.hpp"
-#include "metrics/vibration_metrics.hpp"
+#include "common/dsp.hpp"
 #include "plant/natural_spline.hpp"
 #include "plant/spectral_synthesis.hpp"
 

@@ -5,7 +5,7 @@
 #include <utility>
 
 #include "common/config_error.hpp"
-#include "metrics/vibration_metrics.hpp"
+#include "common/dsp.hpp"
 #include "plant/fade_envelope.hpp"
 #include "plant/natural_spline.hpp"
 

@@ -8,7 +8,7 @@
 
 #include "plant/plant_params.hpp"
 #include "plant/scissor.hpp"
-#include "runtime/controller.hpp"
+#include "sim/controller.hpp"
 #include "runtime/deformation_weight.hpp"
 #include "runtime/rate_filter.hpp"
 
@@ -25,7 +25,7 @@ enum class AccelerationSource {
 /// Configuration of AdaptiveWeightedController: the gain K of Theorem 2 (K = Y X⁻¹, unscaled), the
 /// weighting filters (7)–(8) and ρ(x) of the design it came from, the optional gain schedule
 /// (issue 13), and the runtime limits. AdaptiveWeightedConfigFromSpec
-/// (synthesis/controller_file.hpp) fills the design fields from a DesignSpec.
+/// (controller_files/controller_file.hpp) fills the design fields from a DesignSpec.
 struct AdaptiveWeightedConfig {
   /// K = [K1, K2, K3, K4] of u = K·[x, ẋ, x3, x4] (math.md §2.5), physical units
   /// [V/m, V·s/m, V·s²/m, V/m] (x3 = G1·a is an acceleration, x4 = G2·x a displacement), finite.

@@ -1,7 +1,7 @@
 // Linear feedback on measured deformation, its filtered rate and absolute seat velocity.
 #pragma once
 
-#include "runtime/controller.hpp"
+#include "sim/controller.hpp"
 #include "runtime/rate_filter.hpp"
 
 namespace activeseat {

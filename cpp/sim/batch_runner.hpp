@@ -10,7 +10,7 @@
 
 #include "plant/excitation.hpp"
 #include "plant/plant_params.hpp"
-#include "runtime/controller.hpp"
+#include "sim/controller.hpp"
 #include "sim/simulation_options.hpp"
 #include "sim/simulation_result.hpp"
 

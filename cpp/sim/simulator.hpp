@@ -3,7 +3,7 @@
 
 #include "plant/excitation.hpp"
 #include "plant/seat_plant.hpp"
-#include "runtime/controller.hpp"
+#include "sim/controller.hpp"
 #include "sim/sample_sink.hpp"
 #include "sim/simulation_options.hpp"
 #include "sim/simulation_result.hpp"

@@ -1,4 +1,4 @@
-// Bindings for cpp/synthesis/controller_file: the controller file (TOML) struct and its
+// Bindings for cpp/controller_files/controller_file: the controller file (TOML) struct and its
 // make/write/parse/load/save functions. Bad files raise ValueError naming the key.
 // The design types it consumes are bound in design_py.cpp (registered before this file).
 #include <pybind11/eigen.h>
@@ -7,7 +7,7 @@
 
 #include "binding_util.hpp"
 #include "synthesis/controller_design.hpp"
-#include "synthesis/controller_file.hpp"
+#include "controller_files/controller_file.hpp"
 
 namespace py = pybind11;
 

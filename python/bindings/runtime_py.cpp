@@ -5,7 +5,7 @@
 
 #include "binding_util.hpp"
 #include "runtime/adaptive_weighted_controller.hpp"
-#include "runtime/controller.hpp"
+#include "sim/controller.hpp"
 #include "runtime/deformation_feedback_controller.hpp"
 
 namespace py = pybind11;

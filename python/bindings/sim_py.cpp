@@ -5,7 +5,7 @@
 #include <pybind11/stl.h>
 
 #include "binding_util.hpp"
-#include "runtime/controller.hpp"
+#include "sim/controller.hpp"
 #include "sim/simulator.hpp"
 
 namespace py = pybind11;

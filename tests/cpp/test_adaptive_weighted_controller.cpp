@@ -14,7 +14,7 @@
 #include "runtime/adaptive_weighted_controller.hpp"
 #include "runtime/deformation_feedback_controller.hpp"
 #include "runtime/rate_filter.hpp"
-#include "synthesis/controller_file.hpp"
+#include "controller_files/controller_file.hpp"
 #include "synthesis/design_spec.hpp"
 
 namespace activeseat {

@@ -1,4 +1,4 @@
-// Tests of the controller file (cpp/synthesis/controller_file.*): exact round trip of a file made
+// Tests of the controller file (cpp/controller_files/controller_file.*): exact round trip of a file made
 // from a real DesignController run (with the a posteriori checks), values traced back to the
 // design itself, atomic save, one test per error class naming the key, and bit-identical commands
 // of controllers built from the original and the reloaded configuration on a recorded rig log.
@@ -22,7 +22,7 @@
 #include "plant/plant_params.hpp"
 #include "runtime/adaptive_weighted_controller.hpp"
 #include "synthesis/controller_design.hpp"
-#include "synthesis/controller_file.hpp"
+#include "controller_files/controller_file.hpp"
 #include "synthesis/design_spec.hpp"
 #include "synthesis/posterior_check.hpp"
 

@@ -18,7 +18,7 @@
 #include "plant/seat_plant.hpp"
 #include "runtime/adaptive_weighted_controller.hpp"
 #include "sim/simulator.hpp"
-#include "synthesis/controller_file.hpp"
+#include "controller_files/controller_file.hpp"
 
 namespace activeseat {
 namespace {

@@ -12,7 +12,7 @@
 #include "common/config_error.hpp"
 #include "device/backend_factory.hpp"
 #include "device/daemon_config.hpp"
-#include "synthesis/controller_file.hpp"
+#include "controller_files/controller_file.hpp"
 
 namespace activeseat {
 namespace {

@@ -38,7 +38,7 @@
 #include "device/daemon.hpp"
 #include "device/udp_frame.hpp"
 #include "device_test_process.hpp"
-#include "synthesis/controller_file.hpp"
+#include "controller_files/controller_file.hpp"
 
 namespace activeseat {
 namespace {

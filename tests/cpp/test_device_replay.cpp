@@ -21,7 +21,7 @@
 #include "device/replay_backend.hpp"
 #include "device/rt_loop.hpp"
 #include "runtime/adaptive_weighted_controller.hpp"
-#include "synthesis/controller_file.hpp"
+#include "controller_files/controller_file.hpp"
 
 namespace activeseat {
 namespace {

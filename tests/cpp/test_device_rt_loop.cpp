@@ -12,7 +12,7 @@
 #include "device/telemetry_writer.hpp"
 #include "device_test_backend.hpp"
 #include "runtime/adaptive_weighted_controller.hpp"
-#include "synthesis/controller_file.hpp"
+#include "controller_files/controller_file.hpp"
 
 namespace activeseat {
 namespace {

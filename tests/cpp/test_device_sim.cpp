@@ -13,7 +13,7 @@
 #include "plant/random_excitation.hpp"
 #include "runtime/adaptive_weighted_controller.hpp"
 #include "sim/simulator.hpp"
-#include "synthesis/controller_file.hpp"
+#include "controller_files/controller_file.hpp"
 
 namespace activeseat {
 namespace {

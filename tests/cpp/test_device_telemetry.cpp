@@ -24,7 +24,7 @@
 #include "device/telemetry_writer.hpp"
 #include "plant/sine_excitation.hpp"
 #include "runtime/adaptive_weighted_controller.hpp"
-#include "synthesis/controller_file.hpp"
+#include "controller_files/controller_file.hpp"
 
 namespace activeseat {
 namespace {

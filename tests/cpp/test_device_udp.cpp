@@ -25,7 +25,7 @@
 #include "device/virtual_rig.hpp"
 #include "device_test_process.hpp"
 #include "runtime/adaptive_weighted_controller.hpp"
-#include "synthesis/controller_file.hpp"
+#include "controller_files/controller_file.hpp"
 
 namespace activeseat {
 namespace {

@@ -10,7 +10,7 @@
 
 #include "plant/plant_params.hpp"
 #include "synthesis/augmented_system.hpp"
-#include "synthesis/controller_file.hpp"
+#include "controller_files/controller_file.hpp"
 #include "synthesis/design_spec.hpp"
 #include "synthesis/dsdp_solver.hpp"
 #include "synthesis/gamma_search.hpp"

@@ -12,7 +12,7 @@
 #include "common/config_error.hpp"
 #include "common/regular_file.hpp"
 #include "plant/plant_params.hpp"
-#include "synthesis/controller_file.hpp"
+#include "controller_files/controller_file.hpp"
 
 namespace activeseat {
 namespace {

@@ -16,7 +16,7 @@
 #include "runtime/deformation_weight.hpp"
 #include "synthesis/augmented_system.hpp"
 #include "synthesis/controller_design.hpp"
-#include "synthesis/controller_file.hpp"
+#include "controller_files/controller_file.hpp"
 #include "synthesis/design_spec.hpp"
 #include "synthesis/scheduled_posterior.hpp"
 #include "synthesis/theorem1.hpp"

@@ -1,4 +1,4 @@
-// The one field list of the controller file format (cpp/synthesis/controller_file.hpp): enum
+// The one field list of the controller file format (cpp/controller_files/controller_file.hpp): enum
 // tables, the Visit* templates that parsing, writing, unknown-key detection and the certificate
 // digest all walk, and the TOML writer. Internal: included by controller_file.cpp and
 // controller_file_check.cpp only.
@@ -17,7 +17,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "synthesis/controller_file.hpp"
+#include "controller_files/controller_file.hpp"
 
 namespace activeseat::controller_file_schema {
 

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "common/config_error.hpp"
-#include "synthesis/controller_file.hpp"
-#include "synthesis/controller_file_schema.hpp"
+#include "controller_files/controller_file.hpp"
+#include "controller_files/controller_file_schema.hpp"
 
 namespace activeseat {
 

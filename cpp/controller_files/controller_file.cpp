@@ -1,4 +1,4 @@
-#include "synthesis/controller_file.hpp"
+#include "controller_files/controller_file.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -21,7 +21,7 @@
 #include "common/config_error.hpp"
 #include "common/regular_file.hpp"
 #include "common/version.hpp"
-#include "synthesis/controller_file_schema.hpp"
+#include "controller_files/controller_file_schema.hpp"
 
 namespace activeseat {
 
@@ -305,7 +305,7 @@ std::string Header(const ControllerFile& f) {
   const auto& cert = f.certificate;
   std::string h;
   h += "# activeseat controller file, format version " + std::to_string(f.format_version) +
-       " (schema: cpp/synthesis/controller_file.hpp).\n";
+       " (schema: cpp/controller_files/controller_file.hpp).\n";
   h += "# Written by activeseat " +
        (f.provenance.activeseat_version.empty() ? std::string("(unknown version)")
                                                 : f.provenance.activeseat_version) +
