@@ -21,12 +21,12 @@
 #include <string>
 #include <vector>
 
+#include "controller_files/controller_file.hpp"
 #include "device/rt_loop.hpp"
 #include "device/sim_backend.hpp"
 #include "device/udp_backend.hpp"
 #include "plant/random_excitation.hpp"
 #include "runtime/adaptive_weighted_controller.hpp"
-#include "controller_files/controller_file.hpp"
 
 namespace activeseat {
 namespace {

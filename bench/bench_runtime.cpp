@@ -12,15 +12,15 @@
 #include <memory>
 #include <vector>
 
+#include "controller_files/controller_file.hpp"
 #include "plant/plant_params.hpp"
 #include "plant/random_excitation.hpp"
 #include "plant/scissor.hpp"
 #include "plant/seat_plant.hpp"
 #include "runtime/adaptive_weighted_controller.hpp"
-#include "sim/controller.hpp"
 #include "runtime/deformation_feedback_controller.hpp"
+#include "sim/controller.hpp"
 #include "sim/simulator.hpp"
-#include "controller_files/controller_file.hpp"
 #include "synthesis/design_spec.hpp"
 
 namespace activeseat {

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "common/config_error.hpp"
+#include "common/io_error.hpp"
 #include "device/daemon.hpp"
 #include "device/daemon_config.hpp"
 #include "device/telemetry_writer.hpp"
@@ -87,6 +88,9 @@ int main(int argc, char** argv) {
     const int rc = daemon.Run(sfd);
     return rc;
   } catch (const activeseat::ConfigError& e) {
+    std::fprintf(stderr, "activeseatd: error: %s\n", e.what());
+    return 2;
+  } catch (const activeseat::IoError& e) {  // a config or controller file that cannot be read
     std::fprintf(stderr, "activeseatd: error: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {

@@ -27,6 +27,12 @@ void RequireNonNegative(const std::string& field, double value) {
     throw ConfigError(field, "= " + FormatValue(value) + " (must be finite and >= 0)");
 }
 
+void RequireAtLeast(const std::string& field, int value, int lo) {
+  if (value < lo)
+    throw ConfigError(field,
+                      "= " + std::to_string(value) + " (must be >= " + std::to_string(lo) + ")");
+}
+
 void RequireInRange(const std::string& field, double value, double lo, double hi) {
   if (!std::isfinite(value) || value < lo || value > hi)
     throw ConfigError(field, "= " + FormatValue(value) + " (must be in [" + FormatValue(lo) + ", " +

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/io_error.hpp"
+
 namespace activeseat {
 
 /// Thrown when a user-supplied configuration value is invalid. The message names the offending
@@ -31,13 +33,16 @@ class ConfigError : public std::invalid_argument {
   std::string message_;
 };
 
-/// Runs `f`; a ConfigError from it is re-thrown with `prefix` before its field, its message
-/// kept. For nesting validators of sub-structs: Prefixed("supervisor.", [&] { Validate(s); }).
+/// Runs `f`; a ConfigError or IoError from it is re-thrown with `prefix` before its field, its
+/// message (and errno) kept. For nesting validators of sub-structs:
+/// Prefixed("supervisor.", [&] { Validate(s); }).
 template <class F>
 void Prefixed(const std::string& prefix, F&& f) {
   try {
     f();
   } catch (const ConfigError& e) {
+    throw e.Prefixed(prefix);
+  } catch (const IoError& e) {
     throw e.Prefixed(prefix);
   }
 }
@@ -51,6 +56,8 @@ void RequireFinite(const std::string& field, double value);
 void RequirePositive(const std::string& field, double value);
 /// Throws ConfigError unless `value` is finite and >= 0.
 void RequireNonNegative(const std::string& field, double value);
+/// Throws ConfigError unless the integer `value` >= lo.
+void RequireAtLeast(const std::string& field, int value, int lo);
 /// Throws ConfigError unless `value` is finite and lo <= value <= hi.
 void RequireInRange(const std::string& field, double value, double lo, double hi);
 

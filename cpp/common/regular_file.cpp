@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "common/config_error.hpp"
+#include "common/io_error.hpp"
 
 namespace activeseat {
 
@@ -18,9 +19,19 @@ std::string ReadOpenRegularFile(int fd, const std::string& field, const std::str
     ::close(fd);
     return ConfigError(field, where + why + ")");
   };
+  // A failed call: an IoError with its errno (the path is `shown` without its quotes).
+  auto io_fail = [&](const std::string& why, int err) {
+    ::close(fd);
+    const std::string path =
+        shown.size() >= 2 && shown.front() == '"' ? shown.substr(1, shown.size() - 2) : shown;
+    return IoError(field, where + why + ")", path, err);
+  };
   struct stat sb {};
-  if (::fstat(fd, &sb) != 0) throw fail(std::string("fstat failed: ") + std::strerror(errno));
-  if (S_ISDIR(sb.st_mode)) throw fail("a directory, not a regular file");
+  if (::fstat(fd, &sb) != 0) {
+    const int err = errno;
+    throw io_fail(std::string("fstat failed: ") + std::strerror(err), err);
+  }
+  if (S_ISDIR(sb.st_mode)) throw io_fail("a directory, not a regular file", EISDIR);
   if (!S_ISREG(sb.st_mode)) throw fail("not a regular file");
   if (sb.st_size > max_bytes) throw fail("larger than " + std::to_string(max_bytes) + " bytes");
   std::string text;
@@ -28,7 +39,10 @@ std::string ReadOpenRegularFile(int fd, const std::string& field, const std::str
   for (;;) {
     const ssize_t n = ::read(fd, buf, sizeof buf);
     if (n < 0 && errno == EINTR) continue;
-    if (n < 0) throw fail(std::string("read failed: ") + std::strerror(errno));
+    if (n < 0) {
+      const int err = errno;
+      throw io_fail(std::string("read failed: ") + std::strerror(err), err);
+    }
     if (n == 0) break;
     text.append(buf, static_cast<std::size_t>(n));
     if (text.size() > static_cast<std::size_t>(max_bytes))  // grew while being read
@@ -41,8 +55,10 @@ std::string ReadOpenRegularFile(int fd, const std::string& field, const std::str
 std::string ReadRegularFile(const std::string& path, const std::string& field, long max_bytes) {
   const std::string shown = "\"" + path + "\"";
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0)
-    throw ConfigError(field, "= " + shown + " (cannot open: " + std::strerror(errno) + ")");
+  if (fd < 0) {
+    const int err = errno;
+    throw IoError(field, "= " + shown + " (cannot open: " + std::strerror(err) + ")", path, err);
+  }
   return ReadOpenRegularFile(fd, field, shown, max_bytes);
 }
 

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "common/config_error.hpp"
+#include "common/io_error.hpp"
 #include "common/regular_file.hpp"
 #include "common/version.hpp"
 #include "controller_files/controller_file_schema.hpp"
@@ -471,14 +472,17 @@ void SaveControllerFile(const ControllerFile& file, const std::string& path) {
   std::vector<char> name(tmpl.begin(), tmpl.end());
   name.push_back('\0');
   const int fd = mkstemp(name.data());
-  if (fd < 0)
-    throw ConfigError(path, std::string("cannot create temporary file: ") + std::strerror(errno));
+  if (fd < 0) {
+    const int err = errno;
+    throw IoError(path, std::string("cannot create temporary file: ") + std::strerror(err), path,
+                  err);
+  }
   const std::string tmp(name.data());
   auto fail = [&](const char* what) {
-    const std::string err = std::strerror(errno);
+    const int err = errno;
     ::close(fd);
     ::unlink(tmp.c_str());
-    throw ConfigError(path, std::string(what) + ": " + err);
+    throw IoError(path, std::string(what) + ": " + std::strerror(err), path, err);
   };
   std::size_t done = 0;
   while (done < text.size()) {
@@ -492,14 +496,17 @@ void SaveControllerFile(const ControllerFile& file, const std::string& path) {
   if (::fchmod(fd, 0644) != 0) fail("cannot set permissions");
   if (::fsync(fd) != 0) fail("cannot sync temporary file");
   if (::close(fd) != 0) {
-    const std::string err = std::strerror(errno);
+    const int err = errno;
     ::unlink(tmp.c_str());
-    throw ConfigError(path, "cannot close temporary file: " + err);
+    throw IoError(path, std::string("cannot close temporary file: ") + std::strerror(err), path,
+                  err);
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string err = std::strerror(errno);
+    const int err = errno;
     ::unlink(tmp.c_str());
-    throw ConfigError(path, "cannot rename temporary file into place: " + err);
+    throw IoError(path,
+                  std::string("cannot rename temporary file into place: ") + std::strerror(err),
+                  path, err);
   }
 }
 

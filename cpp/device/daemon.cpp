@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "common/config_error.hpp"
+#include "common/io_error.hpp"
 #include "common/version.hpp"
 
 namespace activeseat {
@@ -535,6 +536,11 @@ json Daemon::LoadController(const json& req, const PeerCredentials& peer) {
   std::unique_ptr<AdaptiveWeightedController> next;
   std::string text, uncertified;
   int level = 0;
+  auto RefuseLoad = [&](const std::exception& e) {
+    Event(std::string("load_controller failed, the old controller keeps running: ") + e.what(),
+          &peer);
+    throw ControlError("invalid_argument", e.what());
+  };
   try {
     const std::string allowed = AllowedControllerPath(cfg_.control.controller_dir, path);
     text = ReadControllerText(allowed, cfg_.control.controller_dir);
@@ -548,10 +554,10 @@ json Daemon::LoadController(const json& req, const PeerCredentials& peer) {
     next = std::make_unique<AdaptiveWeightedController>(file.controller);
     uncertified = UncertifiedReason(file);
     level = uncertified.empty() ? file.certificate.highest_level : 0;  // CertifiedLevel
-  } catch (const ConfigError& e) {
-    Event(std::string("load_controller failed, the old controller keeps running: ") + e.what(),
-          &peer);
-    throw ControlError("invalid_argument", e.what());
+  } catch (const IoError& e) {                                         // the file cannot be read
+    RefuseLoad(e);
+  } catch (const ConfigError& e) {  // its content is refused
+    RefuseLoad(e);
   }
   const std::string name = next->name();
   if (!controller_->Install(std::move(next), kRequestTimeoutS)) {
@@ -627,6 +633,8 @@ json Daemon::StartLog(const json& req, const PeerCredentials* peer) {
     throw ControlError("rejected", "a log is already open: " + writer_.file_status().path);
   try {
     writer_.Open(path, format, LogMetadata());
+  } catch (const IoError& e) {
+    throw ControlError("invalid_argument", e.what());
   } catch (const ConfigError& e) {
     throw ControlError("invalid_argument", e.what());
   }

@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "common/config_error.hpp"
+#include "common/io_error.hpp"
 #include "device/file_policy.hpp"
 #include "plant/plant_params.hpp"
 
@@ -507,6 +508,8 @@ DaemonConfig ParseDaemonConfig(const std::string& text, const std::string& origi
     }
     t.Finish();
   } catch (const ConfigError& e) {
+    throw e.Prefixed(origin + ": ");
+  } catch (const IoError& e) {
     throw e.Prefixed(origin + ": ");
   }
   return d;

@@ -10,7 +10,8 @@
 //
 //   format_version = 1                 (optional) integer, the only supported version
 //   backend = "sim" | "udp" | "comedi" | "replay"      required; its table below is used
-//   controller_file = "..."            required: a controller file (controller_files/controller_file.hpp);
+//   controller_file = "..."            required: a controller file
+//   (controller_files/controller_file.hpp);
 //                                      its sample time must equal rt.period_s
 //
 //   [sim]                              (optional) SimBackendConfig: the simulated rig
@@ -91,6 +92,7 @@
 #include <string>
 #include <vector>
 
+#include "controller_files/controller_file.hpp"
 #include "device/calibration.hpp"
 #include "device/daq_channel_map.hpp"
 #include "device/replay_backend.hpp"
@@ -98,7 +100,6 @@
 #include "device/sim_backend.hpp"
 #include "device/supervisor.hpp"
 #include "device/udp_backend.hpp"
-#include "controller_files/controller_file.hpp"
 
 namespace activeseat {
 

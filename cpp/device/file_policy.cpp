@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "common/config_error.hpp"
+#include "common/io_error.hpp"
 #include "common/regular_file.hpp"
 #include "device/control_server.hpp"
 
@@ -60,7 +61,10 @@ std::string AllowedControllerPath(const std::string& dir, const std::string& req
 std::string ReadControllerText(const std::string& path, const std::string& confined_to) {
   const std::string where = "= \"" + path + "\" (";
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) throw ConfigError("path", where + "cannot be opened: " + std::strerror(errno) + ")");
+  if (fd < 0) {
+    const int err = errno;
+    throw IoError("path", where + "cannot be opened: " + std::strerror(err) + ")", path, err);
+  }
   if (!confined_to.empty()) {
     // Through symbolic links too: the file opened must lie inside the directory.
     char real_dir[PATH_MAX], real_file[PATH_MAX];

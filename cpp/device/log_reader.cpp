@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "common/config_error.hpp"
+#include "common/io_error.hpp"
 
 namespace activeseat {
 
@@ -91,8 +92,10 @@ std::vector<std::string> SplitCommas(const std::string& line) {
 
 LogData ReadCsv(const std::string& path) {
   std::ifstream in(path);
-  if (!in)
-    throw ConfigError(path, "cannot open the log file (" + std::string(strerror(errno)) + ")");
+  if (!in) {
+    const int err = errno;
+    throw IoError(path, "cannot open the log file (" + std::string(strerror(err)) + ")", path, err);
+  }
   LogData log;
   log.path = path;
   json meta = json::object();

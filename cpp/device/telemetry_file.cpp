@@ -12,8 +12,18 @@
 #include <cstring>
 
 #include "common/config_error.hpp"
+#include "common/io_error.hpp"
 
 namespace activeseat {
+namespace {
+
+// An IoError for the failed call that set errno: "path <where><strerror>)".
+IoError IoErrorFromErrno(const std::string& where, const std::string& path) {
+  const int err = errno;
+  return IoError("path", where + std::strerror(err) + ")", path, err);
+}
+
+}  // namespace
 
 namespace {
 
@@ -268,7 +278,7 @@ class Hdf5File final : public TelemetryFile {
   void Open(const json& meta) {
     const std::string where = "= \"" + path_ + "\" (";
     std::string why;
-    if (!CreateReserve(&why)) throw ConfigError("path", where + why + ")");
+    if (!CreateReserve(&why)) throw IoError("path", where + why + ")", path_, 0);
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     // File format of HDF5 1.8 (readable by every h5py 3.x): attributes larger than 64 KiB go
     // to dense storage, so the metadata (config, controller file, events) has no size cap.
@@ -276,7 +286,7 @@ class Hdf5File final : public TelemetryFile {
     H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18);
     file_ = H5Fcreate(path_.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl);  // never overwrites
     H5Pclose(fapl);
-    if (file_ < 0) throw ConfigError("path", where + "cannot create the HDF5 file)");
+    if (file_ < 0) throw IoError("path", where + "cannot create the HDF5 file)", path_, 0);
     created_ = true;
     void* handle = nullptr;
     if (H5Fget_vfd_handle(file_, H5P_DEFAULT, &handle) >= 0 && handle) {
@@ -284,10 +294,10 @@ class Hdf5File final : public TelemetryFile {
       ::fchmod(fd, options_.mode);
       if (options_.group != static_cast<gid_t>(-1) &&
           ::fchown(fd, static_cast<uid_t>(-1), options_.group) != 0)
-        throw ConfigError("path", where + "cannot set the group: " + std::strerror(errno) + ")");
+        throw IoErrorFromErrno(where + "cannot set the group: ", path_);
     }
     group_ = H5Gcreate2(file_, "signals", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    if (group_ < 0) throw ConfigError("path", where + "cannot create /signals)");
+    if (group_ < 0) throw IoError("path", where + "cannot create /signals)", path_, 0);
     const hsize_t dims[1] = {0}, maxdims[1] = {H5S_UNLIMITED}, chunk[1] = {kChunkRows};
     for (const auto& c : TelemetryColumns()) {
       const hid_t space = H5Screate_simple(1, dims, maxdims);
@@ -297,13 +307,13 @@ class Hdf5File final : public TelemetryFile {
           H5Dcreate2(group_, c.name, H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
       H5Pclose(dcpl);
       H5Sclose(space);
-      if (ds < 0) throw ConfigError("path", where + "cannot create /signals/" + c.name + ")");
+      if (ds < 0) throw IoError("path", where + "cannot create /signals/" + c.name + ")", path_, 0);
       datasets_.push_back(ds);
       if (!WriteStringAttribute(ds, "unit", c.unit))
-        throw ConfigError("path", where + "cannot write /signals/" + c.name + " unit)");
+        throw IoError("path", where + "cannot write /signals/" + c.name + " unit)", path_, 0);
     }
     if (!WriteMeta(meta, &why) || !Sync(&why))
-      throw ConfigError("path", where + "cannot write the metadata)");
+      throw IoError("path", where + "cannot write the metadata)", path_, 0);
   }
   /// A file that could not be set up completely is removed (nothing half-made stays).
   void Discard() {
@@ -426,17 +436,15 @@ class CsvFile final : public TelemetryFile {
   void Open(const json& meta) {
     const std::string where = "= \"" + path_ + "\" (";
     std::string why;
-    if (!CreateReserve(&why)) throw ConfigError("path", where + why + ")");
+    if (!CreateReserve(&why)) throw IoError("path", where + why + ")", path_, 0);
     fd_ =
         ::open(part_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC | O_NOFOLLOW, options_.mode);
-    if (fd_ < 0)
-      throw ConfigError("path",
-                        where + "cannot create " + part_ + ": " + std::strerror(errno) + ")");
+    if (fd_ < 0) throw IoErrorFromErrno(where + "cannot create " + part_ + ": ", path_);
     created_ = true;
     ::fchmod(fd_, options_.mode);
     if (options_.group != static_cast<gid_t>(-1) &&
         ::fchown(fd_, static_cast<uid_t>(-1), options_.group) != 0)
-      throw ConfigError("path", where + "cannot set the group: " + std::strerror(errno) + ")");
+      throw IoErrorFromErrno(where + "cannot set the group: ", path_);
     // The fixed lines first, then the padded ones, then the header row.
     std::string head;
     for (auto it = meta.begin(); it != meta.end(); ++it) {
@@ -453,7 +461,7 @@ class CsvFile final : public TelemetryFile {
     for (std::size_t c = 0; c < cols.size(); ++c)
       head += std::string(cols[c].name) + (c + 1 < cols.size() ? "," : "\n");
     if (!PWriteAll(head, 0, &why) || !WriteMeta(meta, &why))
-      throw ConfigError("path", where + why + ")");
+      throw IoError("path", where + why + ")", path_, 0);
     end_ = committed_end_ = head.size();
   }
   void Discard() {
@@ -574,13 +582,13 @@ std::unique_ptr<TelemetryFile> TelemetryFile::Create(const std::string& path, Lo
                                                      const TelemetryFileOptions& options) {
   struct stat sb {};
   if (::lstat(path.c_str(), &sb) == 0)
-    throw ConfigError("path", "= \"" + path + "\" (exists; logs are never overwritten)");
+    throw IoError("path", "= \"" + path + "\" (exists; logs are never overwritten)", path, EEXIST);
   if (format == LogFormat::kHdf5)
     return OpenOrDiscard(std::unique_ptr<Hdf5File>(new Hdf5File(path, period_s, options)), meta);
   if (path.size() < 4 || path.compare(path.size() - 4, 4, ".csv") != 0)
     throw ConfigError("path", "= \"" + path + "\" (a CSV log's name ends in .csv)");
   if (::lstat((path + ".part").c_str(), &sb) == 0)
-    throw ConfigError("path", "= \"" + path + "\" (" + path + ".part exists)");
+    throw IoError("path", "= \"" + path + "\" (" + path + ".part exists)", path, EEXIST);
   return OpenOrDiscard(std::unique_ptr<CsvFile>(new CsvFile(path, period_s, options)), meta);
 }
 

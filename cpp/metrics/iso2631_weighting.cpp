@@ -15,10 +15,10 @@ constexpr double kSqrtHalf = 0.70710678118654752440;  // Q1 = Q2 = 1/√2
 /// One analog 2nd-order section N(s)/D(s), N = n0 + n1 s + n2 s², D = d0 + d1 s + d2 s².
 struct AnalogSection {
   double n0, n1, n2, d0, d1, d2;
-  double prewarp_rad_s;       // characteristic frequency ω_p used for prewarping
-  bool band_limit_low_pass;   // the H_l stage (may sit above Nyquist)
-  const char* corner_name;    // for error messages
-  double corner_hz;           // highest corner of the section (must be < fs/2 unless band limit)
+  double prewarp_rad_s;      // characteristic frequency ω_p used for prewarping
+  bool band_limit_low_pass;  // the H_l stage (may sit above Nyquist)
+  const char* corner_name;   // for error messages
+  double corner_hz;          // highest corner of the section (must be < fs/2 unless band limit)
 };
 
 /// The non-trivial stages of the ISO 8041-1 cascade, in the order H_h, H_l, H_t, H_s.
@@ -26,13 +26,13 @@ int AnalogSections(const WeightingParameters& p, std::array<AnalogSection, 4>* o
   int n = 0;
   if (std::isfinite(p.f1_hz)) {  // H_h = (s/ω1)² / (1 + s/(Q1 ω1) + (s/ω1)²)
     const double w1 = 2.0 * kPi * p.f1_hz;
-    (*out)[n++] = {0.0, 0.0, 1.0 / (w1 * w1), 1.0, 1.0 / (kSqrtHalf * w1), 1.0 / (w1 * w1),
-                   w1, false, "f1", p.f1_hz};
+    (*out)[n++] = {0.0,   0.0,  1.0 / (w1 * w1), 1.0, 1.0 / (kSqrtHalf * w1), 1.0 / (w1 * w1), w1,
+                   false, "f1", p.f1_hz};
   }
   if (std::isfinite(p.f2_hz)) {  // H_l = 1 / (1 + s/(Q2 ω2) + (s/ω2)²)
     const double w2 = 2.0 * kPi * p.f2_hz;
-    (*out)[n++] = {1.0, 0.0, 0.0, 1.0, 1.0 / (kSqrtHalf * w2), 1.0 / (w2 * w2),
-                   w2, true, "f2", p.f2_hz};
+    (*out)[n++] = {1.0, 0.0,  0.0,  1.0,    1.0 / (kSqrtHalf * w2), 1.0 / (w2 * w2),
+                   w2,  true, "f2", p.f2_hz};
   }
   if (std::isfinite(p.f3_hz) || std::isfinite(p.f4_hz) || p.k != 1.0) {
     // H_t = K (1 + s/ω3) / (1 + s/(Q4 ω4) + (s/ω4)²); 1/∞ = 0 removes an absent corner.
@@ -46,16 +46,25 @@ int AnalogSections(const WeightingParameters& p, std::array<AnalogSection, 4>* o
     double corner = 0.0;
     if (std::isfinite(p.f3_hz)) corner = p.f3_hz;
     if (f4_finite) corner = std::fmax(corner, p.f4_hz);
-    (*out)[n++] = {p.k, p.k * inv_w3, 0.0, 1.0, inv_w4 / p.q4, inv_w4 * inv_w4,
-                   wp, false, f4_finite ? "f4" : "f3", corner};
+    (*out)[n++] = {p.k,   p.k * inv_w3,  0.0,
+                   1.0,   inv_w4 / p.q4, inv_w4 * inv_w4,
+                   wp,    false,         f4_finite ? "f4" : "f3",
+                   corner};
   }
   if (std::isfinite(p.f5_hz) && std::isfinite(p.f6_hz)) {
     // H_s = (ω5/ω6)² (1 + s/(Q5 ω5) + (s/ω5)²) / (1 + s/(Q6 ω6) + (s/ω6)²)
     const double w5 = 2.0 * kPi * p.f5_hz;
     const double w6 = 2.0 * kPi * p.f6_hz;
     const double g = (w5 / w6) * (w5 / w6);
-    (*out)[n++] = {g, g / (p.q5 * w5), g / (w5 * w5), 1.0, 1.0 / (p.q6 * w6), 1.0 / (w6 * w6),
-                   std::sqrt(w5 * w6), false, p.f5_hz > p.f6_hz ? "f5" : "f6",
+    (*out)[n++] = {g,
+                   g / (p.q5 * w5),
+                   g / (w5 * w5),
+                   1.0,
+                   1.0 / (p.q6 * w6),
+                   1.0 / (w6 * w6),
+                   std::sqrt(w5 * w6),
+                   false,
+                   p.f5_hz > p.f6_hz ? "f5" : "f6",
                    std::fmax(p.f5_hz, p.f6_hz)};
   }
   return n;
@@ -69,31 +78,45 @@ std::complex<double> EvalSection(const AnalogSection& s, std::complex<double> sv
 
 std::string WeightingName(Weighting weighting) {
   switch (weighting) {
-    case Weighting::kWk: return "Wk";
-    case Weighting::kWd: return "Wd";
-    case Weighting::kWc: return "Wc";
-    case Weighting::kWe: return "We";
-    case Weighting::kWf: return "Wf";
-    case Weighting::kWj: return "Wj";
-    case Weighting::kWb: return "Wb";
+    case Weighting::kWk:
+      return "Wk";
+    case Weighting::kWd:
+      return "Wd";
+    case Weighting::kWc:
+      return "Wc";
+    case Weighting::kWe:
+      return "We";
+    case Weighting::kWf:
+      return "Wf";
+    case Weighting::kWj:
+      return "Wj";
+    case Weighting::kWb:
+      return "Wb";
   }
-  throw ConfigError("weighting", "= " + std::to_string(static_cast<int>(weighting)) +
-                                     " (unknown weighting)");
+  throw ConfigError("weighting",
+                    "= " + std::to_string(static_cast<int>(weighting)) + " (unknown weighting)");
 }
 
 WeightingParameters GetWeightingParameters(Weighting weighting) {
   // ISO 8041-1 Table 3 (via standards.md §1.2): f1 f2 f3 f4 Q4 f5 Q5 f6 Q6 K.
   switch (weighting) {
-    case Weighting::kWk: return {0.4, 100.0, 12.5, 12.5, 0.63, 2.37, 0.91, 3.35, 0.91, 1.0};
-    case Weighting::kWd: return {0.4, 100.0, 2.0, 2.0, 0.63, kInf, 1.0, kInf, 1.0, 1.0};
-    case Weighting::kWc: return {0.4, 100.0, 8.0, 8.0, 0.63, kInf, 1.0, kInf, 1.0, 1.0};
-    case Weighting::kWe: return {0.4, 100.0, 1.0, 1.0, 0.63, kInf, 1.0, kInf, 1.0, 1.0};
-    case Weighting::kWf: return {0.08, 0.63, kInf, 0.25, 0.86, 0.0625, 0.80, 0.10, 0.80, 1.0};
-    case Weighting::kWj: return {0.4, 100.0, kInf, kInf, 1.0, 3.75, 0.91, 5.32, 0.91, 1.0};
-    case Weighting::kWb: return {0.4, 100.0, 16.0, 16.0, 0.55, 2.5, 0.9, 4.0, 0.95, 1.024};
+    case Weighting::kWk:
+      return {0.4, 100.0, 12.5, 12.5, 0.63, 2.37, 0.91, 3.35, 0.91, 1.0};
+    case Weighting::kWd:
+      return {0.4, 100.0, 2.0, 2.0, 0.63, kInf, 1.0, kInf, 1.0, 1.0};
+    case Weighting::kWc:
+      return {0.4, 100.0, 8.0, 8.0, 0.63, kInf, 1.0, kInf, 1.0, 1.0};
+    case Weighting::kWe:
+      return {0.4, 100.0, 1.0, 1.0, 0.63, kInf, 1.0, kInf, 1.0, 1.0};
+    case Weighting::kWf:
+      return {0.08, 0.63, kInf, 0.25, 0.86, 0.0625, 0.80, 0.10, 0.80, 1.0};
+    case Weighting::kWj:
+      return {0.4, 100.0, kInf, kInf, 1.0, 3.75, 0.91, 5.32, 0.91, 1.0};
+    case Weighting::kWb:
+      return {0.4, 100.0, 16.0, 16.0, 0.55, 2.5, 0.9, 4.0, 0.95, 1.024};
   }
-  throw ConfigError("weighting", "= " + std::to_string(static_cast<int>(weighting)) +
-                                     " (unknown weighting)");
+  throw ConfigError("weighting",
+                    "= " + std::to_string(static_cast<int>(weighting)) + " (unknown weighting)");
 }
 
 std::complex<double> WeightingResponse(Weighting weighting, double f_hz) {

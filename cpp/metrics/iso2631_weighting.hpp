@@ -68,8 +68,8 @@ inline constexpr int kMaxWeightingSections = 4;
 
 /// Constant coefficients of a discrete weighting filter: a cascade of `num_sections` biquads.
 struct WeightingFilterCoefficients {
-  Weighting weighting = Weighting::kWk;  ///< the weighting realised
-  double fs_hz = 0.0;                    ///< sample rate fs [Hz]
+  Weighting weighting = Weighting::kWk;                        ///< the weighting realised
+  double fs_hz = 0.0;                                          ///< sample rate fs [Hz]
   Discretization method = Discretization::kPrewarpedBilinear;  ///< the discretization used
   int num_sections = 0;  ///< number of used entries of `sections` (stages equal to 1 are omitted)
   std::array<Biquad, kMaxWeightingSections> sections{};  ///< the biquads, applied in order
@@ -91,8 +91,7 @@ struct WeightingFilterCoefficients {
 /// @return the coefficients; the initial filter state is zero.
 /// @throws ConfigError if fs_hz is not finite and > 0 or is too low for the weighting.
 WeightingFilterCoefficients DesignWeightingFilter(
-    Weighting weighting, double fs_hz,
-    Discretization method = Discretization::kPrewarpedBilinear);
+    Weighting weighting, double fs_hz, Discretization method = Discretization::kPrewarpedBilinear);
 
 /// Discrete ISO 8041-1 weighting filter: a biquad cascade (transposed direct form II) designed by
 /// DesignWeightingFilter(). Holds constant coefficients plus a small fixed-size state.

@@ -1,9 +1,8 @@
 #include "metrics/transmissibility.hpp"
 
-#include <unsupported/Eigen/FFT>
-
 #include <cmath>
 #include <string>
+#include <unsupported/Eigen/FFT>
 
 #include "common/config_error.hpp"
 #include "metrics/vibration_metrics.hpp"
@@ -38,8 +37,8 @@ LockInWindow ChooseWindow(std::size_t n_record, double fs_hz, double f_hz, doubl
                                   FormatValue(duration_s) + " s)");
   }
   if (!(t1_s > t0_s)) {
-    throw ConfigError("t1_s", "= " + FormatValue(t1_s) + " (must exceed t0_s = " +
-                                  FormatValue(t0_s) + ")");
+    throw ConfigError("t1_s",
+                      "= " + FormatValue(t1_s) + " (must exceed t0_s = " + FormatValue(t0_s) + ")");
   }
   const double start_real = std::ceil(t0_s * fs_hz - 1e-9);
   const double usable_s = t1_s - start_real / fs_hz;
@@ -54,8 +53,8 @@ LockInWindow ChooseWindow(std::size_t n_record, double fs_hz, double f_hz, doubl
   }
   if (periods < 1.0 || length < 2.0) {
     throw ConfigError("t1_s", "window [" + FormatValue(t0_s) + ", " + FormatValue(t1_s) +
-                                  "] s holds less than one period of the " +
-                                  FormatValue(f_hz) + " Hz analysis frequency");
+                                  "] s holds less than one period of the " + FormatValue(f_hz) +
+                                  " Hz analysis frequency");
   }
   LockInWindow w;
   w.start = static_cast<std::size_t>(start_real);
@@ -138,8 +137,8 @@ SteppedSineResult SteppedSineRatio(const std::vector<double>& x, const std::vect
   r.input_amplitude = LockInOnWindow(x, fs_hz, f_hz, w);
   r.output_amplitude = LockInOnWindow(y, fs_hz, f_hz, w);
   if (std::abs(r.input_amplitude) == 0.0) {
-    throw ConfigError("x", "has zero amplitude at f_hz = " + FormatValue(f_hz) +
-                               " (ratio undefined)");
+    throw ConfigError("x",
+                      "has zero amplitude at f_hz = " + FormatValue(f_hz) + " (ratio undefined)");
   }
   r.ratio = r.output_amplitude / r.input_amplitude;
   r.magnitude = std::abs(r.ratio);

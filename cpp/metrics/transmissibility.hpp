@@ -62,23 +62,23 @@ enum class Detrend {
 
 /// Options of the Welch averaged-periodogram estimator (defaults as scipy.signal.csd).
 struct WelchOptions {
-  int nperseg = 256;                      ///< segment length L [samples], 2 <= L <= record length
-  int noverlap = -1;                      ///< overlap [samples], 0 <= noverlap < L; −1 = L/2
+  int nperseg = 256;                        ///< segment length L [samples], 2 <= L <= record length
+  int noverlap = -1;                        ///< overlap [samples], 0 <= noverlap < L; −1 = L/2
   WelchWindow window = WelchWindow::kHann;  ///< segment window
   Detrend detrend = Detrend::kConstant;     ///< per-segment detrending
 };
 
 /// Result of H1Transmissibility(); one entry per frequency bin f_k = k fs/L, k = 0..L/2.
 struct H1Result {
-  std::vector<double> frequency_hz;          ///< bin frequencies f_k [Hz]
-  std::vector<std::complex<double>> h1;      ///< H1 = G_xy/G_xx [unit y / unit x]; NaN if G_xx = 0
-  std::vector<double> coherence;             ///< γ² = |G_xy|²/(G_xx G_yy) in [0, 1]; NaN if 0/0
-  std::vector<double> g_xx;                  ///< input auto-spectral density [(unit x)²/Hz]
-  std::vector<double> g_yy;                  ///< output auto-spectral density [(unit y)²/Hz]
-  std::vector<std::complex<double>> g_xy;    ///< cross-spectral density conj(X)·Y [x·y unit/Hz]
-  int nperseg = 0;                           ///< segment length L used [samples]
-  int noverlap = 0;                          ///< overlap used [samples]
-  int num_segments = 0;                      ///< number K of averaged segments
+  std::vector<double> frequency_hz;        ///< bin frequencies f_k [Hz]
+  std::vector<std::complex<double>> h1;    ///< H1 = G_xy/G_xx [unit y / unit x]; NaN if G_xx = 0
+  std::vector<double> coherence;           ///< γ² = |G_xy|²/(G_xx G_yy) in [0, 1]; NaN if 0/0
+  std::vector<double> g_xx;                ///< input auto-spectral density [(unit x)²/Hz]
+  std::vector<double> g_yy;                ///< output auto-spectral density [(unit y)²/Hz]
+  std::vector<std::complex<double>> g_xy;  ///< cross-spectral density conj(X)·Y [x·y unit/Hz]
+  int nperseg = 0;                         ///< segment length L used [samples]
+  int noverlap = 0;                        ///< overlap used [samples]
+  int num_segments = 0;                    ///< number K of averaged segments
 };
 
 /// H1 transmissibility estimate from random records x (platform, input) and y (seat, output):

@@ -1,15 +1,18 @@
 #include "plant/replay_excitation.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <utility>
 
 #include "common/config_error.hpp"
 #include "common/dsp.hpp"
+#include "common/io_error.hpp"
 #include "plant/natural_spline.hpp"
 #include "plant/spectral_synthesis.hpp"
 
@@ -189,7 +192,10 @@ ReplayExcitation ReplayExcitation::FromCsv(const std::string& path, const std::s
                                            const std::string& value_column,
                                            const ReplayParams& params) {
   std::ifstream in(path);
-  if (!in) throw ConfigError("path", "cannot open '" + path + "'");
+  if (!in) {
+    const int err = errno;
+    throw IoError("path", "cannot open '" + path + "' (" + std::strerror(err) + ")", path, err);
+  }
   std::string line;
   int line_number = 0;
   char delimiter = ',';

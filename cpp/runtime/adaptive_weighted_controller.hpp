@@ -8,9 +8,9 @@
 
 #include "plant/plant_params.hpp"
 #include "plant/scissor.hpp"
-#include "sim/controller.hpp"
 #include "runtime/deformation_weight.hpp"
 #include "runtime/rate_filter.hpp"
+#include "sim/controller.hpp"
 
 namespace activeseat {
 

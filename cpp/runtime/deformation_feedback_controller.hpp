@@ -1,8 +1,8 @@
 // Linear feedback on measured deformation, its filtered rate and absolute seat velocity.
 #pragma once
 
-#include "sim/controller.hpp"
 #include "runtime/rate_filter.hpp"
+#include "sim/controller.hpp"
 
 namespace activeseat {
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "common/config_error.hpp"
 #include "metrics/streaming_metrics.hpp"
@@ -86,7 +87,8 @@ class RunMetricsSink final : public SampleSink {
 }  // namespace
 
 void Validate(const BatchRun& run, const std::string& field) {
-  if (!run.excitation) throw ConfigError(field + ".excitation", "is null (give an excitation)");
+  if (!run.excitation)  // a programming mistake: a logic error (ValueError in Python)
+    throw std::invalid_argument(field + ".excitation: is null (give an excitation)");
   try {
     Validate(run.plant);
   } catch (const ConfigError& e) {

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -192,7 +193,8 @@ SimulationResult Simulate(const SeatPlant& plant, const Excitation& excitation,
 SimulationResult Simulate(const SeatPlant& plant, const Excitation& excitation,
                           Controller& controller, const SimulationOptions& options,
                           SampleSink* sink) {
-  if (sink == nullptr) throw ConfigError("sink", "is null (give a SampleSink)");
+  // A programming mistake, not a configuration: a logic error (ValueError in Python).
+  if (sink == nullptr) throw std::invalid_argument("sink: is null (give a SampleSink)");
   const auto wall0 = std::chrono::steady_clock::now();
   double t_end = 0.0;
   long n_samples = 0;

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import errno
 from pathlib import Path
 
 from activeseat import _core
@@ -38,15 +39,18 @@ def data_dir() -> Path:
 def load_params(name_or_path: str | Path) -> PlantParams:
     """Load a shipped set by name (see ``SHIPPED``) or a params TOML file by path.
 
-    Raises ValueError naming the file and field on a bad file or value.
+    Raises FileNotFoundError for a name that is neither a shipped set nor an existing file,
+    ValueError naming the file and field on a bad file or value.
     """
     text = str(name_or_path)
     if text in SHIPPED:
         return _core.load_plant_params(str(data_dir() / "params" / f"{text}.toml"))
     path = Path(text)
     if not path.exists():
-        raise ValueError(
-            f"params: '{text}' is neither a shipped set ({', '.join(SHIPPED)}) nor an existing file"
+        raise FileNotFoundError(
+            errno.ENOENT,
+            f"params: '{text}' is neither a shipped set ({', '.join(SHIPPED)}) nor an existing file",
+            text,
         )
     return _core.load_plant_params(str(path))
 

@@ -6,8 +6,8 @@
 #include <pybind11/stl.h>
 
 #include "binding_util.hpp"
-#include "synthesis/controller_design.hpp"
 #include "controller_files/controller_file.hpp"
+#include "synthesis/controller_design.hpp"
 
 namespace py = pybind11;
 

@@ -84,13 +84,12 @@ void DefineMetrics(py::module_& m) {
           "Coefficients as (n, 6) second-order sections [b0, b1, b2, 1, a1, a2].")
       .def_property_readonly(
           "fs_hz", [](const WeightingFilter& f) { return f.coefficients().fs_hz; }, "fs [Hz].")
-      .def_property_readonly(
-          "weighting", [](const WeightingFilter& f) { return f.coefficients().weighting; })
-      .def_property_readonly(
-          "method", [](const WeightingFilter& f) { return f.coefficients().method; })
+      .def_property_readonly("weighting",
+                             [](const WeightingFilter& f) { return f.coefficients().weighting; })
+      .def_property_readonly("method",
+                             [](const WeightingFilter& f) { return f.coefficients().method; })
       .def("reset", &WeightingFilter::Reset, "Set the state to zero.")
-      .def("step", &WeightingFilter::Step, "Filter one sample (advances the state).",
-           py::arg("x"))
+      .def("step", &WeightingFilter::Step, "Filter one sample (advances the state).", py::arg("x"))
       .def(
           "filter",
           [](const WeightingFilter& f, const std::vector<double>& x) {
@@ -100,8 +99,7 @@ void DefineMetrics(py::module_& m) {
       .def(
           "frequency_response",
           [](const WeightingFilter& filter, const py::array_t<double>& f_hz) {
-            return py::vectorize([&filter](double f) { return filter.FrequencyResponse(f); })(
-                f_hz);
+            return py::vectorize([&filter](double f) { return filter.FrequencyResponse(f); })(f_hz);
           },
           "Digital response H(exp(j2*pi*f/fs)) at f_hz [Hz].", py::arg("f_hz"));
 
@@ -146,8 +144,8 @@ void DefineMetrics(py::module_& m) {
         py::arg("a_w"), py::arg("fs_hz"));
   m.def("crest_factor", &CrestFactor, "Crest factor max|a_w|/a_w of the weighted a_w.",
         py::arg("a_w"));
-  m.def("mtvv_ratio", &MtvvRatio, "MTVV/a_w of the weighted a_w.", py::arg("a_w"),
-        py::arg("fs_hz"), py::arg("tau_s") = 1.0, py::arg("method") = RunningRmsMethod::kLinear);
+  m.def("mtvv_ratio", &MtvvRatio, "MTVV/a_w of the weighted a_w.", py::arg("a_w"), py::arg("fs_hz"),
+        py::arg("tau_s") = 1.0, py::arg("method") = RunningRmsMethod::kLinear);
   m.def("vdv_ratio", &VdvRatio, "VDV/(a_w T^(1/4)) of the weighted a_w.", py::arg("a_w"),
         py::arg("fs_hz"));
   m.def("daily_exposure_a8", &DailyExposureA8, "A(8) = a sqrt(T / 8 h) [m/s^2].", py::arg("a"),

@@ -1,6 +1,7 @@
 // The activeseat._core extension: one Define<Area> function per binding file.
 #include <pybind11/pybind11.h>
 
+#include "common/io_error.hpp"
 #include "common/version.hpp"
 
 namespace py = pybind11;
@@ -22,6 +23,21 @@ void DefineBatch(py::module_& m);
 PYBIND11_MODULE(_core, m) {
   m.doc() = "activeseat C++ core (plant, excitation, simulator, metrics, synthesis, runtime)";
   m.attr("__version__") = activeseat::Version();
+  // IoError -> OSError(errno, message, path), which Python turns into FileNotFoundError,
+  // PermissionError, IsADirectoryError, FileExistsError, ... by the errno (plain OSError without
+  // one). ConfigError derives from std::invalid_argument: ValueError by pybind11's default.
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const activeseat::IoError& e) {
+      if (e.error_number() == 0) {
+        PyErr_SetString(PyExc_OSError, e.what());
+        return;
+      }
+      py::tuple args = py::make_tuple(e.error_number(), e.what(), e.path());
+      PyErr_SetObject(PyExc_OSError, args.ptr());
+    }
+  });
   activeseat::bindings::DefinePlant(m);
   activeseat::bindings::DefineExcitation(m);
   activeseat::bindings::DefineSim(m);

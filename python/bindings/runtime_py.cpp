@@ -5,8 +5,8 @@
 
 #include "binding_util.hpp"
 #include "runtime/adaptive_weighted_controller.hpp"
-#include "sim/controller.hpp"
 #include "runtime/deformation_feedback_controller.hpp"
+#include "sim/controller.hpp"
 
 namespace py = pybind11;
 

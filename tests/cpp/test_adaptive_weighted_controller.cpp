@@ -11,10 +11,10 @@
 
 #include "allocation_counter.hpp"
 #include "common/config_error.hpp"
+#include "controller_files/controller_file.hpp"
 #include "runtime/adaptive_weighted_controller.hpp"
 #include "runtime/deformation_feedback_controller.hpp"
 #include "runtime/rate_filter.hpp"
-#include "controller_files/controller_file.hpp"
 #include "synthesis/design_spec.hpp"
 
 namespace activeseat {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include "common/config_error.hpp"
@@ -204,8 +205,16 @@ TEST(BatchRunner, InvalidRunsNameTheField) {
   runs[0].plant.driver_seat.m_d_kg = -3.0;
   expect_field("runs[0].plant.driver_seat.m_d_kg");
   runs[0].plant.driver_seat.m_d_kg = 65.0;
+  // A null excitation is a programming mistake: a logic error naming the field, not a ConfigError.
   runs[0].excitation = nullptr;
-  expect_field("runs[0].excitation");
+  try {
+    RunBatch(runs);
+    ADD_FAILURE() << "accepted a null excitation";
+  } catch (const ConfigError& e) {
+    ADD_FAILURE() << "a ConfigError: " << e.what();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("runs[0].excitation: is null", 0), 0u) << e.what();
+  }
 }
 
 }  // namespace

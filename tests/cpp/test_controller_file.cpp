@@ -1,5 +1,5 @@
-// Tests of the controller file (cpp/controller_files/controller_file.*): exact round trip of a file made
-// from a real DesignController run (with the a posteriori checks), values traced back to the
+// Tests of the controller file (cpp/controller_files/controller_file.*): exact round trip of a file
+// made from a real DesignController run (with the a posteriori checks), values traced back to the
 // design itself, atomic save, one test per error class naming the key, and bit-identical commands
 // of controllers built from the original and the reloaded configuration on a recorded rig log.
 // An independent parse of the written text (Python's tomllib) is in
@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -18,11 +19,12 @@
 #include <vector>
 
 #include "common/config_error.hpp"
+#include "common/io_error.hpp"
 #include "common/version.hpp"
+#include "controller_files/controller_file.hpp"
 #include "plant/plant_params.hpp"
 #include "runtime/adaptive_weighted_controller.hpp"
 #include "synthesis/controller_design.hpp"
-#include "controller_files/controller_file.hpp"
 #include "synthesis/design_spec.hpp"
 #include "synthesis/posterior_check.hpp"
 
@@ -464,7 +466,14 @@ TEST(ControllerFile, SaveLoadAndAtomicReplace) {
   }
   EXPECT_EQ(ReadAll(path), before);
   // A directory that does not exist: error, nothing created.
-  EXPECT_THROW(SaveControllerFile(f, (dir.path() / "no" / "c.toml").string()), ConfigError);
+  try {
+    SaveControllerFile(f, (dir.path() / "no" / "c.toml").string());
+    ADD_FAILURE() << "saved into a missing directory";
+  } catch (const IoError& e) {
+    EXPECT_EQ(e.error_number(), ENOENT);
+    EXPECT_NE(std::string(e.what()).find("cannot create temporary file"), std::string::npos);
+  }
+  EXPECT_FALSE(fs::exists(dir.path() / "no"));
   // Replacing works and leaves no temporary file behind.
   ControllerFile g = f;
   g.provenance.note = "second";
@@ -479,7 +488,8 @@ TEST(ControllerFile, SaveLoadAndAtomicReplace) {
   try {
     LoadControllerFile((dir.path() / "missing.toml").string());
     ADD_FAILURE();
-  } catch (const ConfigError& e) {
+  } catch (const IoError& e) {
+    EXPECT_EQ(e.error_number(), ENOENT);
     EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos);
   }
 }

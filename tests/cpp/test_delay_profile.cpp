@@ -206,7 +206,8 @@ TEST(DelayProfile, FastSineDelayHoldsTheNewestArrivedCommand) {
   long overtaken = 0;
   for (long j = 0; j < N; ++j) {
     bool stale = false;
-    for (long i = j + 1; i < N && i * Ts <= arrival[j]; ++i) stale = stale || arrival[i] <= arrival[j];
+    for (long i = j + 1; i < N && i * Ts <= arrival[j]; ++i)
+      stale = stale || arrival[i] <= arrival[j];
     if (stale) {
       ++overtaken;
     } else {

@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
+#include "controller_files/controller_file.hpp"
 #include "plant/seat_plant.hpp"
 #include "runtime/adaptive_weighted_controller.hpp"
 #include "sim/simulator.hpp"
-#include "controller_files/controller_file.hpp"
 
 namespace activeseat {
 namespace {

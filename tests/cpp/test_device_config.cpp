@@ -10,9 +10,10 @@
 #include <vector>
 
 #include "common/config_error.hpp"
+#include "common/io_error.hpp"
+#include "controller_files/controller_file.hpp"
 #include "device/backend_factory.hpp"
 #include "device/daemon_config.hpp"
-#include "controller_files/controller_file.hpp"
 
 namespace activeseat {
 namespace {
@@ -30,6 +31,8 @@ std::string ErrorOf(const std::string& text) {
   try {
     Parse(text);
   } catch (const ConfigError& e) {
+    return e.what();
+  } catch (const IoError& e) {  // a file the config names cannot be read
     return e.what();
   }
   return "";

@@ -34,11 +34,11 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
+#include "controller_files/controller_file.hpp"
 #include "device/controller_slot.hpp"
 #include "device/daemon.hpp"
 #include "device/udp_frame.hpp"
 #include "device_test_process.hpp"
-#include "controller_files/controller_file.hpp"
 
 namespace activeseat {
 namespace {

@@ -17,11 +17,11 @@
 
 #include "allocation_counter.hpp"
 #include "common/config_error.hpp"
+#include "controller_files/controller_file.hpp"
 #include "device/log_reader.hpp"
 #include "device/replay_backend.hpp"
 #include "device/rt_loop.hpp"
 #include "runtime/adaptive_weighted_controller.hpp"
-#include "controller_files/controller_file.hpp"
 
 namespace activeseat {
 namespace {

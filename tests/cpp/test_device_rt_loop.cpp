@@ -8,11 +8,11 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
+#include "controller_files/controller_file.hpp"
 #include "device/rt_loop.hpp"
 #include "device/telemetry_writer.hpp"
 #include "device_test_backend.hpp"
 #include "runtime/adaptive_weighted_controller.hpp"
-#include "controller_files/controller_file.hpp"
 
 namespace activeseat {
 namespace {

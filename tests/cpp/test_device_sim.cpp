@@ -8,12 +8,12 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
+#include "controller_files/controller_file.hpp"
 #include "device/rt_loop.hpp"
 #include "device/sim_backend.hpp"
 #include "plant/random_excitation.hpp"
 #include "runtime/adaptive_weighted_controller.hpp"
 #include "sim/simulator.hpp"
-#include "controller_files/controller_file.hpp"
 
 namespace activeseat {
 namespace {

@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -19,12 +20,13 @@
 #include <vector>
 
 #include "common/config_error.hpp"
+#include "common/io_error.hpp"
+#include "controller_files/controller_file.hpp"
 #include "device/rt_loop.hpp"
 #include "device/sim_backend.hpp"
 #include "device/telemetry_writer.hpp"
 #include "plant/sine_excitation.hpp"
 #include "runtime/adaptive_weighted_controller.hpp"
-#include "controller_files/controller_file.hpp"
 
 namespace activeseat {
 namespace {
@@ -452,8 +454,9 @@ TEST(DeviceTelemetry, AnExistingFileIsNeverOverwritten) {
       w.Open(path, format, "{}");
       ADD_FAILURE() << "Open accepted an existing file";
       w.Close();
-    } catch (const ConfigError& e) {
+    } catch (const IoError& e) {
       EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+      EXPECT_EQ(e.error_number(), EEXIST);
     }
     std::ifstream in(path);
     std::string line;

@@ -19,13 +19,13 @@
 #include <string>
 #include <vector>
 
+#include "controller_files/controller_file.hpp"
 #include "device/rt_loop.hpp"
 #include "device/sim_backend.hpp"
 #include "device/udp_backend.hpp"
 #include "device/virtual_rig.hpp"
 #include "device_test_process.hpp"
 #include "runtime/adaptive_weighted_controller.hpp"
-#include "controller_files/controller_file.hpp"
 
 namespace activeseat {
 namespace {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "common/config_error.hpp"
+#include "common/io_error.hpp"
 #include "plant/iso7096_spectrum.hpp"
 #include "plant/iso8608_road.hpp"
 #include "plant/random_excitation.hpp"
@@ -599,7 +601,14 @@ TEST(Replay, ResamplesAndReadsCsv) {
   ExpectConfigError([&] { ReplayExcitation::FromCsv(path, "time_s", "accel_x", p); },
                     "value_column");
   ExpectConfigError([&] { ReplayExcitation::FromCsv(path, "t", "accel_z", p); }, "time_column");
-  ExpectConfigError([&] { ReplayExcitation::FromCsv(path + ".missing", "t", "a", p); }, "path");
+  try {
+    ReplayExcitation::FromCsv(path + ".missing", "t", "a", p);
+    ADD_FAILURE() << "read a missing file";
+  } catch (const IoError& e) {
+    EXPECT_EQ(e.field(), "path");
+    EXPECT_EQ(e.path(), path + ".missing");
+    EXPECT_EQ(e.error_number(), ENOENT);
+  }
   std::remove(path.c_str());
 }
 
@@ -608,10 +617,16 @@ TEST(Replay, ResamplesAndReadsCsv) {
 
 TEST(ExcitationConfig, RejectsBadInputNamingTheField) {
   ExpectConfigError([] { SineExcitation({-1.0, 1.0, 0.0, 10.0, 0.0, 0.0}); }, "frequency_hz");
-  ExpectConfigError([] { SineExcitation({1.0, 1.0, 0.01, 10.0, 0.0, 0.0}); },
-                    "acceleration_amplitude_m_per_s2");
-  ExpectConfigError([] { SineExcitation({1.0, 0.0, 0.0, 10.0, 0.0, 0.0}); },
-                    "acceleration_amplitude_m_per_s2");
+  ExpectConfigError(
+      [] {
+        SineExcitation({1.0, 1.0, 0.01, 10.0, 0.0, 0.0});
+      },
+      "acceleration_amplitude_m_per_s2");
+  ExpectConfigError(
+      [] {
+        SineExcitation({1.0, 0.0, 0.0, 10.0, 0.0, 0.0});
+      },
+      "acceleration_amplitude_m_per_s2");
   ExpectConfigError([] { SineExcitation({1.0, 1.0, 0.0, 10.0, 6.0, 5.0}); }, "fade_out_s");
   ExpectConfigError(
       [] {
@@ -701,8 +716,11 @@ TEST(ExcitationConfig, RejectsBadInputNamingTheField) {
       },
       "duration_s");
   ExpectConfigError([] { SampledExcitation({1.0}, 0.01); }, "acceleration_m_per_s2");
-  ExpectConfigError([] { SampledExcitation({1.0, std::nan(""), 2.0}, 0.01); },
-                    "acceleration_m_per_s2");
+  ExpectConfigError(
+      [] {
+        SampledExcitation({1.0, std::nan(""), 2.0}, 0.01);
+      },
+      "acceleration_m_per_s2");
   ExpectConfigError([] { SampledExcitation({1.0, 2.0}, 0.0); }, "sample_period_s");
 
   const std::vector<double> t = {0.0, 0.1, 0.2, 0.3, 0.4};

@@ -8,9 +8,9 @@
 #include <random>
 #include <vector>
 
+#include "controller_files/controller_file.hpp"
 #include "plant/plant_params.hpp"
 #include "synthesis/augmented_system.hpp"
-#include "controller_files/controller_file.hpp"
 #include "synthesis/design_spec.hpp"
 #include "synthesis/dsdp_solver.hpp"
 #include "synthesis/gamma_search.hpp"

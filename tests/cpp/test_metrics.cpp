@@ -75,11 +75,11 @@ struct GainPoint {
 
 TEST(WeightingResponse, MatchesIso2631Table3AtNominalFrequencies) {
   // ISO 2631-1:1997 Table 3 (×1000, nominal one-third-octave frequencies) via standards.md §1.3.
-  const std::vector<GainPoint> wk = {{0.5, 0.418}, {1, 0.482},    {2, 0.531},  {4, 0.967},
-                                     {6.3, 1.054}, {8, 1.036},    {16, 0.768}, {31.5, 0.405},
+  const std::vector<GainPoint> wk = {{0.5, 0.418}, {1, 0.482}, {2, 0.531},  {4, 0.967},
+                                     {6.3, 1.054}, {8, 1.036}, {16, 0.768}, {31.5, 0.405},
                                      {63, 0.186},  {80, 0.132}};
-  const std::vector<GainPoint> wd = {{0.5, 0.853}, {1, 1.011},     {2, 0.890},   {4, 0.512},
-                                     {6.3, 0.323}, {8, 0.253},     {16, 0.125},  {31.5, 0.0632},
+  const std::vector<GainPoint> wd = {{0.5, 0.853}, {1, 1.011},  {2, 0.890},  {4, 0.512},
+                                     {6.3, 0.323}, {8, 0.253},  {16, 0.125}, {31.5, 0.0632},
                                      {63, 0.0295}, {80, 0.0211}};
   for (const auto& p : wk) {
     EXPECT_NEAR(std::abs(WeightingResponse(Weighting::kWk, p.f_hz)) / p.gain, 1.0, 0.005)
@@ -210,10 +210,9 @@ TEST(WeightingFilter, RejectsTooLowSampleRate) {
   ExpectConfigError([] { WeightingFilter(Weighting::kWk, kNan); }, "fs_hz");
   // The band limit f2 = 100 Hz may sit at or above Nyquist: prewarped, it becomes unity gain.
   EXPECT_EQ(WeightingFilter(Weighting::kWk, 100.0).coefficients().num_sections, 3);
-  EXPECT_EQ(WeightingFilter(Weighting::kWk, 100.0, Discretization::kBilinear)
-                .coefficients()
-                .num_sections,
-            4);
+  EXPECT_EQ(
+      WeightingFilter(Weighting::kWk, 100.0, Discretization::kBilinear).coefficients().num_sections,
+      4);
 }
 
 // ---- metrics: analytic oracles -----------------------------------------------------------------
@@ -487,12 +486,17 @@ TEST(MetricsBadInput, NamesTheOffendingArgument) {
   ExpectConfigError([&] { DailyExposureA8(1.0, -5.0); }, "exposure_duration_s");
   ExpectConfigError([&] { Seat(ok, shorter, 100.0); }, "a_seat");
   ExpectConfigError([&] { Seat(std::vector<double>(400, 0.0), ok, 100.0); }, "a_platform");
-  ExpectConfigError([&] { SeatFromTransmissibility({1.0, 1.0}, {1.0, 1.0}, {1.0, 1.0}); },
-                    "f_hz");
-  ExpectConfigError([&] { SeatFromTransmissibility({1.0, 2.0}, {1.0}, {1.0, 1.0}); },
-                    "transmissibility");
-  ExpectConfigError([&] { SeatFromTransmissibility({1.0, 2.0}, {1.0, 1.0}, {1.0, -1.0}); },
-                    "floor_psd");
+  ExpectConfigError([&] { SeatFromTransmissibility({1.0, 1.0}, {1.0, 1.0}, {1.0, 1.0}); }, "f_hz");
+  ExpectConfigError(
+      [&] {
+        SeatFromTransmissibility({1.0, 2.0}, {1.0}, {1.0, 1.0});
+      },
+      "transmissibility");
+  ExpectConfigError(
+      [&] {
+        SeatFromTransmissibility({1.0, 2.0}, {1.0, 1.0}, {1.0, -1.0});
+      },
+      "floor_psd");
   ExpectConfigError([&] { LockInAmplitude(ok, 100.0, 60.0); }, "f_hz");
   ExpectConfigError([&] { LockInAmplitude(ok, 100.0, 5.0, 0.0, 9.0); }, "t1_s");
   ExpectConfigError([&] { LockInAmplitude(ok, 100.0, 5.0, 3.9, 4.0); }, "t1_s");

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "common/config_error.hpp"
+#include "common/io_error.hpp"
 #include "plant/bouc_wen.hpp"
 #include "plant/linear_design_model.hpp"
 #include "plant/plant_params.hpp"
@@ -174,7 +175,7 @@ TEST(PlantParams, ShippedFilesLoad) {
   EXPECT_EQ(per.suspension.c_s_N_s_per_m, 554.0);
   const PlantParams pas = LoadPlantParams(dir + "passive_seat.toml");
   EXPECT_FALSE(pas.actuator.enabled);
-  EXPECT_THROW(LoadPlantParams(dir + "does_not_exist.toml"), ConfigError);
+  EXPECT_THROW(LoadPlantParams(dir + "does_not_exist.toml"), IoError);
 }
 
 TEST(SeatPlant, StaticEquilibriumAtRest) {

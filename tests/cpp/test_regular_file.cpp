@@ -10,9 +10,10 @@
 #include <vector>
 
 #include "common/config_error.hpp"
+#include "common/io_error.hpp"
 #include "common/regular_file.hpp"
-#include "plant/plant_params.hpp"
 #include "controller_files/controller_file.hpp"
+#include "plant/plant_params.hpp"
 
 namespace activeseat {
 namespace {
@@ -35,27 +36,40 @@ TEST(RegularFile, ParamsAndControllerLoadersRefuseWhatIsNotAFileOfKeys) {
   }
   ::unlink(fifo.c_str());
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  const std::vector<std::pair<std::string, std::string>> cases = {
-      {empty, "has no parameters"},
-      {comments, "has no parameters"},
-      {dir, "a directory"},
-      {"/dev/null", "not a regular file"},
-      {"/dev/zero", "not a regular file"},
-      {fifo, "not a regular file"},
-      {dir + "/missing.toml", "cannot open"}};
-  for (const auto& [path, needle] : cases) {
+  // errno 0: refused content (ConfigError); otherwise the failed call's errno (IoError).
+  struct Case {
+    std::string path, needle;
+    int error_number;
+  };
+  const std::vector<Case> cases = {{empty, "has no parameters", 0},
+                                   {comments, "has no parameters", 0},
+                                   {dir, "a directory", EISDIR},
+                                   {"/dev/null", "not a regular file", 0},
+                                   {"/dev/zero", "not a regular file", 0},
+                                   {fifo, "not a regular file", 0},
+                                   {dir + "/missing.toml", "cannot open", ENOENT}};
+  for (const auto& [path, needle, error_number] : cases) {
     SCOPED_TRACE(path);
+    std::string field, what;
+    int got_errno = -1;
     try {
       LoadPlantParams(path);
       ADD_FAILURE() << "accepted";
     } catch (const ConfigError& e) {
-      const std::string what = e.what();
-      EXPECT_EQ(e.field(), "params file");
-      EXPECT_NE(what.find(path), std::string::npos) << what;
-      EXPECT_NE(what.find(needle), std::string::npos) << what;
+      field = e.field(), what = e.what(), got_errno = 0;
+    } catch (const IoError& e) {
+      field = e.field(), what = e.what(), got_errno = e.error_number();
+      EXPECT_EQ(e.path(), path);
     }
+    EXPECT_EQ(got_errno, error_number) << what;
+    EXPECT_EQ(field, "params file");
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find(needle), std::string::npos) << what;
     if (needle == "has no parameters") continue;  // an empty controller file is a parse error
-    EXPECT_THROW(LoadControllerFile(path), ConfigError);
+    if (error_number == 0)
+      EXPECT_THROW(LoadControllerFile(path), ConfigError);
+    else
+      EXPECT_THROW(LoadControllerFile(path), IoError);
   }
   EXPECT_FALSE(HasTomlContent(""));
   EXPECT_FALSE(HasTomlContent("  \t\r\n# x\n"));

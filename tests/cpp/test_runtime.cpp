@@ -10,8 +10,8 @@
 #include "allocation_counter.hpp"
 #include "metrics/iso2631_weighting.hpp"
 #include "plant/sine_excitation.hpp"
-#include "sim/controller.hpp"
 #include "runtime/deformation_feedback_controller.hpp"
+#include "sim/controller.hpp"
 #include "sim/simulator.hpp"
 
 namespace activeseat::test_support {

@@ -11,12 +11,12 @@
 
 #include "allocation_counter.hpp"
 #include "common/config_error.hpp"
+#include "controller_files/controller_file.hpp"
 #include "plant/plant_params.hpp"
 #include "runtime/adaptive_weighted_controller.hpp"
 #include "runtime/deformation_weight.hpp"
 #include "synthesis/augmented_system.hpp"
 #include "synthesis/controller_design.hpp"
-#include "controller_files/controller_file.hpp"
 #include "synthesis/design_spec.hpp"
 #include "synthesis/scheduled_posterior.hpp"
 #include "synthesis/theorem1.hpp"

@@ -56,7 +56,7 @@ struct HandScissor {
   double L = 0.40, h0 = 0.15, i = 20.0, kT = 0.38, kh = 27500.0, F0 = 0.0, factor = 2.0;
   double span(double h) const { return std::sqrt(L * L - h * h); }
   double up(double h) const { return (F0 + kh * (span(h) - span(h0))) * h / span(h); }
-  double restoring(double x) const { return up(h0) - up(h0 + x); }  // F_k(h0 + x)
+  double restoring(double x) const { return up(h0) - up(h0 + x); }        // F_k(h0 + x)
   double gain(double x) const { return factor * i * kT / span(h0 + x); }  // k_u(h0 + x)
 };
 
@@ -143,7 +143,7 @@ TEST(PlantForces, EndStopPushesBackOnEachSide) {
   //   x = −47 mm, ẋ = −0.1:  mirror: −600 N (pushes the seat up)
   //   x = −50 mm, ẋ = 0:     −1000 N
   //   x = −46 mm, ẋ = −0.2:  δ = 1 mm, engage 0.5: −(200 + 2000·0.5·0.2) = −400 N
-  const Case cases[] = {{0.047, 0.0, 400.0},    {0.047, 0.1, 600.0},   {0.050, 0.3, 1600.0},
+  const Case cases[] = {{0.047, 0.0, 400.0},    {0.047, 0.1, 600.0},    {0.050, 0.3, 1600.0},
                         {-0.047, -0.1, -600.0}, {-0.050, 0.0, -1000.0}, {-0.046, -0.2, -400.0}};
   for (const Case& c : cases) {
     const Eval e = Rhs(plant, State(c.x, c.v));
@@ -226,8 +226,10 @@ TEST(PlantForces, BoucWenLoadingAndUnloadingByHand) {
   //   loading   ẋ = −0.1, z = −2 mm: ż = −0.1 + 0.03 + 0.01 = −0.06; F_h = −50.6 N
   //   unloading ẋ = +0.1, z = −2 mm: ż = 0.1 + 0.03 − 0.01 = 0.12;  F_h = 34.6 N
   //   at the bound z̄ = A/(β+γ) = 5 mm while loading: ż = 0.1 − 0.075 − 0.025 = 0
-  const Case cases[] = {{0.1, 0.002, 0.06, 50.6},    {-0.1, 0.002, -0.12, -34.6},
-                        {-0.1, -0.002, -0.06, -50.6}, {0.1, -0.002, 0.12, 34.6},
+  const Case cases[] = {{0.1, 0.002, 0.06, 50.6},
+                        {-0.1, 0.002, -0.12, -34.6},
+                        {-0.1, -0.002, -0.06, -50.6},
+                        {0.1, -0.002, 0.12, 34.6},
                         {0.1, 0.005, 0.0, 62.6}};
   for (const Case& c : cases) {
     const Eval e = Rhs(plant, State(0.0, c.v, 0.0, 0.0, c.z));

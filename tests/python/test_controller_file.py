@@ -4,6 +4,7 @@ must agree with the design's K and spec (the C++ side is tests/cpp/test_controll
 
 from __future__ import annotations
 
+import errno
 import math
 import tomllib
 
@@ -150,8 +151,16 @@ def test_unknown_key_and_missing_file(text, tmp_path):
     bad = text.replace("[controller]\n", "[controller]\ngain = 1.0\n")
     with pytest.raises(ValueError, match=r"bad\.toml: controller\.gain: unknown key"):
         _core.parse_controller_file(bad, "bad.toml")
-    with pytest.raises(ValueError, match="cannot open"):
-        _core.load_controller_file(tmp_path / "missing.toml")
+    missing = tmp_path / "missing.toml"
+    with pytest.raises(FileNotFoundError, match="cannot open") as info:
+        _core.load_controller_file(missing)
+    assert info.value.errno == errno.ENOENT and info.value.filename == str(missing)
+    with pytest.raises(IsADirectoryError, match="a directory"):
+        _core.load_controller_file(tmp_path)
+    unwritable = tmp_path / "no_such_folder" / "c.toml"
+    with pytest.raises(FileNotFoundError, match="cannot create temporary file"):
+        _core.save_controller_file(_core.parse_controller_file(text, "ok.toml"), unwritable)
+    assert not unwritable.parent.exists()
 
 
 def test_save_refuses_an_invalid_file_and_keeps_the_old_one(made, tmp_path):

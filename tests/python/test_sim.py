@@ -229,7 +229,7 @@ def test_bad_params_file_names_file_and_key(tmp_path):
     typo.write_text("[driver_seat]\nmass_kg = 3.0\n")
     with pytest.raises(ValueError, match=r"typo\.toml: driver_seat\.mass_kg"):
         aseat.load_params(typo)
-    with pytest.raises(ValueError, match="neither a shipped set"):
+    with pytest.raises(FileNotFoundError, match="neither a shipped set"):
         aseat.load_params(tmp_path / "missing.toml")
     # What is not a file of keys is an error naming it, never the paper_nominal defaults.
     (tmp_path / "empty.toml").write_text("")
