@@ -37,7 +37,7 @@ import numpy as np
 
 from activeseat import _core, excitation, load_params, simulate, synthesis
 from activeseat.experiments import stepped_sine_transmissibility
-from activeseat.reproduce import _adaptive
+from activeseat.reproduce.controllers import _adaptive
 from activeseat.stroke_study import StrokeCase, StrokeSettings, run_stroke_study
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -18,8 +18,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
-    from activeseat.reproduce import run_reproduce
-    from activeseat.reproduce_report import summary
+    from activeseat.reproduce import run_reproduce, summary
 
     results = run_reproduce(
         args.out,

@@ -1,238 +1,95 @@
-"""Figures, Markdown report and terminal summary of ``activeseat reproduce`` (see reproduce.py)."""
+"""The text of the evaluation: headline figures, the Markdown report and the terminal summary.
+
+:func:`headline` checks the issue's targets against the measured results (target, value, met or
+not), :func:`report` writes ``report.md`` from the content of ``results.json`` and
+:func:`summary` is the one-screen summary the CLI prints. All three read only the results dict.
+"""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
-from activeseat.experiments import DEFAULT_ACCELERATION_M_PER_S2, DEFAULT_MAX_DISPLACEMENT_M
-from activeseat.reproduce import (
-    ACTIVE,
-    BAND_HZ,
-    DAMPER,
-    FIXED,
-    SEAT,
-    SETTLE_RATIO,
-    SHOCK_PEAK_M_PER_S2,
-    SHOCK_PULSE_S,
-    SKYHOOK,
-)
-
-# ---- figures ------------------------------------------------------------------------------------
+from activeseat.reproduce.settings import ACTIVE, DAMPER, FIXED, SEAT, SETTLE_RATIO
 
 
-def plots(out: Path, results, curves, vertex_curves, worst, runs, pert_curves, shock_runs):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    files: list[str] = []
-    lim = results["limits"]
-    styles = {ACTIVE: "C0", FIXED: "C1", SKYHOOK: "C4", DAMPER: "C2", SEAT: "C3"}
-
-    def save(fig, name: str) -> None:
-        fig.tight_layout()
-        fig.savefig(out / name, dpi=110)
-        plt.close(fig)
-        files.append(name)
-
-    def shade(ax):
-        ax.axvspan(*BAND_HZ, color="0.85", zorder=0, label="2.5–3 Hz band")
-
+def headline(results: dict) -> list[dict]:
+    """The issue's headline figures: target, measured value and whether it is met."""
     s1 = results["scenario1_stepped_sine"]
-    f = np.asarray(s1["frequency_hz"])
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7.5, 7), sharex=True)
-    shade(a1)
-    for k, c in curves.items():
-        a1.semilogx(c.frequency, c.magnitude, "o-", ms=3, color=styles[k], label=k)
-    a1.axhline(1.0, color="0.5", lw=0.8)
-    a1.set_ylabel("transmissibility |ẍ_d / ẍ_b| [-]")
-    a1.set_title(
-        f"Scenario 1: stepped sine {DEFAULT_ACCELERATION_M_PER_S2} m/s² "
-        f"(≤ {DEFAULT_MAX_DISPLACEMENT_M * 1e3:g} mm), nominal plant"
+    s2 = results["scenario2_random"]["runs"]
+    rob = results["robustness_perturbed"]
+    curves = s1["curves"]
+    rows = []
+
+    def add(name, target, value, met):
+        rows.append({"name": name, "target": target, "value": value, "met": bool(met)})
+
+    r_seat = s1["band_vs_seat"]["min_percent"]
+    add("R(2.5–3 Hz) vs conventional seat", "≥ 75 %", f"{r_seat:.1f} % (min)", r_seat >= 75.0)
+    r_damp = s1["band_vs_damper"]["min_percent"]
+    add("R(2.5–3 Hz) vs 600 N·s/m damper", "clear reduction", f"{r_damp:.1f} % (min)", r_damp > 0)
+    pa, pf = curves[ACTIVE]["peak"], curves[ACTIVE]["peak_frequency_hz"]
+    ps, psf = curves[SEAT]["peak"], curves[SEAT]["peak_frequency_hz"]
+    add(
+        "peak T over 0.5–10 Hz, active ≤ conventional seat",
+        "no new amplification",
+        f"{pa:.3f} at {pf:.2f} Hz vs {ps:.3f} at {psf:.2f} Hz",
+        pa <= ps,
     )
-    a1.legend(fontsize=8)
-    shade(a2)
-    a2.semilogx(f, s1["reduction_vs_seat_percent"], "o-", ms=3, color="C3", label="vs " + SEAT)
-    a2.semilogx(f, s1["reduction_vs_damper_percent"], "s-", ms=3, color="C2", label="vs " + DAMPER)
-    a2.axhline(75.0, color="k", ls="--", lw=0.8, label="75 % (paper)")
-    a2.axhline(0.0, color="0.5", lw=0.8)
-    a2.set_ylim(-100, 100)
-    a2.set_xlabel("frequency [Hz]")
-    a2.set_ylabel("reduction R, eq. (47) [%]")
-    a2.legend(fontsize=8)
-    for a in (a1, a2):
-        a.grid(True, which="both", alpha=0.3)
-    save(fig, "transmissibility.png")
-
-    fig, ax = plt.subplots(figsize=(7.5, 4.5))
-    shade(ax)
-    for c in vertex_curves:
-        ax.semilogx(c.frequency, c.magnitude, color="C0", lw=0.7, alpha=0.5)
-    ax.semilogx(
-        worst.frequency,
-        worst.magnitude,
-        "o-",
-        ms=3,
-        color="C0",
-        label=f"active, worst vertex: {worst.label}",
+    wv = s1["worst_vertex"]
+    add(
+        "worst vertex of the box",
+        "reported",
+        f"peak T {wv['peak']:.3f} at {wv['peak_frequency_hz']:.2f} Hz; "
+        f"R(band) vs seat {wv['band_vs_seat']['min_percent']:.1f} % "
+        f"({wv['by_band_transmissibility']})",
+        True,
     )
-    ax.semilogx(curves[SEAT].frequency, curves[SEAT].magnitude, "o-", ms=3, color="C3", label=SEAT)
-    ax.plot([], [], color="C0", lw=0.7, alpha=0.5, label="active, the 8 (m_d, k_s, c_s) vertices")
-    ax.set_xlabel("frequency [Hz]")
-    ax.set_ylabel("transmissibility [-]")
-    ax.set_title("Active seat over the vertices of the parameter box")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7)
-    save(fig, "vertices.png")
-
-    first = runs[ACTIVE].result
-    sel = (first.time >= 10.0) & (first.time <= 20.0)
-    fig, axes = plt.subplots(4, 1, figsize=(8, 9.5), sharex=True)
-    t = first.time[sel]
-    axes[0].plot(
-        t, 1e3 * first.platform_displacement[sel], color="0.4", lw=0.8, label="platform x_b"
+    lvl = results["controller"]["highest_certified_level"]
+    lv3 = results["controller"]["level3_passed"]
+    add(
+        "certification level",
+        "level 1 (+ level 3)",
+        f"highest Theorem-1 level {lvl}; level 3 {'passed' if lv3 else 'not passed'}",
+        lvl >= 1 and bool(lv3),
     )
-    axes[0].plot(
-        t, 1e3 * first.seat_displacement[sel], color="C0", lw=0.8, label="seat x_s (active)"
+    a = s2[ACTIVE]
+    fmax, xmax = results["limits"]["F_max_N"], results["limits"]["x_max_m"]
+    add(
+        "scenario 2: peak |F_a| ≤ F_max",
+        f"≤ {fmax:g} N",
+        f"{a['max_abs_actuator_force_N']:.0f} N",
+        a["within_force_limit"],
     )
-    axes[0].set_ylabel("displacement [mm]")
-    axes[1].plot(t, first.platform_acceleration[sel], color="0.6", lw=0.7, label="platform ẍ_b")
-    for k in (SEAT, DAMPER, ACTIVE):
-        r = runs[k].result
-        axes[1].plot(t, r.driver_acceleration[sel], color=styles[k], lw=0.8, label=f"driver, {k}")
-        axes[2].plot(t, 1e3 * r.deformation[sel], color=styles[k], lw=0.8, label=k)
-    r = runs[FIXED].result
-    axes[2].plot(t, 1e3 * r.deformation[sel], color=styles[FIXED], lw=0.8, label=FIXED)
-    axes[1].set_ylabel("acceleration [m/s²]")
-    for sgn in (1, -1):
-        axes[2].axhline(sgn * 1e3 * lim["x_max_m"], color="k", ls="--", lw=0.8)
-        axes[3].axhline(sgn * lim["F_max_N"], color="k", ls="--", lw=0.8)
-    axes[2].set_ylabel("deformation x [mm]\n(--- ±x_max)")
-    for k in (ACTIVE, FIXED):
-        r = runs[k].result
-        axes[3].plot(t, r.actuator_force[sel], color=styles[k], lw=0.8, label=k)
-    axes[3].set_ylabel("actuator force F_a [N]\n(--- ±F_max)")
-    axes[3].set_xlabel("time [s]")
-    axes[0].set_title(
-        f"Scenario 2: band-limited random {DEFAULT_ACCELERATION_M_PER_S2} m/s² r.m.s., 0.5–10 Hz "
-        "(10 s excerpt)"
+    add(
+        "scenario 2: peak |x| ≤ x_max",
+        f"≤ {1e3 * xmax:g} mm",
+        f"{1e3 * a['max_abs_deformation_m']:.1f} mm (end stop {a['end_stop_time_percent']:.2f} % "
+        "of the time)",
+        a["within_stroke_limit"],
     )
-    for a in axes:
-        a.grid(True, alpha=0.3)
-        a.legend(loc="upper right", fontsize=7)
-    save(fig, "random_time.png")
-
-    fig, ax = plt.subplots(figsize=(7.5, 4.5))
-    shade(ax)
-    for c, style, color, label in (
-        (curves[ACTIVE], "o-", "C0", "active, nominal plant"),
-        (pert_curves[ACTIVE], "s--", "C0", "active, perturbed plant (same controller)"),
-        (pert_curves[DAMPER], "s--", "C2", DAMPER + ", perturbed plant"),
-    ):
-        ax.semilogx(c.frequency, c.magnitude, style, ms=3, color=color, label=label)
-    ax.semilogx(curves[SEAT].frequency, curves[SEAT].magnitude, "o-", ms=3, color="C3", label=SEAT)
-    ax.set_xlabel("frequency [Hz]")
-    ax.set_ylabel("transmissibility [-]")
-    ax.set_title("Robustness: m_d = 52 kg, k_s = 5400 N/m, c_s = 554 N·s/m")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
-    save(fig, "robustness.png")
-
-    rows = results["input_level_sweep"]["rows"]
-    lv = [r["rms_acceleration_m_per_s2"] for r in rows]
-    fig, (a1, a2, a3) = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
-    for k in (ACTIVE, FIXED, SEAT):
-        a1.plot(
-            lv, [1e3 * r[k]["max_abs_deformation_m"] for r in rows], "o-", color=styles[k], label=k
-        )
-        a2.plot(
-            lv, [r[k]["max_abs_actuator_force_N"] for r in rows], "o-", color=styles[k], label=k
-        )
-        a3.plot(lv, [r[k]["seat"] for r in rows], "o-", color=styles[k], label=k)
-    a1.axhline(1e3 * lim["x_max_m"], color="k", ls="--", lw=0.8, label="x_max")
-    a2.axhline(lim["F_max_N"], color="k", ls="--", lw=0.8, label="F_max")
-    a1.set_ylabel("peak |x| [mm]")
-    a2.set_ylabel("peak |F_a| [N]")
-    a3.set_ylabel("SEAT (Wk) [-]")
-    a3.set_xlabel("platform acceleration r.m.s., 0.5–10 Hz [m/s²]")
-    a1.set_title("Input-level sweep: adaptive against fixed weight")
-    for a in (a1, a2, a3):
-        a.grid(True, alpha=0.3)
-        a.legend(fontsize=7)
-    save(fig, "input_levels.png")
-
-    em = results["iso7096"]
-    labels = list(next(iter(em.values()))["runs"]) if em else []
-    fig, ax = plt.subplots(figsize=(7.5, 4))
-    width = 0.8 / max(1, len(labels))
-    for i, k in enumerate(labels):
-        vals = [em[c]["runs"][k].get("seat", np.nan) for c in em]
-        ax.bar(np.arange(len(em)) + i * width, vals, width, color=styles[k], label=k)
-    ax.set_xticks(np.arange(len(em)) + width * (len(labels) - 1) / 2, list(em))
-    ax.axhline(1.0, color="0.5", lw=0.8)
-    ax.set_ylabel("SEAT = a_w,seat / a_w,platform (Wk) [-]")
-    ax.set_title("ISO 7096 input spectra")
-    ax.grid(True, axis="y", alpha=0.3)
-    ax.legend(fontsize=7)
-    save(fig, "iso7096.png")
-
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7.5, 6), sharex=True)
-    res0 = next(iter(shock_runs.values()))[0]
-    a1.plot(res0.time, res0.platform_acceleration, color="0.5", lw=0.8, label="platform")
-    for k, (res, _m) in shock_runs.items():
-        a1.plot(res.time, res.driver_acceleration, color=styles[k], lw=0.8, label=k)
-        a2.plot(res.time, 1e3 * res.deformation, color=styles[k], lw=0.8, label=k)
-    for sgn in (1, -1):
-        a2.axhline(sgn * 1e3 * lim["x_max_m"], color="k", ls="--", lw=0.8)
-    a1.set_ylabel("acceleration [m/s²]")
-    a2.set_ylabel("deformation x [mm]")
-    a2.set_xlabel("time [s]")
-    a1.set_title(f"Half-sine shock {SHOCK_PEAK_M_PER_S2:g} m/s², {SHOCK_PULSE_S:g} s")
-    for a in (a1, a2):
-        a.grid(True, alpha=0.3)
-        a.legend(fontsize=7)
-    save(fig, "shock.png")
-
-    d = results["delay_sweep"]
-    tau = np.array([r["tau_s"] for r in d["rows"]]) * 1e3
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-    rmin = [_min_or_nan(r["reduction_vs_seat_percent"]) for r in d["rows"]]
-    a1.plot(tau, rmin, "o-", color="C0", label="simulated min R over the band, vs " + SEAT)
-    cert = [r["certified"] for r in d["rows"]]
-    a1.plot(
-        tau[cert],
-        np.asarray(rmin)[cert],
-        "o",
-        ms=10,
-        mfc="none",
-        color="k",
-        label="Theorem 1 certified (level-1 box)",
+    pr = rob["band_vs_seat"]["min_percent"]
+    st = rob["random"][ACTIVE].get("settles", False)
+    add(
+        "perturbed plant: stable and a reduction",
+        "stable, R > 0",
+        f"settles: {st}; R(band) vs seat {pr:.1f} %",
+        st and pr > 0,
     )
-    a1.axhline(75.0, color="k", ls="--", lw=0.8)
-    a1.set_ylabel("R [%]")
-    a2.plot(
-        tau,
-        [r["max_real_root_per_s"] for r in d["rows"]],
-        "o-",
-        color="C1",
-        label="rightmost root, worst of 32 vertices (linear, exact delay)",
+    top = results["input_level_sweep"]["rows"][-1]
+    ad, fx = top[ACTIVE], top[FIXED]
+    add(
+        "adaptive weight trades comfort for stroke at the largest input",
+        "adaptive inside x_max where fixed weight hits the end stop",
+        f"at {top['rms_acceleration_m_per_s2']:g} m/s²: peak |x| adaptive "
+        f"{1e3 * ad['max_abs_deformation_m']:.1f} mm vs fixed "
+        f"{1e3 * fx['max_abs_deformation_m']:.1f} mm; "
+        f"peak |F_a| {ad['max_abs_actuator_force_N']:.0f} N vs "
+        f"{fx['max_abs_actuator_force_N']:.0f} N; "
+        f"SEAT {ad['seat']:.3f} vs {fx['seat']:.3f}",
+        ad["within_stroke_limit"] and not fx["within_stroke_limit"],
     )
-    a2.axhline(0.0, color="k", lw=0.8)
-    a2.set_ylabel("max Re λ [1/s]")
-    a2.set_xlabel("constant delay τ [ms]")
-    for a in (a1, a2):
-        a.axvline(1e3 * d["design_tau_bar_s"], color="0.5", ls=":", label="design τ̄")
-        a.grid(True, alpha=0.3)
-        a.legend(fontsize=7)
-    a1.set_title("Delay sweep: where certification and performance end")
-    save(fig, "delay_sweep.png")
-    return files
-
-
-# ---- report -------------------------------------------------------------------------------------
+    rows += results.get("stroke_safety", {}).get("headline", [])
+    return rows
 
 
 def _fmt_run(m: dict) -> str:
@@ -249,11 +106,6 @@ RUN_HEADER = (
     "| case | a_w seat [m/s²] | SEAT | VDV seat [m/s^1.75] | peak abs x [mm] | end stop [% time] "
     "| peak abs F_a [N] | settles |\n|---|---|---|---|---|---|---|---|"
 )
-
-
-def _min_or_nan(values) -> float:
-    v = [x for x in values if x is not None]
-    return min(v) if v else float("nan")
 
 
 def _cell(text: str) -> str:
