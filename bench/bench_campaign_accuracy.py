@@ -40,7 +40,7 @@ def runs() -> list[dict]:
 
 
 def measure(study: dict, rs: list[dict], integrator: str | None) -> tuple[list[dict], float]:
-    batch = [campaign._batch_run(study, r) for r in rs]
+    batch = [campaign.runs._batch_run(study, r) for r in rs]
     if integrator == "cvode":
         for b in batch:
             o = b.options
@@ -49,7 +49,7 @@ def measure(study: dict, rs: list[dict], integrator: str | None) -> tuple[list[d
     t = time.perf_counter()
     m = _core.run_batch(batch)
     wall = time.perf_counter() - t
-    return [campaign._row(r, x) for r, x in zip(rs, m, strict=True)], wall
+    return [campaign.runs._row(r, x) for r, x in zip(rs, m, strict=True)], wall
 
 
 def main() -> None:

@@ -43,13 +43,13 @@ def main() -> None:
     def uncached_excitation():
         excitation.iso7096("EM3", duration_s=60.0, seed=int(time.perf_counter_ns() % 1000))
 
-    plant, exc, ctrl, opts, limits = campaign._setup(study, RUN)
+    plant, exc, ctrl, opts, limits = campaign.runs._setup(study, RUN)
     opts.t_end_s = exc.duration_s + campaign.REST_S
     res = simulate(plant, exc, ctrl(), options=opts)
     parts = {
         "excitation iso7096 EM3 60 s (uncached)": best(uncached_excitation, args.repeat),
         "setup (plant, cached excitation, controller, options)": best(
-            lambda: campaign._setup(study, RUN), args.repeat
+            lambda: campaign.runs._setup(study, RUN), args.repeat
         ),
         "simulate() incl. 19-signal record + numpy copy": best(
             lambda: simulate(plant, exc, ctrl(), options=opts), args.repeat

@@ -2,8 +2,8 @@
 against PlantParams built by hand.
 
 Both campaign engines (the C++ batch runner and the Python reference path) get their plant from
-the same campaign._setup, so their agreement (test_campaign_batch.py) says nothing about whether
-an axis lands on the right field. Here the expected plant is written out from the documented
+the same campaign.runs._setup, so their agreement (test_campaign_batch.py) says nothing about
+whether an axis lands on the right field. Here the expected plant is written out from the documented
 meaning of each axis (campaign.NUMERIC_AXES, activeseat.params.scaled_plant, math.md):
 
 * m_d_kg: the driver mass m_d.
@@ -106,10 +106,10 @@ RUNS = [
 def test_plant_axes_land_on_the_documented_fields(base, run, tmp_path):
     want = hand_built(base, run)
     study = dict(STUDY, plant=base)
-    plant, *_ = campaign._setup(study, run)
+    plant, *_ = campaign.runs._setup(study, run)
     assert_same_plant(plant, want, tmp_path)
     # The C++ engine's batch gets that same plant.
-    assert_same_plant(campaign._batch_run(study, run).plant, want, tmp_path)
+    assert_same_plant(campaign.runs._batch_run(study, run).plant, want, tmp_path)
     # And each axis did move its field away from the base (a no-op mapping would pass the
     # comparison only if the hand-built side were a no-op too).
     base_tree, want_tree = tree(load_params(base), tmp_path, "b"), tree(want, tmp_path, "w")
@@ -125,7 +125,7 @@ def test_k_s_axis_keeps_the_scissor_relation(tmp_path):
         assert src["scissor"]["k_h_N_per_m"] * tan2 == pytest.approx(
             src["suspension"]["k_s_N_per_m"], rel=1e-12
         )
-        plant, *_ = campaign._setup(dict(STUDY, plant=base), {"k_s_N_per_m": 5100.0})
+        plant, *_ = campaign.runs._setup(dict(STUDY, plant=base), {"k_s_N_per_m": 5100.0})
         assert plant.scissor.k_h_N_per_m * tan2 == pytest.approx(5100.0, rel=1e-12)
 
 
@@ -136,7 +136,7 @@ def test_delay_noise_and_seed_axes_set_the_options():
         "acceleration_noise_m_per_s2": 0.03,
         "seed": 5,
     }
-    plant, exc, _, opts, _ = campaign._setup(STUDY, run)
+    plant, exc, _, opts, _ = campaign.runs._setup(STUDY, run)
     assert opts.delay.kind.name == "constant"
     assert opts.delay.tau_s == 0.013
     assert opts.sensor_noise.displacement_std_m == 2e-5
@@ -145,7 +145,7 @@ def test_delay_noise_and_seed_axes_set_the_options():
     assert "seed 5" in repr(exc)  # the excitation record of the run's seed
     # Without the axes: no noise, the study's seed, and the simulator's default delay (the
     # plant's τ̄: DelayProfile.tau_s NaN).
-    _, exc0, _, opts0, _ = campaign._setup(STUDY, {})
+    _, exc0, _, opts0, _ = campaign.runs._setup(STUDY, {})
     assert opts0.sensor_noise.displacement_std_m == 0.0
     assert opts0.sensor_noise.acceleration_std_m_per_s2 == 0.0
     assert math.isnan(opts0.delay.tau_s)

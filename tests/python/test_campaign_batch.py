@@ -75,8 +75,12 @@ def test_engine_and_runs_are_checked():
     with pytest.raises(ValueError, match="engine"):
         campaign.run_batch(STUDY, RUNS[:1], engine="fortran")
     exc = campaign.make_excitation("EM3", 1.0, 1)
-    bad = _core.BatchRun(plant=campaign._base_params("paper_nominal"), excitation=exc, record_s=-1)
-    good = _core.BatchRun(plant=campaign._base_params("paper_nominal"), excitation=exc, record_s=1)
+    bad = _core.BatchRun(
+        plant=campaign.axes._base_params("paper_nominal"), excitation=exc, record_s=-1
+    )
+    good = _core.BatchRun(
+        plant=campaign.axes._base_params("paper_nominal"), excitation=exc, record_s=1
+    )
     with pytest.raises(ValueError, match=r"runs\[1\]\.record_s"):
         _core.run_batch([good, bad])
 
