@@ -119,8 +119,19 @@ def _gains(K) -> str:
 
 def report(results: dict) -> str:
     """The Markdown report of a ``run_reproduce`` result."""
+    lines = [
+        *_report_head(results),
+        *_report_scenario1(results),
+        *_report_random(results),
+        *_report_beyond(results),
+        *_report_shock_and_delay(results),
+    ]
+    return "\n".join(lines)
+
+
+def _report_head(results: dict) -> list[str]:
+    """Title, headline figures and the controller."""
     c = results["controller"]
-    s1 = results["scenario1_stepped_sine"]
     lines = [
         "# activeseat reproduce (version "
         f"{results['version']}{', quick run' if results['quick'] else ''})",
@@ -155,6 +166,14 @@ def report(results: dict) -> str:
         + f"; level 3: {c['level3_message']}.",
         f"- Fixed-weight baseline (ρ ≡ 1, same synthesis): K = {_gains(c['fixed_weight_K'])}.",
         "",
+    ]
+    return lines
+
+
+def _report_scenario1(results: dict) -> list[str]:
+    """Scenario 1: the stepped-sine table, the band reductions and the worst vertex."""
+    s1 = results["scenario1_stepped_sine"]
+    lines = [
         "## Scenario 1: stepped-sine transmissibility",
         "",
         f"{s1['acceleration_amplitude_m_per_s2']} m/s² (at most "
@@ -190,6 +209,13 @@ def report(results: dict) -> str:
         "",
         "![vertices](vertices.png)",
         "",
+    ]
+    return lines
+
+
+def _report_random(results: dict) -> list[str]:
+    """Scenario 2 (band-limited random input) and the perturbed plant."""
+    lines = [
         "## Scenario 2: band-limited random input",
         "",
         f"{results['scenario2_random']['excitation']}; metrics over the "
@@ -220,6 +246,13 @@ def report(results: dict) -> str:
         "",
         "![robustness](robustness.png)",
         "",
+    ]
+    return lines
+
+
+def _report_beyond(results: dict) -> list[str]:
+    """Beyond the paper: the input-level sweep and the ISO 7096 classes."""
+    lines = [
         "## Beyond the paper",
         "",
         "### Input-level sweep: adaptive against fixed weight",
@@ -258,6 +291,13 @@ def report(results: dict) -> str:
     lines += [
         "![iso7096](iso7096.png)",
         "",
+    ]
+    return lines
+
+
+def _report_shock_and_delay(results: dict) -> list[str]:
+    """The half-sine shock, the delay sweep, the stroke-safety section and the elapsed time."""
+    lines = [
         "### Half-sine shock",
         "",
         f"{results['shock']['excitation']}.",
@@ -317,7 +357,7 @@ def report(results: dict) -> str:
         f"{results['timing_s']['design']:.1f} s).",
         "",
     ]
-    return "\n".join(lines)
+    return lines
 
 
 def summary(results: dict) -> str:
