@@ -21,6 +21,7 @@
 #include "common/config_error.hpp"
 #include "common/io_error.hpp"
 #include "common/regular_file.hpp"
+#include "common/utc_time.hpp"
 #include "common/version.hpp"
 #include "controller_files/controller_file_schema.hpp"
 
@@ -280,15 +281,6 @@ void CheckUnknownKeys(const toml::table& t, const std::string& path, const std::
   }
 }
 
-std::string UtcNow() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
 std::string OneLine(std::string s) {
   for (char& c : s)
     if (c == '\n' || c == '\r') c = ' ';
@@ -370,7 +362,7 @@ ControllerFile MakeControllerFile(const ControllerDesign& design, double sample_
                             SynthesisStatusName(design.status) + ": " + design.message + ")");
   ControllerFile f;
   f.provenance.activeseat_version = Version();
-  f.provenance.created_utc = UtcNow();
+  f.provenance.created_utc = UtcNowIso(/*milliseconds=*/false);
   const std::array<double, 4> K = {design.K(0), design.K(1), design.K(2), design.K(3)};
   f.controller = AdaptiveWeightedConfigFromSpec(design.spec, K, sample_time_s);
   if (design.scheduled()) {

@@ -65,14 +65,15 @@ json UdpCounters(const UdpBackendStats& u, std::uint32_t session) {
 }  // namespace
 
 std::vector<std::string> FaultNames(std::uint32_t f) {
-  static const char* names[] = {
-      "estop",  "device_watchdog", "sensor_invalid", "sensor_range", "stale",       "rate",
-      "stroke", "command",         "overrun",        "read_error",   "write_error", "link"};
   std::vector<std::string> v;
-  for (int i = 0; i < 12; ++i)
-    if (f & (1u << i)) v.push_back(names[i]);
-  for (int i = 12; i < 32; ++i)
-    if (f & (1u << i)) v.push_back("bit" + std::to_string(i));
+  for (int i = 0; i < 32; ++i) {
+    const std::uint32_t bit = 1u << i;
+    if (!(f & bit)) continue;
+    const char* name = nullptr;
+    for (const auto& [b, n] : kFaultBitNames)
+      if (b == bit) name = n;
+    v.push_back(name ? std::string(name) : "bit" + std::to_string(i));
+  }
   return v;
 }
 

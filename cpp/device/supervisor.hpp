@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 
 #include "device/io_backend.hpp"
 #include "device/sensor_sample.hpp"
@@ -32,6 +33,22 @@ enum FaultBit : std::uint32_t {
   kFaultReadError = 1u << 9,       ///< the backend's read failed
   kFaultWriteError = 1u << 10,     ///< the backend's write failed while the drive was enabled
   kFaultLink = 1u << 11,  ///< the device link restarted or jumped (kStatusLinkFault: udp session)
+};
+
+/// Every FaultBit with its short name, in bit order (the daemon's status "faults").
+inline constexpr std::pair<FaultBit, const char*> kFaultBitNames[] = {
+    {kFaultEstop, "estop"},
+    {kFaultDeviceWatchdog, "device_watchdog"},
+    {kFaultSensorInvalid, "sensor_invalid"},
+    {kFaultSensorRange, "sensor_range"},
+    {kFaultStale, "stale"},
+    {kFaultRate, "rate"},
+    {kFaultStroke, "stroke"},
+    {kFaultCommand, "command"},
+    {kFaultOverrun, "overrun"},
+    {kFaultReadError, "read_error"},
+    {kFaultWriteError, "write_error"},
+    {kFaultLink, "link"},
 };
 
 /// Limits and budgets of the checks. Defaults: the nominal rig of data/params/paper_nominal.toml

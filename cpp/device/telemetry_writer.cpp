@@ -33,19 +33,6 @@ constexpr std::size_t kMaxEventBytes = 512;  // longer event lines are cut
 
 void DisableHdf5CleanupAtExit() { H5dont_atexit(); }
 
-std::string UtcNowIso() {
-  const auto now = std::chrono::system_clock::now();
-  const std::time_t t = std::chrono::system_clock::to_time_t(now);
-  const auto ms =
-      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900,
-                tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>(ms));
-  return buf;
-}
-
 TelemetryWriter::TelemetryWriter(LogRing<LogRecord>& ring, double period_s,
                                  std::int64_t jitter_bin_ns, double flush_interval_s)
     : ring_(ring), period_s_(period_s), flush_interval_s_(flush_interval_s) {

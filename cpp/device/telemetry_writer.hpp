@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/utc_time.hpp"
 #include "device/daemon_config.hpp"
 #include "device/log_ring.hpp"
 #include "device/rt_loop.hpp"
@@ -157,8 +158,5 @@ class TelemetryWriter {
 /// HDF5 use). After a failed write the library's exit handler retries closing the failed file
 /// and crashes (HDF5 1.10); the writer closes its files itself.
 void DisableHdf5CleanupAtExit();
-
-/// "YYYY-MM-DDTHH:MM:SS.mmmZ" of the current UTC time.
-std::string UtcNowIso();
 
 }  // namespace activeseat

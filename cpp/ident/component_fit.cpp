@@ -9,6 +9,7 @@
 #include "ident/fine_grid.hpp"
 #include "ident/record_checks.hpp"
 #include "ident/smoothed_derivative.hpp"
+#include "plant/plant_params.hpp"
 
 namespace activeseat {
 
@@ -126,15 +127,19 @@ ComponentModel MakeModel(const std::vector<ComponentRecord>& recs, const std::st
 }  // namespace
 
 std::vector<FitParameter> DefaultComponentParameters() {
+  // Starting values of the nominal plant (PlantParams' defaults); bounds and ranges are the fit's.
+  const FrictionParams f;
+  const BoucWenParams bw;
+  // name, value, lower, upper, fixed, scale, start_lo, start_hi
   return {
-      MakeFitParameter("f_c_N", 40.0, 0.0, 1e4, false, 10.0, 2.0, 200.0),
-      MakeFitParameter("v_eps_m_per_s", 0.005, 1e-5, 0.1, false, 0.005, 1e-3, 0.02),
-      MakeFitParameter("c_h_N_s_per_m", 426.0, 0.0, 1e5, false, 100.0, 20.0, 2000.0),
-      MakeFitParameter("alpha_N_per_m", 4000.0, 0.0, 1e6, false, 1000.0, 200.0, 2e4),
-      MakeFitParameter("A", 1.0, 1e-3, 1e3, true, 1.0, 0.5, 2.0),
-      MakeFitParameter("beta_per_m", 150.0, -1e4, 1e4, false, 100.0, 0.0, 1000.0),
-      MakeFitParameter("gamma_per_m", 50.0, -1e4, 1e4, false, 100.0, -500.0, 500.0),
-      MakeFitParameter("n", 1.0, 1.0, 4.0, true, 1.0, 1.0, 2.0),
+      MakeFitParameter("f_c_N", f.f_c_N, 0.0, 1e4, false, 10.0, 2.0, 200.0),
+      MakeFitParameter("v_eps_m_per_s", f.v_eps_m_per_s, 1e-5, 0.1, false, 0.005, 1e-3, 0.02),
+      MakeFitParameter("c_h_N_s_per_m", bw.c_h_N_s_per_m, 0.0, 1e5, false, 100.0, 20.0, 2000.0),
+      MakeFitParameter("alpha_N_per_m", bw.alpha_N_per_m, 0.0, 1e6, false, 1000.0, 200.0, 2e4),
+      MakeFitParameter("A", bw.A, 1e-3, 1e3, true, 1.0, 0.5, 2.0),
+      MakeFitParameter("beta_per_m", bw.beta_per_m, -1e4, 1e4, false, 100.0, 0.0, 1000.0),
+      MakeFitParameter("gamma_per_m", bw.gamma_per_m, -1e4, 1e4, false, 100.0, -500.0, 500.0),
+      MakeFitParameter("n", bw.n, 1.0, 4.0, true, 1.0, 1.0, 2.0),
       MakeFitParameter("k0_N_per_m", 0.0, -1e6, 1e6, true, 1000.0, -1e3, 1e3),
       MakeFitParameter("f0_N", 0.0, -1e4, 1e4, true, 10.0, -10.0, 10.0),
   };

@@ -17,12 +17,6 @@ int FindParameter(const std::vector<FitParameter>& params, const std::string& na
   throw ConfigError(field, "no parameter named '" + name + "' (known: " + known + ")");
 }
 
-void FixParameter(std::vector<FitParameter>* params, const std::string& name, double value) {
-  FitParameter& p = (*params)[FindParameter(*params, name)];
-  p.value = value;
-  p.fixed = true;
-}
-
 void ValidateParameters(const std::vector<FitParameter>& params, const std::string& field) {
   std::set<std::string> seen;
   for (const auto& p : params) {

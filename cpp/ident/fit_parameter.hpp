@@ -29,9 +29,6 @@ struct FitParameter {
 int FindParameter(const std::vector<FitParameter>& params, const std::string& name,
                   const std::string& field = "parameters");
 
-/// Sets `name` to `value` and fixes it (the usual way to switch a term off, with value 0).
-void FixParameter(std::vector<FitParameter>* params, const std::string& name, double value);
-
 /// Validates names (unique, non-empty), finite bounds order, value within bounds, scale > 0 and
 /// the start range; `field` prefixes the ConfigError field names.
 void ValidateParameters(const std::vector<FitParameter>& params, const std::string& field);

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "common/config_error.hpp"
+#include "plant/scissor.hpp"
 
 namespace activeseat {
 
@@ -33,11 +34,11 @@ void ApplySuspensionAndGain(const FitResult& r, PlantParams* pp) {
                           FormatValue(p.suspension.c_viscous_N_s_per_m) + ")");
   p.bouc_wen.c_h_N_s_per_m = c_h;
   p.suspension.c_s_N_s_per_m = c;
-  const auto& sc = p.scissor;
-  const double factor = sc.motor_at_centre_pivot ? 2.0 : 1.0;
-  p.scissor.k_T_N_m_per_V = r.Value("k_u_N_per_V") *
-                            std::sqrt(sc.arm_length_m * sc.arm_length_m - sc.h0_m * sc.h0_m) /
-                            (factor * sc.gear_ratio);
+  // k_u(h0) of eq. (39) is linear in k_T: the k_T that gives the fitted k_u is k_u over the gain
+  // of the same scissor with k_T = 1 N·m/V.
+  ScissorParams unit = p.scissor;
+  unit.k_T_N_m_per_V = 1.0;
+  p.scissor.k_T_N_m_per_V = r.Value("k_u_N_per_V") / Scissor(unit).ForceGain(unit.h0_m);
   p.actuator.gain_model = ActuatorGainModel::kConstant;
 }
 

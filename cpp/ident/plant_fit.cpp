@@ -33,20 +33,26 @@ enum SuspensionIndex : int {
   kSuspension
 };
 
-// The rows of the shared parameters (the tables of plant_fit.hpp), defaults of paper_nominal.toml.
+// The rows of the shared parameters (the tables of plant_fit.hpp): the starting values are the
+// nominal plant's (PlantParams' defaults, paper_nominal.toml); bounds, scales and start ranges are
+// the fit's own.
 std::vector<FitParameter> SuspensionParameters() {
-  const ScissorParams scissor;                                 // the nominal scissor
-  const double ku = Scissor(scissor).ForceGain(scissor.h0_m);  // k_u(h0), eq. (39)
+  const PlantParams p;                                             // the nominal plant
+  const double ku = Scissor(p.scissor).ForceGain(p.scissor.h0_m);  // k_u(h0), eq. (39)
+  const FrictionParams& f = p.friction;
+  const BoucWenParams& bw = p.bouc_wen;
+  // name, value, lower, upper, fixed, scale, start_lo, start_hi
   return {
-      MakeFitParameter("k_N_per_m", 4500.0, 0.0, 1e6, false, 1000.0, 500.0, 5e4),
-      MakeFitParameter("c_N_s_per_m", 426.0, 0.0, 1e5, false, 100.0, 20.0, 3000.0),
-      MakeFitParameter("f_c_N", 40.0, 0.0, 1e4, false, 10.0, 2.0, 200.0),
-      MakeFitParameter("v_eps_m_per_s", 0.005, 1e-5, 0.1, true, 0.005, 1e-3, 0.02),
-      MakeFitParameter("alpha_N_per_m", 4000.0, 0.0, 1e6, false, 1000.0, 200.0, 2e4),
-      MakeFitParameter("A", 1.0, 1e-3, 1e3, true, 1.0, 0.5, 2.0),
-      MakeFitParameter("beta_per_m", 150.0, -1e4, 1e4, false, 100.0, 0.0, 1000.0),
-      MakeFitParameter("gamma_per_m", 50.0, -1e4, 1e4, false, 100.0, -500.0, 500.0),
-      MakeFitParameter("n", 1.0, 1.0, 4.0, true, 1.0, 1.0, 2.0),
+      MakeFitParameter("k_N_per_m", p.suspension.k_s_N_per_m, 0.0, 1e6, false, 1000.0, 500.0, 5e4),
+      MakeFitParameter("c_N_s_per_m", p.suspension.c_s_N_s_per_m, 0.0, 1e5, false, 100.0, 20.0,
+                       3000.0),
+      MakeFitParameter("f_c_N", f.f_c_N, 0.0, 1e4, false, 10.0, 2.0, 200.0),
+      MakeFitParameter("v_eps_m_per_s", f.v_eps_m_per_s, 1e-5, 0.1, true, 0.005, 1e-3, 0.02),
+      MakeFitParameter("alpha_N_per_m", bw.alpha_N_per_m, 0.0, 1e6, false, 1000.0, 200.0, 2e4),
+      MakeFitParameter("A", bw.A, 1e-3, 1e3, true, 1.0, 0.5, 2.0),
+      MakeFitParameter("beta_per_m", bw.beta_per_m, -1e4, 1e4, false, 100.0, 0.0, 1000.0),
+      MakeFitParameter("gamma_per_m", bw.gamma_per_m, -1e4, 1e4, false, 100.0, -500.0, 500.0),
+      MakeFitParameter("n", bw.n, 1.0, 4.0, true, 1.0, 1.0, 2.0),
       MakeFitParameter("k_u_N_per_V", ku, 0.0, 1e5, false, 10.0, 5.0, 200.0),
   };
 }

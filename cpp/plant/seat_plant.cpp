@@ -49,13 +49,6 @@ double SeatPlant::ForceGain(double x) const noexcept {
   return scissor_.ForceGain(p_.scissor.h0_m + x);
 }
 
-double SeatPlant::ActuatorForce(const PlantState& s, double u_delayed) const noexcept {
-  if (!p_.actuator.enabled) return 0.0;
-  const double u_eff = lowpass_rad_per_s_ > 0.0 ? s[kFilteredCommand] : u_delayed;
-  const double f = ForceGain(s[kDeformation]) * u_eff;
-  return std::clamp(f, -p_.actuator.F_max_N, p_.actuator.F_max_N);
-}
-
 // `inline`: private and used only in this file, so the right-hand side can inline it.
 inline double SeatPlant::NonFrictionForce(const PlantState& s, double u_delayed,
                                           PlantOutputs* out) const noexcept {

@@ -66,9 +66,6 @@ class SeatPlant {
   double EndStopForce(double x_m, double xdot_m_per_s) const noexcept;
   /// k_u at deformation x [N/V] (eq. 39 or constant, per ActuatorParams::gain_model).
   double ForceGain(double x_m) const noexcept;
-  /// F_a = sat_{F_max}(k_u(h)·u_eff) [N]; u_eff is the low-passed command, or the delayed command
-  /// when the low-pass is disabled. 0 when the actuator is disabled.
-  double ActuatorForce(const PlantState& s, double u_delayed_V) const noexcept;
 
   /// Right-hand side ds/dt at time t for friction mode `mode`, delayed command `u_delayed_V` and
   /// platform motion `platform`. Fills `out` if non-null. RT-safe.

@@ -3,9 +3,12 @@
 
 #include <cmath>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "allocation_counter.hpp"
 #include "common/config_error.hpp"
+#include "device/daemon.hpp"
 #include "device/supervisor.hpp"
 
 namespace activeseat {
@@ -327,6 +330,22 @@ TEST(DeviceSupervisor, InvalidConfigIsNamed) {
   c.max_missed_samples = -1;
   EXPECT_EQ(field(c), "max_missed_samples");
   EXPECT_EQ(field(SupervisorConfig{}), "(none)");
+}
+
+// The fault-name table: each entry one distinct bit, together every bit up to the highest
+// (kFaultLink), so no FaultBit goes without its name; FaultNames reads it and names others bitN.
+TEST(Supervisor, EveryFaultBitHasOneName) {
+  std::uint32_t seen = 0;
+  for (const auto& [bit, name] : kFaultBitNames) {
+    EXPECT_EQ(bit & (bit - 1), 0u) << name << " is not a single bit";
+    EXPECT_EQ(seen & bit, 0u) << name << " repeats a bit";
+    EXPECT_GT(std::string(name).size(), 0u);
+    seen |= bit;
+  }
+  EXPECT_EQ(seen, (static_cast<std::uint32_t>(kFaultLink) << 1) - 1u);
+  const std::vector<std::string> names = FaultNames(kFaultEstop | kFaultLink | (1u << 20));
+  EXPECT_EQ(names, (std::vector<std::string>{"estop", "link", "bit20"}));
+  EXPECT_TRUE(FaultNames(0).empty());
 }
 
 }  // namespace

@@ -306,8 +306,6 @@ TEST(PlantForces, ActuatorForceGainLowPassAndSaturation) {
   const Eval d = Rhs(plant_direct, State(0.02, 0.0, 0.0, 0.0, 0.0, 3.0), -4.0);
   EXPECT_NEAR(d.out.actuator_force_N, -4.0 * hs.gain(0.02), 1e-9);
   EXPECT_EQ(d.ds[kFilteredCommand], 0.0);
-  EXPECT_NEAR(plant_direct.ActuatorForce(State(0.02, 0.0, 0.0, 0.0, 0.0, 3.0), -4.0),
-              -4.0 * hs.gain(0.02), 1e-9);
 
   // Constant gain model: k_u(h0) at any stroke.
   PlantParams constant = p;
