@@ -49,7 +49,8 @@ def load_params(name_or_path: str | Path) -> PlantParams:
     if not path.exists():
         raise FileNotFoundError(
             errno.ENOENT,
-            f"params: '{text}' is neither a shipped set ({', '.join(SHIPPED)}) nor an existing file",
+            f"params: '{text}' is neither a shipped set ({', '.join(SHIPPED)}) "
+            "nor an existing file",
             text,
         )
     return _core.load_plant_params(str(path))

@@ -348,8 +348,9 @@ def test_bad_csv_names_the_column(tmp_path):
     path.write_text("time_s,acc\n0,0\n0.1,1\n0.2,0\n0.3,-1\n0.4,0\n")
     with pytest.raises(ValueError, match="value_column.*'accel'.*time_s, acc"):
         ex.replay(path, value_column="accel")
-    with pytest.raises(ValueError, match="path"):
+    with pytest.raises(FileNotFoundError, match="missing.csv") as info:
         ex.replay(tmp_path / "missing.csv", value_column="acc")
+    assert info.value.filename == str(tmp_path / "missing.csv")
     path.write_text("time_s,acc\n0,0\n0.1,x\n")
     with pytest.raises(ValueError, match="line 3"):
         ex.replay(path, value_column="acc")

@@ -234,13 +234,14 @@ def test_bad_params_file_names_file_and_key(tmp_path):
     # What is not a file of keys is an error naming it, never the paper_nominal defaults.
     (tmp_path / "empty.toml").write_text("")
     (tmp_path / "comments.toml").write_text("# nothing here\n\n")
-    for path, needle in (
-        (tmp_path / "empty.toml", "has no parameters"),
-        (tmp_path / "comments.toml", "has no parameters"),
-        (tmp_path, "a directory"),
-        ("/dev/null", "not a regular file"),
+    # Refused content is a ValueError, a path that cannot be read as a file an OSError subclass.
+    for path, needle, error in (
+        (tmp_path / "empty.toml", "has no parameters", ValueError),
+        (tmp_path / "comments.toml", "has no parameters", ValueError),
+        (tmp_path, "a directory", IsADirectoryError),
+        ("/dev/null", "not a regular file", ValueError),
     ):
-        with pytest.raises(ValueError, match=needle) as e:
+        with pytest.raises(error, match=needle) as e:
             aseat.load_params(path)
         assert str(path) in str(e.value)
 

@@ -155,7 +155,7 @@ def validate_study(study: Study, origin: str = "study") -> None:
         bad("study.duration_s", f"{study.duration_s!r} (must be in (0, 3600] s)")
     try:
         load_params(study.plant)
-    except ValueError as exc:
+    except (ValueError, OSError) as exc:  # a bad value, or a file that cannot be read
         bad("study.plant", str(exc))
     if not study.axes:
         bad("axes", "no axis given")
@@ -234,7 +234,7 @@ def _check_value(axis: str, v: Any, where: str) -> None:
             _base_params(v)
         else:
             make_controller(v)
-    except ValueError as exc:
+    except (ValueError, OSError) as exc:  # a bad value, or a file that cannot be read
         raise StudyError(f"study: {where}: {exc}") from None
 
 
