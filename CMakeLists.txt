@@ -142,6 +142,9 @@ target_compile_options(activeseat-virtual-rig PRIVATE -Wall -Wextra -Wno-unused-
 # activeseatd: the rig daemon (cpp/device/daemon.hpp, docs/rig.md).
 add_executable(activeseatd tools/activeseatd.cpp)
 target_link_libraries(activeseatd PRIVATE activeseat_core nlohmann_json::nlohmann_json)
+# --help names the templates: next to an installed daemon, else this source tree's data/rig.
+target_compile_definitions(activeseatd PRIVATE
+  ACTIVESEAT_RIG_TEMPLATE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/rig")
 target_compile_options(activeseatd PRIVATE -Wall -Wextra -Wno-unused-parameter)
 
 # ---- C++ tests ---------------------------------------------------------------------------------
@@ -218,4 +221,6 @@ if(ACTIVESEAT_BUILD_PYTHON)
   install(DIRECTORY data/params DESTINATION activeseat/data COMPONENT python)
   install(DIRECTORY data/rig_logs DESTINATION activeseat/data COMPONENT python)
   install(DIRECTORY data/controllers DESTINATION activeseat/data COMPONENT python)
+  # The daemon's configuration templates (activeseat.rig.rig_config_templates, activeseatd --help).
+  install(DIRECTORY data/rig DESTINATION activeseat/data COMPONENT python)
 endif()

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 #include <string>
 
 #include "common/config_error.hpp"
@@ -21,11 +22,26 @@ namespace {
 
 const char* kUsage =
     "usage: activeseatd --config FILE [--allow-non-rt] [--cycles N]\n"
-    "  --config FILE    daemon configuration (TOML; see docs/rig.md and data/rig/*.toml)\n"
+    "  --config FILE    daemon configuration (TOML; see docs/rig.md and the templates below)\n"
     "  --allow-non-rt   drive real hardware even without SCHED_FIFO and locked memory\n"
     "  --cycles N       stop after N loop cycles (default: run until SIGTERM/SIGINT/shutdown)\n"
     "Exit status: 0 clean shutdown, 1 backend/socket failure, 2 configuration error,\n"
     "3 refused to drive real hardware without real-time scheduling.\n";
+
+// The folder of the shipped configuration templates: <bin>/../data/rig next to an installed
+// daemon (the wheel's activeseat/bin, activeseat/data), else the source tree's data/rig.
+std::string TemplateDir() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const std::filesystem::path installed = exe.parent_path().parent_path() / "data" / "rig";
+    if (std::filesystem::is_regular_file(installed / "sim.toml", ec))
+      return installed.lexically_normal().string();
+  }
+  const std::filesystem::path source = ACTIVESEAT_RIG_TEMPLATE_DIR;
+  if (std::filesystem::is_regular_file(source / "sim.toml", ec)) return source.string();
+  return "";
+}
 
 }  // namespace
 
@@ -36,6 +52,13 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
       std::fputs(kUsage, stdout);
+      const std::string dir = TemplateDir();
+      if (dir.empty())
+        std::fputs("Configuration templates: not found (data/rig/*.toml of the package).\n",
+                   stdout);
+      else
+        std::printf("Configuration templates: %s/sim.toml (simulated rig), %s/udp.toml (UDP box)\n",
+                    dir.c_str(), dir.c_str());
       return 0;
     }
     if (a == "--allow-non-rt") {

@@ -23,6 +23,7 @@ Example::
 
 from __future__ import annotations
 
+import errno
 import itertools
 import json
 import os
@@ -345,6 +346,25 @@ class RigClient:
 
 
 # ---- processes ----------------------------------------------------------------------------------
+
+
+def rig_config_templates() -> dict[str, Path]:
+    """The shipped daemon configurations, by name (``sim``: the simulated rig, no hardware;
+    ``udp``: a UDP I/O box, e.g. ``activeseat-virtual-rig``). Copy one and edit it; its
+    ``controller_file`` is relative to the file (the shipped ``controllers/default.toml``).
+
+    Returns
+    -------
+    dict of str to pathlib.Path
+        ``{"sim": .../data/rig/sim.toml, "udp": .../data/rig/udp.toml}``.
+    """
+    from activeseat.params import data_dir
+
+    folder = data_dir() / "rig"
+    found = {p.stem: p for p in sorted(folder.glob("*.toml"))}
+    if not found:
+        raise FileNotFoundError(errno.ENOENT, "no rig configuration templates", str(folder))
+    return found
 
 
 def find_executable(name: str) -> Path:

@@ -203,3 +203,29 @@ def test_rig_client_drives_the_real_daemon(tmp_path):
         client.shutdown()
     proc.wait_for_event("start_excitation sine:2:1.0")  # the event log on stderr
     assert proc.stop(timeout_s=30) == 0, "\n".join(proc.events[-10:])
+
+
+def test_help_names_the_shipped_config_templates(tmp_path):
+    """``activeseatd --help`` names the shipped templates, which are the ones
+    ``rig_config_templates()`` finds, and the sim template runs as it is."""
+    from activeseat.rig import rig_config_templates
+
+    out = subprocess.run(
+        [str(_binary("activeseatd")), "--help"], capture_output=True, text=True, timeout=30
+    )
+    assert out.returncode == 0, out.stderr
+    m = re.search(r"Configuration templates: (\S+)/sim\.toml .*?(\S+)/udp\.toml", out.stdout)
+    assert m, out.stdout
+    named = Path(m.group(1))
+    templates = rig_config_templates()
+    assert set(templates) == {"sim", "udp"}
+    for name, path in templates.items():
+        assert (named / f"{name}.toml").read_text() == path.read_text()
+    run = subprocess.run(
+        [str(_binary("activeseatd")), "--config", str(named / "sim.toml"), "--cycles", "50"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        cwd=tmp_path,
+    )
+    assert run.returncode == 0, run.stdout + run.stderr
