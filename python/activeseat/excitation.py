@@ -253,3 +253,54 @@ def replay(
     return ReplayExcitation(
         np.asarray(time_s, dtype=float).ravel(), np.asarray(values, dtype=float).ravel(), params
     )
+
+
+#: The excitation strings of :func:`from_spec` (the campaign axis "excitation", ``simulate``).
+SPEC_GRAMMAR = (
+    'ISO 7096 "EM1"–"EM9", "road:<A-H>:<speed m/s>", "random:<rms m/s²>" '
+    '(0.5–10 Hz), "shock:<peak m/s²>" (half-sine, 0.1 s), "replay:<rig log .csv/.h5>" (its '
+    "platform_acceleration column, truncated to duration_s)"
+)
+
+
+def from_spec(spec: str, duration_s: float = 60.0, seed: int = 1) -> Excitation:
+    """The platform motion named by a string (see ``SPEC_GRAMMAR``).
+
+    Parameters
+    ----------
+    spec : str
+        "EM3", "road:C:10", "random:1.5", "shock:9.81" or "replay:<rig log>".
+    duration_s : float, optional
+        Length of the record [s] (a shock lasts at most 5 s; a replay is cut to it).
+    seed : int, optional
+        Seed of the random kinds (EM classes, road, random).
+
+    Returns
+    -------
+    Excitation
+        Raises ValueError for a string that is none of these, naming it.
+    """
+    if not isinstance(spec, str):
+        raise TypeError(
+            f"excitation spec: expected a string such as 'EM3', got {type(spec).__name__}"
+        )
+    kind, _, rest = spec.partition(":")
+    if kind.upper().startswith("EM") and not rest:
+        return iso7096(kind.upper(), duration_s=duration_s, seed=seed)
+    if kind == "road":
+        cls, _, speed = rest.partition(":")
+        return iso8608_road(cls, float(speed), duration_s=duration_s, seed=seed)
+    if kind == "random":
+        return band_limited_random(float(rest), 0.5, 10.0, duration_s=duration_s, seed=seed)
+    if kind == "replay":
+        from activeseat import io  # the log readers sit above this module
+
+        log = io.load_log(rest)
+        t, a = log.column("time"), log.column("platform_acceleration")
+        if t is None or a is None:
+            raise ValueError(f"replay log '{rest}' has no time and platform_acceleration columns")
+        sel = t <= t[0] + duration_s
+        return replay(t[sel] - t[0], a[sel])
+    if kind == "shock":
+        return half_sine_shock(float(rest), pulse_duration_s=0.1, duration_s=min(duration_s, 5.0))
+    raise ValueError(f"excitation '{spec}' is not one of {SPEC_GRAMMAR}")

@@ -151,11 +151,70 @@ def _options(
     return opt
 
 
+def _excitation(excitation, fs: float | None, timepts, t_end_s: float | None, seed: int):
+    """The Excitation of ``simulate``'s second argument (see its docstring)."""
+    from activeseat import excitation as ex
+
+    if isinstance(excitation, _core.Excitation):
+        if fs is not None or timepts is not None:
+            raise ValueError("fs, timepts: only for an array of platform accelerations")
+        return excitation
+    if isinstance(excitation, str):
+        if fs is not None or timepts is not None:
+            raise ValueError("fs, timepts: only for an array of platform accelerations")
+        return ex.from_spec(excitation, duration_s=60.0 if t_end_s is None else t_end_s, seed=seed)
+    try:
+        import pandas as pd
+    except ImportError:  # pragma: no cover - pandas is a dependency
+        pd = None
+    if pd is not None and isinstance(excitation, pd.DataFrame):
+        if "platform_acceleration" not in excitation.columns:
+            raise ValueError(
+                "excitation: a DataFrame needs a 'platform_acceleration' column [m/s²] "
+                f"(has {', '.join(map(str, excitation.columns))})"
+            )
+        if timepts is None and fs is None:
+            timepts = (
+                excitation["time"].to_numpy()
+                if "time" in excitation.columns
+                else excitation.index.to_numpy()
+            )
+        excitation = excitation["platform_acceleration"].to_numpy()
+    try:
+        a = np.asarray(excitation, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(
+            "excitation: expected an Excitation (activeseat.excitation), a string such as 'EM3', "
+            "or platform accelerations [m/s²] as an array or DataFrame with fs= or timepts=; "
+            f"got {type(excitation).__name__}"
+        ) from None
+    if a.ndim != 1 or a.size < 2:
+        raise ValueError(
+            f"excitation: platform accelerations must be a 1-D array of >= 2 samples, "
+            f"got shape {a.shape}"
+        )
+    if timepts is None:
+        if fs is None:
+            raise ValueError("fs: required (or timepts) for an array of platform accelerations")
+        if not (math.isfinite(fs) and fs > 0):
+            raise ValueError(f"fs = {fs} (must be finite and > 0 Hz)")
+        timepts = np.arange(a.size) / float(fs)
+    elif fs is not None:
+        raise ValueError("fs, timepts: give one of them, not both")
+    t = np.asarray(timepts, dtype=float)
+    if t.shape != a.shape:
+        raise ValueError(f"timepts: {t.shape} samples for {a.shape} accelerations")
+    return ex.replay(t - t[0], a)
+
+
 def simulate(
     plant: PlantParams | _core.SeatPlant,
     excitation,
     controller: Controller | None = None,
     *,
+    fs: float | None = None,
+    timepts=None,
+    seed: int = 1,
     options: SimulationOptions | None = None,
     sample_time_s: float | None = None,
     t_end_s: float | None = None,
@@ -163,16 +222,55 @@ def simulate(
     substeps: int | None = None,
     delay_s: float | None = None,
 ) -> SimulationResult:
-    """Simulate ``plant`` (params or a SeatPlant) under ``excitation`` with ``controller``.
+    """Simulate the seat under a platform motion with a controller.
 
-    ``controller`` defaults to the passive (0 V) controller. Keywords override fields of
-    ``options`` (see the C++ SimulationOptions): ``integrator`` is "rk4" (fast, default) or
-    "cvode" (reference); ``delay_s`` sets a constant actuation delay (default: the plant's τ̄).
-    Bad configuration raises ValueError naming the field.
+    Parameters
+    ----------
+    plant : PlantParams or SeatPlant
+        The seat (``load_params("paper_nominal")``, ...).
+    excitation : Excitation, str, array or DataFrame
+        The platform motion: an :mod:`activeseat.excitation` object; a string of
+        :func:`activeseat.excitation.from_spec` ("EM3", "random:1.5", "road:C:10",
+        "shock:9.81", "replay:<rig log>"; ``t_end_s`` long, default 60 s, with ``seed``); or
+        recorded platform accelerations [m/s²], as ``control.forced_response`` takes ``U``: a
+        1-D array with ``fs`` [Hz] or ``timepts`` [s], or a DataFrame with a
+        ``platform_acceleration`` column (times from its ``time`` column or its index). Arrays
+        are replayed (:func:`activeseat.excitation.replay`: band-limited interpolation, tapered
+        ends).
+    controller : Controller, optional
+        Default: the passive (0 V) controller.
+    fs, timepts : optional
+        Sample rate [Hz] or sample times [s] of an array excitation.
+    seed : int, optional
+        Seed of a string excitation's random kinds.
+    options : SimulationOptions, optional
+        The C++ options; the keywords below override its fields (the object is not modified).
+    sample_time_s, t_end_s, integrator, substeps, delay_s : optional
+        ``integrator`` is "rk4" (fast, default) or "cvode" (reference); ``delay_s`` sets a
+        constant actuation delay (default: the plant's τ̄).
+
+    Returns
+    -------
+    SimulationResult
+        ``time``, the named signals, ``status``, ``to_pandas()``.
+
+    Bad configuration raises ValueError naming the field; an argument of the wrong kind raises
+    TypeError saying what is expected.
     """
     if isinstance(plant, PlantParams):
         plant = _core.SeatPlant(plant)
+    elif not isinstance(plant, _core.SeatPlant):
+        raise TypeError(
+            "plant: expected PlantParams (activeseat.load_params) or a SeatPlant, "
+            f"got {type(plant).__name__}"
+        )
     if controller is None:
         controller = PassiveController()
+    elif not isinstance(controller, _core.Controller):
+        raise TypeError(
+            "controller: expected a Controller (e.g. activeseat.AdaptiveWeightedController), "
+            f"got {type(controller).__name__}"
+        )
+    excitation = _excitation(excitation, fs, timepts, t_end_s, seed)
     opt = _options(options, sample_time_s, t_end_s, integrator, substeps, delay_s)
     return SimulationResult._from_core(_core.simulate(plant, excitation, controller, opt))

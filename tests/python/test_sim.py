@@ -259,3 +259,73 @@ def test_divergence_is_a_status():
     assert res.status == aseat.sim.SimulationStatus.diverged
     assert "deformation" in res.message
     assert len(res.time) == len(res.deformation) < 2501
+
+
+# ---- simulate's excitation argument (issue 15): strings, arrays, DataFrames, clear errors ----
+
+
+def test_simulate_takes_a_spec_string_an_array_and_a_dataframe():
+    import pandas as pd
+
+    from activeseat import excitation as ex
+
+    params = aseat.load_params("paper_nominal")
+    # A string is the excitation of excitation.from_spec, t_end_s long, with the given seed.
+    by_name = aseat.simulate(params, "EM3", t_end_s=4.0, seed=3)
+    direct = aseat.simulate(params, ex.iso7096("EM3", duration_s=4.0, seed=3), t_end_s=4.0)
+    assert np.array_equal(by_name.deformation, direct.deformation)
+    assert not np.array_equal(
+        by_name.deformation, aseat.simulate(params, "EM3", t_end_s=4.0, seed=4).deformation
+    )
+    # Sampled platform accelerations of a 2 Hz sine (as control.forced_response takes U): away
+    # from the replay's 0.5 s tapers and the start transient, the seat moves as under the
+    # analytic sine.
+    fs, f, amp = 200.0, 2.0, 1.0
+    t = np.arange(int(12.0 * fs)) / fs
+    sine = ex.sine(f, amp, duration_s=12.0)
+    a = sine.evaluate(t)[2]  # its platform acceleration, sampled
+    assert np.isclose(np.max(np.abs(a)), amp, rtol=1e-6)
+    ref = aseat.simulate(params, sine, t_end_s=11.0)
+    from_array = aseat.simulate(params, a, fs=fs, t_end_s=11.0)
+    sel = (ref.time > 6.0) & (ref.time < 10.0)
+    err = np.max(np.abs(from_array.deformation[sel] - ref.deformation[sel]))
+    assert err < 0.005 * np.max(np.abs(ref.deformation[sel])), err  # measured 0.10 %
+    # timepts and a DataFrame (time column or index) give the same run as fs.
+    same = aseat.simulate(params, a, timepts=t, t_end_s=11.0)
+    assert np.array_equal(same.deformation, from_array.deformation)
+    frame = pd.DataFrame({"time": t, "platform_acceleration": a})
+    assert np.array_equal(
+        aseat.simulate(params, frame, t_end_s=11.0).deformation, from_array.deformation
+    )
+    indexed = frame.set_index("time")
+    assert np.array_equal(
+        aseat.simulate(params, indexed, t_end_s=11.0).deformation, from_array.deformation
+    )
+
+
+def test_simulate_says_what_it_expects():
+    params = aseat.load_params("paper_nominal")
+    with pytest.raises(TypeError, match="expected an Excitation.*got object"):
+        aseat.simulate(params, object())
+    with pytest.raises(ValueError, match="fs: required"):
+        aseat.simulate(params, np.zeros(100))
+    with pytest.raises(ValueError, match=r"fs = -5"):
+        aseat.simulate(params, np.zeros(100), fs=-5.0)
+    with pytest.raises(ValueError, match="1-D array"):
+        aseat.simulate(params, np.zeros((10, 2)), fs=100.0)
+    with pytest.raises(ValueError, match="timepts"):
+        aseat.simulate(params, np.zeros(100), timepts=np.arange(50) * 0.01)
+    with pytest.raises(ValueError, match="EM12X.*must be one of EM1"):
+        aseat.simulate(params, "EM12x")
+    with pytest.raises(ValueError, match="'wobble:3' is not one of"):
+        aseat.simulate(params, "wobble:3")
+    with pytest.raises(ValueError, match="only for an array"):
+        aseat.simulate(params, "EM3", fs=100.0)
+    with pytest.raises(TypeError, match="controller: expected a Controller.*got str"):
+        aseat.simulate(params, "EM3", "default")
+    with pytest.raises(TypeError, match="plant: expected PlantParams"):
+        aseat.simulate("paper_nominal", "EM3")
+    import pandas as pd
+
+    with pytest.raises(ValueError, match="platform_acceleration"):
+        aseat.simulate(params, pd.DataFrame({"time": [0.0, 0.1], "a": [0.0, 1.0]}))

@@ -33,9 +33,7 @@ NUMERIC_AXES = {
 }
 #: Categorical axes.
 CATEGORICAL_AXES = {
-    "excitation": 'ISO 7096 "EM1"–"EM9", "road:<A-H>:<speed m/s>", "random:<rms m/s²>" '
-    '(0.5–10 Hz), "shock:<peak m/s²>" (half-sine, 0.1 s), "replay:<rig log .csv/.h5>" (its '
-    "platform_acceleration column, truncated to duration_s)",
+    "excitation": excitation.SPEC_GRAMMAR,
     "controller": '"passive", "default" (data/controllers/default.toml), "skyhook", or a '
     "controller file path",
     "plant": 'a shipped parameter set ("paper_nominal", "paper_perturbed", "passive_seat": the '
@@ -50,30 +48,7 @@ def make_excitation(name: str, duration_s: float, seed: int):
     (name, duration, seed): the excitations are immutable, so the runs of a batch that share one
     (every controller and plant of a paired study) share its record instead of regenerating it
     (or re-reading a replayed log)."""
-    kind, _, rest = name.partition(":")
-    if kind.upper().startswith("EM") and not rest:
-        return excitation.iso7096(kind.upper(), duration_s=duration_s, seed=seed)
-    if kind == "road":
-        cls, _, speed = rest.partition(":")
-        return excitation.iso8608_road(cls, float(speed), duration_s=duration_s, seed=seed)
-    if kind == "random":
-        return excitation.band_limited_random(
-            float(rest), 0.5, 10.0, duration_s=duration_s, seed=seed
-        )
-    if kind == "replay":
-        from activeseat import io
-
-        log = io.load_log(rest)
-        t, a = log.column("time"), log.column("platform_acceleration")
-        if t is None or a is None:
-            raise ValueError(f"replay log '{rest}' has no time and platform_acceleration columns")
-        sel = t <= t[0] + duration_s
-        return excitation.replay(t[sel] - t[0], a[sel])
-    if kind == "shock":
-        return excitation.half_sine_shock(
-            float(rest), pulse_duration_s=0.1, duration_s=min(duration_s, 5.0)
-        )
-    raise ValueError(f"excitation '{name}' is not one of {CATEGORICAL_AXES['excitation']}")
+    return excitation.from_spec(name, duration_s=duration_s, seed=seed)
 
 
 @lru_cache(maxsize=32)
