@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 
+#include <charconv>
 #include <cmath>
 #include <map>
 #include <set>
@@ -170,9 +171,14 @@ struct Writer {
     lines[s].push_back(std::string(k) + " = " + v);
   }
   void operator()(const char* s, const char* k, const double& v) {
-    char buf[64];
-    std::snprintf(buf, sizeof(buf), "%.17g", v);
-    std::string text(buf);
+    // The shortest text that reads back as the same double (9.81, not 9.8100000000000005), in
+    // Python's repr style: positional for 1e-4 <= |v| < 1e16 (200000.0), else scientific.
+    char buf[400];
+    const double mag = std::fabs(v);
+    const auto format = mag == 0.0 || (mag >= 1e-4 && mag < 1e16) ? std::chars_format::fixed
+                                                                  : std::chars_format::scientific;
+    const auto end = std::to_chars(buf, buf + sizeof(buf), v, format).ptr;
+    std::string text(buf, end);
     if (text.find_first_of(".eEn") == std::string::npos) text += ".0";
     if (std::isinf(v)) text = v > 0 ? "inf" : "-inf";
     if (std::isnan(v)) text = "nan";

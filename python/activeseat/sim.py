@@ -64,9 +64,11 @@ class SimulationResult:
     integrator: str = ""
     controller: str = ""
     excitation: str = ""
+    #: The recording period T_s·record_every of the options that made the run [s] (NaN: unknown).
+    record_period_s: float = math.nan
 
     @classmethod
-    def _from_core(cls, data) -> SimulationResult:
+    def _from_core(cls, data, options: SimulationOptions | None = None) -> SimulationResult:
         sig = np.asarray(data.signals)
         outputs = {name: sig[:, i].copy() for i, name in enumerate(SIGNAL_NAMES)}
         stats = {
@@ -86,6 +88,9 @@ class SimulationResult:
             integrator=data.integrator,
             controller=data.controller,
             excitation=data.excitation,
+            record_period_s=(
+                options.sample_time_s * options.record_every if options is not None else math.nan
+            ),
         )
 
     @property
@@ -95,7 +100,11 @@ class SimulationResult:
 
     @property
     def sample_rate_hz(self) -> float:
-        """Rate of the recorded samples [Hz]."""
+        """Rate of the recorded samples [Hz]: the configured 1/(T_s·record_every) (500.0, not
+        the 499.99999999999955 of the time differences); measured from ``time`` only for a
+        result made without options."""
+        if math.isfinite(self.record_period_s) and self.record_period_s > 0:
+            return 1.0 / self.record_period_s
         return 1.0 / float(np.median(np.diff(self.time)))
 
     def __getattr__(self, name: str) -> np.ndarray:
@@ -273,4 +282,4 @@ def simulate(
         )
     excitation = _excitation(excitation, fs, timepts, t_end_s, seed)
     opt = _options(options, sample_time_s, t_end_s, integrator, substeps, delay_s)
-    return SimulationResult._from_core(_core.simulate(plant, excitation, controller, opt))
+    return SimulationResult._from_core(_core.simulate(plant, excitation, controller, opt), opt)

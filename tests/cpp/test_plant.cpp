@@ -130,6 +130,30 @@ TEST(PlantParams, TomlRoundTrip) {
   EXPECT_TRUE(std::isinf(q.actuator.lowpass_hz));
 }
 
+// Written floats are the shortest text that reads back as the same double: 9.81, not
+// 9.8100000000000005, and every awkward value (a third, the smallest subnormal, 1e22, whole
+// numbers) survives the trip exactly.
+TEST(PlantParams, TomlFloatsAreShortestRoundTrip) {
+  PlantParams p;
+  p.driver_seat.m_d_kg = 9.81;
+  p.suspension.k_s_N_per_m = 4500.0;
+  p.friction.f_c_N = 1.0 / 3.0;
+  p.bouc_wen.beta_per_m = 5e-324;
+  p.bouc_wen.gamma_per_m = 1e22;
+  const std::string text = PlantParamsToToml(p);
+  EXPECT_NE(text.find("m_d_kg = 9.81\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("k_s_N_per_m = 4500.0\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("k_stop_N_per_m = 200000.0\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("gamma_per_m = 1e+22\n"), std::string::npos) << text;
+  EXPECT_EQ(text.find("00000000"), std::string::npos) << text;
+  const PlantParams q = ParsePlantParams(text);
+  EXPECT_EQ(q.driver_seat.m_d_kg, 9.81);
+  EXPECT_EQ(q.suspension.k_s_N_per_m, 4500.0);
+  EXPECT_EQ(q.friction.f_c_N, 1.0 / 3.0);
+  EXPECT_EQ(q.bouc_wen.beta_per_m, 5e-324);
+  EXPECT_EQ(q.bouc_wen.gamma_per_m, 1e22);
+}
+
 TEST(PlantParams, BadInputNamesTheField) {
   auto expect_field = [](PlantParams p, const std::string& field) {
     try {

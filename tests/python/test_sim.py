@@ -329,3 +329,15 @@ def test_simulate_says_what_it_expects():
 
     with pytest.raises(ValueError, match="platform_acceleration"):
         aseat.simulate(params, pd.DataFrame({"time": [0.0, 0.1], "a": [0.0, 1.0]}))
+
+
+def test_sample_rate_is_the_configured_rate():
+    params = aseat.load_params("paper_nominal")
+    r = aseat.simulate(params, "EM3", t_end_s=2.0)
+    assert r.sample_rate_hz == 500.0  # not 1/median(diff(time)) = 499.99999999999955
+    assert np.isclose(1.0 / np.median(np.diff(r.time)), 500.0, rtol=1e-12)
+    opt = aseat.SimulationOptions()
+    opt.record_every = 4
+    slow = aseat.simulate(params, "EM3", options=opt, sample_time_s=0.001, t_end_s=2.0)
+    assert slow.sample_rate_hz == 250.0
+    assert np.isclose(1.0 / np.median(np.diff(slow.time)), 250.0, rtol=1e-12)
