@@ -25,7 +25,7 @@ from activeseat.sim import simulate
 
 
 def _progress(total: int, enabled: bool):
-    from tqdm import tqdm
+    from tqdm.auto import tqdm
 
     return tqdm(total=total, desc="activeseat demo", unit="run", disable=not enabled, leave=False)
 

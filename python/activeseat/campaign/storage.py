@@ -114,7 +114,7 @@ def run_study(
     ex = executor if isinstance(executor, Executor) else make_executor(executor, address, workers)
     bar = None
     if progress:
-        from tqdm import tqdm
+        from tqdm.auto import tqdm
 
         bar = tqdm(total=len(runs), initial=len(done), desc=study.name, unit="run")
     rows: list[dict] = []

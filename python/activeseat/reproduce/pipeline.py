@@ -467,6 +467,6 @@ def _level_json(lv) -> dict | None:
 def _progress_bar(total: int, enabled: bool):
     if not enabled:
         return None
-    from tqdm import tqdm
+    from tqdm.auto import tqdm
 
     return tqdm(total=total, desc="activeseat reproduce", unit="stage", leave=False)
