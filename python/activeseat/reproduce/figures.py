@@ -8,7 +8,7 @@ files to the output folder.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -63,6 +63,8 @@ class FigureData:
     runs: dict[str, RandomRun]
     pert_curves: dict[str, TransmissibilityCurve]
     shock_runs: dict[str, tuple]
+    #: {"class": "EM3", "runs": {label: RandomRun}} of the first ISO 7096 class (PSD figure).
+    em_runs: dict = field(default_factory=dict)
 
 
 def plots(out: Path, data: FigureData) -> list[str]:
@@ -81,6 +83,24 @@ def plots(out: Path, data: FigureData) -> list[str]:
         plt.close(fig)
         files.append(name)
     return files
+
+
+def _log_hz(ax):
+    """Labels a log-frequency axis at 0.5, 1, 2, 5, 10, ... Hz (plain numbers, not 10⁰)."""
+    from matplotlib.ticker import FixedLocator, NullFormatter, ScalarFormatter
+
+    lo, hi = ax.get_xlim()
+    ticks = [m * 10.0**e for e in range(-2, 4) for m in (1, 2, 5) if lo <= m * 10.0**e <= hi]
+    ax.xaxis.set_major_locator(FixedLocator(ticks))
+    fmt = ScalarFormatter()
+    fmt.set_scientific(False)
+    ax.xaxis.set_major_formatter(fmt)
+    ax.xaxis.set_minor_formatter(NullFormatter())
+
+
+def _legend_outside(ax, **kw):
+    """A legend to the right of the axes, where it covers no data."""
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, **kw)
 
 
 def _shade(ax):
@@ -122,6 +142,7 @@ def _transmissibility(plt, d: FigureData):
     a2.legend(fontsize=8)
     for a in (a1, a2):
         a.grid(True, which="both", alpha=0.3)
+    _log_hz(a2)
     return fig
 
 
@@ -129,7 +150,7 @@ def _vertices(plt, d: FigureData):
     """The active seat at every vertex of the (m_d, k_s, c_s) box."""
     curves, vertex_curves, worst = d.curves, d.vertex_curves, d.worst
     shade = _shade
-    fig, ax = plt.subplots(figsize=(7.5, 4.5))
+    fig, ax = plt.subplots(figsize=(10, 4.5))
     shade(ax)
     for c in vertex_curves:
         ax.semilogx(c.frequency, c.magnitude, color="C0", lw=0.7, alpha=0.5)
@@ -147,7 +168,8 @@ def _vertices(plt, d: FigureData):
     ax.set_ylabel("transmissibility [-]")
     ax.set_title("Active seat over the vertices of the parameter box")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7)
+    _legend_outside(ax, fontsize=7)
+    _log_hz(ax)
     return fig
 
 
@@ -210,6 +232,7 @@ def _robustness(plt, d: FigureData):
     ax.set_title("Robustness: m_d = 52 kg, k_s = 5400 N/m, c_s = 554 N·s/m")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
+    _log_hz(ax)
     return fig
 
 
@@ -253,7 +276,7 @@ def _iso7096(plt, d: FigureData):
     ax.set_xticks(np.arange(len(em)) + width * (len(labels) - 1) / 2, list(em))
     ax.axhline(1.0, color="0.5", lw=0.8)
     ax.set_ylabel("SEAT = a_w,seat / a_w,platform (Wk) [-]")
-    ax.set_title("ISO 7096 input spectra")
+    ax.set_title("SEAT factor (ISO 10326-1, W_k) of each seat under the ISO 7096 input classes")
     ax.grid(True, axis="y", alpha=0.3)
     ax.legend(fontsize=7)
     return fig
@@ -285,7 +308,7 @@ def _delay_sweep(plt, d: FigureData):
     results = d.results
     d = results["delay_sweep"]
     tau = np.array([r["tau_s"] for r in d["rows"]]) * 1e3
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
     rmin = [_min_or_nan(r["reduction_vs_seat_percent"]) for r in d["rows"]]
     a1.plot(tau, rmin, "o-", color="C0", label="simulated min R over the band, vs " + SEAT)
     cert = [r["certified"] for r in d["rows"]]
@@ -313,8 +336,54 @@ def _delay_sweep(plt, d: FigureData):
     for a in (a1, a2):
         a.axvline(1e3 * d["design_tau_bar_s"], color="0.5", ls=":", label="design τ̄")
         a.grid(True, alpha=0.3)
-        a.legend(fontsize=7)
+        _legend_outside(a, fontsize=7)
     a1.set_title("Delay sweep: where certification and performance end")
+    return fig
+
+
+def _welch(x, fs: float):
+    from scipy.signal import welch
+
+    return welch(np.asarray(x), fs=fs, nperseg=int(min(len(x), 16 * fs)))
+
+
+def _psd(plt, d: FigureData):
+    """Input and seat spectra: the random and ISO 7096 platform inputs against their target
+    PSDs, and the driver's acceleration on each seat."""
+    from activeseat import excitation
+
+    panels = [("random", d.runs, None)]
+    if d.em_runs:
+        panels.append((d.em_runs["class"], d.em_runs["runs"], d.em_runs["class"]))
+    fig, axes = plt.subplots(len(panels), 1, figsize=(10, 3.6 * len(panels)), squeeze=False)
+    for ax, (name, runs, em_class) in zip(axes[:, 0], panels, strict=True):
+        first = next(iter(runs.values())).result
+        fs = first.sample_rate_hz
+        f, p = _welch(first.platform_acceleration, fs)
+        ax.loglog(f[1:], p[1:], color="0.4", lw=1.0, label="platform (simulated input)")
+        if em_class is None:
+            level = DEFAULT_ACCELERATION_M_PER_S2**2 / (10.0 - 0.5)
+            ax.loglog([0.5, 10.0], [level, level], "k--", lw=1.0, label="target (flat, 0.5–10 Hz)")
+        else:
+            fb = f[(f >= 0.3) & (f <= 20.0)]
+            ax.loglog(
+                fb,
+                excitation.iso7096_target_psd(em_class, fb),
+                "k--",
+                lw=1.0,
+                label=f"target ({em_class}, ISO 7096)",
+            )
+        for k, r in runs.items():
+            f, p = _welch(r.result.driver_acceleration, fs)
+            ax.loglog(f[1:], p[1:], color=STYLES.get(k), lw=0.8, label=f"driver, {k}")
+        ax.set_xlim(0.3, 30.0)
+        ax.set_ylim(bottom=1e-7)
+        ax.set_xlabel("frequency [Hz]")
+        ax.set_ylabel("PSD of acceleration [(m/s²)²/Hz]")
+        ax.set_title(f"{name}: platform input against its target, and the driver on each seat")
+        ax.grid(True, which="both", alpha=0.3)
+        _legend_outside(ax, fontsize=7)
+        _log_hz(ax)
     return fig
 
 
@@ -327,4 +396,5 @@ _FIGURES = (
     ("iso7096.png", _iso7096),
     ("shock.png", _shock),
     ("delay_sweep.png", _delay_sweep),
+    ("psd.png", _psd),
 )

@@ -108,7 +108,7 @@ def run_reproduce(
         scen2, runs, rnd = _random_input(ctx)
         robustness, pert_curves = _robustness(ctx, rnd, curves)
         level_rows = _input_levels(ctx)
-        em = _iso7096(ctx)
+        em, em_runs = _iso7096(ctx)
         stroke, study = _stroke_safety(ctx, curves)
         shock, shock_runs = _shock(ctx)
         delays = delay_sweep(
@@ -133,7 +133,9 @@ def run_reproduce(
             "timing_s": {"design": designs.t_design},
         }
         results["headline"] = headline(results)
-        data = FigureData(results, curves, vertex_curves, worst, runs, pert_curves, shock_runs)
+        data = FigureData(
+            results, curves, vertex_curves, worst, runs, pert_curves, shock_runs, em_runs
+        )
         figures = plots(out, data)
         figures.append(stroke_report.pareto_figure(study, out))
         tick("figures")
@@ -354,10 +356,11 @@ def _input_levels(ctx: _Context) -> list[dict]:
     return level_rows
 
 
-def _iso7096(ctx: _Context) -> dict:
-    """Beyond the paper 2: ISO 7096 EM classes."""
+def _iso7096(ctx: _Context) -> tuple[dict, dict]:
+    """Beyond the paper 2: ISO 7096 EM classes. Returns the results and the runs of the first
+    class (for the PSD figure)."""
     settings = ctx.settings
-    em = {}
+    em, first = {}, {}
     for cls in settings.em_classes:
         exc = excitation.iso7096(cls, duration_s=settings.em_duration_s, seed=settings.seed)
         t_end = exc.duration_s + REST_S
@@ -369,8 +372,10 @@ def _iso7096(ctx: _Context) -> dict:
             "excitation": exc.name,
             "runs": {k: r.metrics for k, r in em_runs.items()},
         }
+        if not first:
+            first = {"class": cls, "runs": em_runs}
     ctx.tick("EM classes")
-    return em
+    return em, first
 
 
 def _stroke_safety(ctx: _Context, curves: dict):

@@ -291,6 +291,11 @@ def _report_beyond(results: dict) -> list[str]:
     lines += [
         "![iso7096](iso7096.png)",
         "",
+        "Spectra of the random input and of the first EM class against their targets, with the"
+        " driver's acceleration on each seat:",
+        "",
+        "![psd](psd.png)",
+        "",
     ]
     return lines
 
