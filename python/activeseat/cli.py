@@ -77,7 +77,7 @@ def _cmd_campaign(args: argparse.Namespace) -> int:
     )
     print(campaign.summarize(result))
     files = campaign.write_summary(result, out)
-    print(f"\nresults: {out}/part-*.parquet (activeseat.campaign.load_results); ", end="")
+    print(f"\nresults: {out}/parts/ (activeseat.campaign.load_results); ", end="")
     print(", ".join(str(f) for f in files))
     return 0
 

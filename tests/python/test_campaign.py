@@ -90,7 +90,7 @@ def test_resume_after_interruption(tmp_path, serial):
     out = tmp_path / "study"
     first = campaign.run_study(STUDY, out, executor="serial", progress=False, max_batches=2)
     assert first.ran == 4 and first.skipped == 0
-    assert len(list(out.glob("part-*.parquet"))) == 2
+    assert len(list((out / "parts").glob("part-*.parquet"))) == 2
     second = campaign.run_study(STUDY, out, executor="local", workers=2, progress=False)
     assert second.skipped == 4 and second.ran == len(serial.results) - 4
     pd.testing.assert_frame_equal(
@@ -98,6 +98,26 @@ def test_resume_after_interruption(tmp_path, serial):
     )
     df, study = campaign.load_results(out)
     assert study["name"] == "small" and len(df) == len(serial.results)
+    # The parts folder is one Parquet dataset: pandas reads it whole (temporary files hidden).
+    loaded = campaign.load_results(out)
+    assert loaded.study == study
+    direct = pd.read_parquet(out / "parts").sort_values("run_id").reset_index(drop=True)
+    pd.testing.assert_frame_equal(_numbers(direct), _numbers(loaded.frame), check_exact=True)
+
+
+def test_a_folder_from_before_parts_resumes(tmp_path, serial):
+    """Parts at the top level of the folder (written before parts/ existed) are read, and a
+    resumed study adds its parts in parts/ without redoing them."""
+    out = tmp_path / "old"
+    campaign.run_study(STUDY, out, executor="serial", progress=False, max_batches=1)
+    for p in (out / "parts").glob("part-*.parquet"):
+        p.rename(out / p.name)
+    (out / "parts").rmdir()
+    again = campaign.run_study(STUDY, out, executor="serial", progress=False)
+    assert again.skipped == 2 and again.ran == len(serial.results) - 2
+    pd.testing.assert_frame_equal(
+        _numbers(again.results), _numbers(serial.results), check_exact=True
+    )
     third = campaign.run_study(STUDY, out, executor="serial", progress=False)
     assert third.ran == 0 and third.skipped == len(serial.results)
     other = {**STUDY, "study": {**STUDY["study"], "name": "other"}}

@@ -45,7 +45,7 @@ from activeseat.campaign.report import (
     write_summary,
 )
 from activeseat.campaign.runs import ENGINES, REST_S, run_batch, simulate_run
-from activeseat.campaign.storage import CampaignResult, load_results, run_study
+from activeseat.campaign.storage import CampaignResult, CampaignResults, load_results, run_study
 from activeseat.campaign.study import (
     DEFAULT_SUBSTEPS,
     EU_ACTION_VALUE_M_PER_S2,
@@ -78,6 +78,7 @@ __all__ = [
     "comfort_fraction",
     "expand",
     "load_results",
+    "CampaignResults",
     "load_study",
     "make_controller",
     "make_excitation",

@@ -69,7 +69,8 @@ def summarize(result: CampaignResult) -> str:
 
 def write_summary(result: CampaignResult, out: str | Path, metric: str = "seat") -> list[Path]:
     """Write ``summary.md`` (comfort fraction per controller and input, worst cases) and
-    ``<metric>_ecdf.png`` (distribution per controller) to ``out``; return the paths."""
+    ``<metric>_ecdf.png`` (distribution per controller, one panel per excitation) to ``out``;
+    return the paths."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -102,12 +103,20 @@ def write_summary(result: CampaignResult, out: str | Path, metric: str = "seat")
     ]
     paths.append(out / "summary.md")
     paths[-1].write_text("\n".join(text))
-    fig, ax = plt.subplots(figsize=(7, 4))
-    plot_distributions(df, metric, by=by[0], ax=ax)
-    if metric in result.study.targets:
-        ax.axvline(result.study.targets[metric], color="k", ls="--", lw=0.8, label="target")
-        ax.legend()
-    ax.set_title(f"{result.study.name}: {metric} over {len(df)} runs")
+    # One panel per excitation (each input is its own population), sharing the metric axis.
+    groups = list(df.groupby("excitation")) if "excitation" in df else [("all inputs", df)]
+    fig, axes = plt.subplots(
+        len(groups), 1, figsize=(7, 2.8 * len(groups) + 0.6), sharex=True, squeeze=False
+    )
+    for ax, (excitation, g) in zip(axes[:, 0], groups, strict=True):
+        plot_distributions(g, metric, by=by[0], ax=ax)
+        if metric in result.study.targets:
+            ax.axvline(result.study.targets[metric], color="k", ls="--", lw=0.8, label="target")
+            ax.legend(fontsize=8)
+        ax.set_title(f"{excitation}: {len(g)} runs")
+        ax.set_xlabel("")
+    axes[-1, 0].set_xlabel(metric)
+    fig.suptitle(f"{result.study.name}: {metric} over {len(df)} runs, by input")
     fig.tight_layout()
     paths.append(out / f"{metric}_ecdf.png")
     fig.savefig(paths[-1], dpi=110)

@@ -1,7 +1,8 @@
 """Storage and the study loop: Parquet parts, their metadata, loading and resuming.
 
 Results are a tidy pandas DataFrame, one row per run, written batch by batch as Parquet parts in
-the output folder with the study and the versions in the file metadata (a part is written to a
+the ``parts/`` folder of the output folder (so ``pandas.read_parquet(out / "parts")`` reads them
+all) with the study and the versions in the file metadata (a part is written to a hidden
 temporary name and renamed, so it is whole or absent). :func:`run_study` runs a study on an
 executor; started again on the same folder it skips the runs already there (resume after
 interruption) and refuses a folder holding another study.
@@ -13,7 +14,7 @@ import json
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -38,31 +39,62 @@ def _metadata(study: Study) -> dict[bytes, bytes]:
     }
 
 
+#: The folder of the Parquet parts inside a campaign's output folder.
+PARTS = "parts"
+
+
+def _part_files(out: Path) -> list[Path]:
+    """The parts of ``out``: ``parts/part-*.parquet``, then those of a folder written before the
+    parts moved to ``parts/`` (its top level)."""
+    return sorted((out / PARTS).glob("part-*.parquet")) + sorted(out.glob("part-*.parquet"))
+
+
 def _write_part(out: Path, study: Study, rows: list[dict], index: int) -> None:
     import pandas as pd
     import pyarrow as pa
     import pyarrow.parquet as pq
 
+    folder = out / PARTS
+    folder.mkdir(exist_ok=True)
     table = pa.Table.from_pandas(pd.DataFrame(rows), preserve_index=False)
     table = table.replace_schema_metadata({**(table.schema.metadata or {}), **_metadata(study)})
-    tmp = out / f".part-{index:06d}.parquet.tmp"
+    tmp = folder / f".part-{index:06d}.parquet.tmp"  # hidden: dataset readers skip it
     pq.write_table(table, tmp)
-    tmp.rename(out / f"part-{index:06d}.parquet")  # atomic: a part is whole or absent
+    tmp.rename(folder / f"part-{index:06d}.parquet")  # atomic: a part is whole or absent
 
 
-def load_results(out: str | Path):
-    """The results in ``out`` as a DataFrame (sorted by run_id) and the study they belong to."""
+class CampaignResults(NamedTuple):
+    """The results stored in a campaign folder (:func:`load_results`); unpacks as
+    ``frame, study``."""
+
+    frame: Any  #: pandas DataFrame, one row per run, sorted by run_id (empty if none)
+    study: dict | None  #: the study the results belong to (None if the folder has none)
+
+
+def load_results(out: str | Path) -> CampaignResults:
+    """The results stored in a campaign folder.
+
+    Parameters
+    ----------
+    out : str or Path
+        The folder given to :func:`run_study`.
+
+    Returns
+    -------
+    CampaignResults
+        ``.frame`` (a DataFrame sorted by run_id) and ``.study`` (a dict).
+    """
     import pandas as pd
     import pyarrow.parquet as pq
 
     out = Path(out)
-    parts = sorted(out.glob("part-*.parquet"))
+    parts = _part_files(out)
     if not parts:
-        return pd.DataFrame(), None
+        return CampaignResults(pd.DataFrame(), None)
     meta = pq.read_schema(parts[0]).metadata or {}
     study = json.loads(meta[b"activeseat.study"]) if b"activeseat.study" in meta else None
     df = pd.concat([pd.read_parquet(p) for p in parts], ignore_index=True)
-    return df.sort_values("run_id", kind="stable").reset_index(drop=True), study
+    return CampaignResults(df.sort_values("run_id", kind="stable").reset_index(drop=True), study)
 
 
 @dataclass
@@ -110,7 +142,7 @@ def run_study(
     batches = [todo[i : i + study.batch_size] for i in range(0, len(todo), study.batch_size)]
     if max_batches is not None:
         batches = batches[:max_batches]
-    first_part = len(list(out_path.glob("part-*.parquet"))) if out_path is not None else 0
+    first_part = len(_part_files(out_path)) if out_path is not None else 0
     ex = executor if isinstance(executor, Executor) else make_executor(executor, address, workers)
     bar = None
     if progress:
