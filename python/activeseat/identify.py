@@ -235,7 +235,14 @@ def fit_component(
     Logs that record the suspension height instead of the deformation use ``h0_m`` (or their
     metadata's ``h0_m``), see :func:`component_deformation`. ``std_errors`` is "classic"
     (σ̂²·(JᵀJ)⁻¹) or "sandwich" (Newey–West, lag ``hac_lag``, 0 = automatic; honest for
-    autocorrelated residuals). Bad input raises ValueError naming the log field.
+    autocorrelated residuals).
+
+    Returns
+    -------
+    FitResult
+        ``status``, the fitted ``values`` with standard errors, residual statistics and
+        warnings; :func:`to_plant_params` writes a converged fit into PlantParams. Bad input raises
+        ValueError naming the log field.
     """
     records = [component_record(log, h0_m) for log in _as_logs(logs)]
     val = [component_record(log, h0_m) for log in _as_logs(validation)]

@@ -37,10 +37,20 @@ def data_dir() -> Path:
 
 
 def load_params(name_or_path: str | Path) -> PlantParams:
-    """Load a shipped set by name (see ``SHIPPED``) or a params TOML file by path.
+    """Load plant parameters.
 
-    Raises FileNotFoundError for a name that is neither a shipped set nor an existing file,
-    ValueError naming the file and field on a bad file or value.
+    Parameters
+    ----------
+    name_or_path : str or Path
+        A shipped set (``SHIPPED``: "paper_nominal", "paper_perturbed", "passive_seat") or a
+        params TOML file.
+
+    Returns
+    -------
+    PlantParams
+        Raises FileNotFoundError for a name that is neither a shipped set nor an existing
+        file, IsADirectoryError for a folder, ValueError naming the file and field on a bad
+        file or value.
     """
     text = str(name_or_path)
     if text in SHIPPED:

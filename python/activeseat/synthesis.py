@@ -156,10 +156,28 @@ def level3_check(K, plant: PlantParams, spec: DesignSpec, level1, level2, tau_gr
 def certify(
     K, params="paper_nominal", spec: DesignSpec | None = None, *, full_box=True, posterior=True
 ) -> Certification:
-    """Certify the gain ``K`` (physical units [V/m, V·s/m, V·s²/m, V/m]; shape (4,), or (2, 4)
-    for the scheduled law's [K, K_stroke]) for the weights of ``spec`` (default
-    ``default_spec(params)``): level 1, level 2 (if ``full_box``) and the level-3 a posteriori
-    checks (if ``posterior``)."""
+    """Certify a state-feedback gain: the levels it reaches, never more than was proven.
+
+    Parameters
+    ----------
+    K : array_like
+        The gain in physical units [V/m, V·s/m, V·s²/m, V/m], shape (4,); or (2, 4) for the
+        scheduled law's [K, K_stroke].
+    params : PlantParams, str or Path, optional
+        The plant (a shipped name or a params TOML path).
+    spec : DesignSpec, optional
+        The weights and boxes (default ``default_spec(params)``).
+    full_box : bool, optional
+        Also try level 2 (Theorem 1 over the full parameter box).
+    posterior : bool, optional
+        Also run the level-3 a posteriori checks (exact delay, every vertex).
+
+    Returns
+    -------
+    Certification
+        ``level1``, ``level2``, ``posterior`` and ``levels`` (the levels reached). A failed
+        level is a status, not an exception; bad input raises ValueError naming the field.
+    """
     plant = _plant(params)
     spec = spec if spec is not None else default_spec(plant)
     Kv = _gain_vertices(K)
@@ -178,12 +196,29 @@ def synthesize(
     posterior: bool = True,
     progress: bool = True,
 ) -> Design:
-    """Design the controller for ``params`` (a PlantParams or a shipped name / TOML path):
-    the C++ ``design_controller`` (γ_min, second pass, levels 1–2) and the level-3 checks.
+    """Design the controller for a plant: γ_min, the second pass, certification levels 1–2
+    (the C++ ``design_controller``) and the level-3 checks.
 
-    ``spec`` defaults to ``default_spec(params)`` and ``options`` to ``DesignOptions()`` (isolation
-    mode, δ = 1, second-pass ε = 1). An infeasible design is a status (``Design.ok`` is False),
-    never an exception; invalid input raises ``ValueError`` naming the field."""
+    Parameters
+    ----------
+    params : PlantParams, str or Path, optional
+        The plant (a shipped name or a params TOML path).
+    spec : DesignSpec, optional
+        Weights, boxes and limits (default ``default_spec(params)``).
+    options : DesignOptions, optional
+        Default ``DesignOptions()``: isolation mode, δ = 1, second-pass ε = 1.
+    posterior : bool, optional
+        Run the level-3 a posteriori checks.
+    progress : bool, optional
+        Show a progress bar (``tqdm.auto``).
+
+    Returns
+    -------
+    Design
+        ``ok``, ``K``, the C++ ``design`` and the ``certification``. An infeasible design is
+        a status (``Design.ok`` is False), never an exception; invalid input raises
+        ``ValueError`` naming the field.
+    """
     plant = _plant(params)
     spec = spec if spec is not None else default_spec(plant)
     options = options if options is not None else DesignOptions()

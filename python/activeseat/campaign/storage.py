@@ -120,9 +120,30 @@ def run_study(
     progress: bool = True,
     max_batches: int | None = None,
 ) -> CampaignResult:
-    """Run (or resume) a study. With ``out``, finished batches are written there as Parquet
-    parts and runs already present are skipped; a folder holding another study is refused.
-    ``max_batches`` stops after that many batches (an interruption, for tests)."""
+    """Run (or resume) a robustness study.
+
+    Parameters
+    ----------
+    study : Study, dict, str or Path
+        The study, or its TOML file.
+    out : str or Path, optional
+        Folder for the results: finished batches are written to ``out/parts/`` as Parquet
+        parts, runs already there are skipped (resume); a folder holding another study is
+        refused (StudyError, a ValueError).
+    executor : str or Executor, optional
+        "serial", "threads", "local" (process pool), "dask" or "ray".
+    address, workers : optional
+        The Dask/Ray scheduler address; the number of local workers.
+    progress : bool, optional
+        Show a progress bar (``tqdm.auto``).
+    max_batches : int, optional
+        Stop after that many batches (an interruption, for tests).
+
+    Returns
+    -------
+    CampaignResult
+        ``results`` (one row per run), ``study``, ``ran``, ``skipped``, ``wall_s``.
+    """
     study = study if isinstance(study, Study) else load_study(study)
     validate_study(study)
     runs = expand(study)

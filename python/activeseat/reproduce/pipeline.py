@@ -79,8 +79,28 @@ def run_reproduce(
     progress: bool = True,
     settings: ReproduceSettings | None = None,
 ) -> dict:
-    """Run the whole evaluation; write figures, ``report.md`` and ``results.json`` to ``out_dir``
-    and return the results (the content of ``results.json``)."""
+    """Run the paper's evaluation and the extra scenarios, and write the report.
+
+    Parameters
+    ----------
+    out_dir : str or Path, optional
+        Where ``report.md``, ``results.json``, the figures and ``controller.toml`` go.
+    controller : str or Path, optional
+        A controller file to evaluate (default: the shipped design for ``params``).
+    params : str or Path, optional
+        The nominal plant (a shipped name or a params TOML path).
+    quick : bool, optional
+        Shorter records and fewer points (``ReproduceSettings.quick()``), about 1 min.
+    progress : bool, optional
+        Show a progress bar (``tqdm.auto``).
+    settings : ReproduceSettings, optional
+        Every length, level and grid of the run (overrides ``quick``).
+
+    Returns
+    -------
+    dict
+        The content of ``results.json`` (``headline`` first in the report).
+    """
     t_start = time.perf_counter()
     settings = settings or (ReproduceSettings.quick() if quick else ReproduceSettings())
     out = Path(out_dir)
