@@ -271,6 +271,92 @@ def closed_loop_transmissibility(K, system, f_hz, tau_s: float = 0.0) -> np.ndar
     return np.asarray(out)
 
 
+#: State, disturbance and output names of the augmented system (eqs. 10–11, math.md §2.5).
+AUGMENTED_STATES = ("deformation", "deformation_rate", "virtual_x3", "virtual_x4")
+AUGMENTED_DISTURBANCES = ("platform_acceleration", "lumped_disturbance")
+
+
+def _control():
+    try:
+        import control
+    except ImportError as exc:  # pragma: no cover - exercised only without the extra
+        raise ImportError("this needs python-control: pip install activeseat[control]") from exc
+    return control
+
+
+def augmented_statespace(system):
+    """The augmented design plant as a ``control.StateSpace`` with named signals.
+
+    Parameters
+    ----------
+    system : AugmentedSystem
+        ``make_augmented_system(spec, point)`` or a ``Vertex.system``.
+
+    Returns
+    -------
+    control.StateSpace
+        States ``AUGMENTED_STATES``; inputs ``command`` [V] then ``AUGMENTED_DISTURBANCES``
+        (ẍ_b [m/s²], f_d [N]); outputs the performance outputs ``z1``, ``z2`` (and ``z_u`` when
+        the spec weighs the effort) and the stroke ``deformation`` (C_x). No delay: the
+        delay-exact numerics are ``delay_hinf_norm`` and ``closed_loop_transmissibility``.
+    """
+    control = _control()
+    A = np.asarray(system.A)
+    B = np.hstack([np.asarray(system.B).reshape(4, 1), np.asarray(system.E)])
+    C = np.vstack([np.asarray(system.C), np.asarray(system.C_x).reshape(1, 4)])
+    nz = C.shape[0] - 1
+    D = np.zeros((nz + 1, 3))
+    D[:nz, 0] = np.asarray(system.D).ravel()
+    D[:nz, 1:] = np.asarray(system.F).reshape(nz, 2)
+    outputs = ["z1", "z2", "z_u"][:nz] + ["deformation"]
+    return control.ss(
+        A,
+        B,
+        C,
+        D,
+        states=list(AUGMENTED_STATES),
+        inputs=["command", *AUGMENTED_DISTURBANCES],
+        outputs=outputs,
+        name="seat_augmented",
+    )
+
+
+def closed_loop_statespace(K, system):
+    """The delay-free closed loop u = K x of the augmented plant, with named signals.
+
+    Parameters
+    ----------
+    K : array_like
+        The state-feedback gain, shape (4,) [V/m, V·s/m, V·s²/m, V/m].
+    system : AugmentedSystem
+        As for :func:`augmented_statespace`.
+
+    Returns
+    -------
+    control.StateSpace
+        Inputs ``AUGMENTED_DISTURBANCES``; outputs the performance outputs, ``deformation``,
+        ``command`` [V] and ``seat_acceleration`` (ẍ_s = ẍ_b + ẍ, the absolute acceleration
+        [m/s²] whose ratio to ẍ_b is the transmissibility).
+    """
+    control = _control()
+    plant = augmented_statespace(system)
+    K = np.asarray(K, dtype=float).reshape(1, 4)
+    A = plant.A + plant.B[:, :1] @ K
+    Bw = plant.B[:, 1:]
+    C = np.vstack([plant.C + plant.D[:, :1] @ K, K, A[1:2, :]])
+    D = np.vstack([plant.D[:, 1:], np.zeros((1, 2)), Bw[1:2, :] + np.array([[1.0, 0.0]])])
+    return control.ss(
+        A,
+        Bw,
+        C,
+        D,
+        states=list(AUGMENTED_STATES),
+        inputs=list(AUGMENTED_DISTURBANCES),
+        outputs=[*plant.output_labels, "command", "seat_acceleration"],
+        name="seat_closed_loop",
+    )
+
+
 def friction_compensation_V(params, f_c_N: float | None = None) -> float:
     """Amplitude f̂_c/k_u(h0) [V] of the runtime's Coulomb-friction feed-forward for ``params``
     (``f_c_N`` defaults to the plant's ``friction.f_c_N``; 0 disables it). The feed-forward is
