@@ -40,3 +40,30 @@ def test_notebook_executes(path, tmp_path):
         if o.get("output_type") == "error"
     ]
     assert not errors
+
+
+@pytest.mark.parametrize("path", sorted((ROOT / "notebooks").glob("*.ipynb")), ids=lambda p: p.name)
+def test_stored_notebook_shows_its_outputs(path):
+    """The repository shows each notebook as run (tools/execute_notebooks.py): every code cell
+    executed in order, no errors, figures stored where the notebook plots, no progress bars or
+    raw wall-clock durations."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("nbtool", ROOT / "tools" / "execute_notebooks.py")
+    nbtool = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(nbtool)
+    WALL_TIME = nbtool.WALL_TIME
+
+    nb = nbformat.read(path, as_version=4)
+    code = [c for c in nb.cells if c.cell_type == "code"]
+    assert [c.execution_count for c in code] == list(range(1, len(code) + 1))
+    outputs = [o for c in code for o in c.outputs]
+    assert outputs, "stored without outputs: run tools/execute_notebooks.py"
+    assert not [o for o in outputs if o.get("output_type") == "error"]
+    assert not [o for o in outputs if o.get("name") == "stderr"]
+    plots = any("plt." in c.source or ".plot(" in c.source for c in code)
+    images = [o for o in outputs if "image/png" in o.get("data", {})]
+    assert bool(images) == plots
+    for o in outputs:
+        text = o.get("text", "") + "".join(o.get("data", {}).get("text/plain", ""))
+        assert not WALL_TIME.search(text.replace("… s", "")), text
