@@ -113,8 +113,8 @@ struct ControllerProvenance {
 
 /// Summary of the DesignController run (ControllerDesign without the certificates' matrices).
 struct ControllerDesignSummary {
-  std::string status = "not_run";  ///< SynthesisStatusName of ControllerDesign::status
-  std::string message;
+  std::string status = "not_run";              ///< SynthesisStatusName of ControllerDesign::status
+  std::string message;                         ///< ControllerDesign::message
   DesignOptions options;                       ///< the options of the run (mode, δ, target, ...)
   double gamma_min = std::nan("");             ///< γ_min of pass 1 [-]
   double gamma_min_epsilon = std::nan("");     ///< ε at γ_min [-]
@@ -128,8 +128,8 @@ struct ControllerDesignSummary {
 
 /// One Theorem 1 certification level (CertificationResult without the matrices).
 struct CertificationLevelSummary {
-  std::string status = "not_run";  ///< SynthesisStatusName; "feasible" = certified
-  std::string message;
+  std::string status = "not_run";   ///< SynthesisStatusName; "feasible" = certified
+  std::string message;              ///< why the level has its status
   double gamma = std::nan("");      ///< certified (or tested) γ [-]
   double tau_bar_s = std::nan("");  ///< τ̄ of the certificate [s]
   int vertex_count = 0;             ///< vertices of the certified box
@@ -138,23 +138,23 @@ struct CertificationLevelSummary {
 
 /// Level 3 of the certification: the a posteriori checks (PosteriorCheckResult summary).
 struct PosteriorSummary {
-  std::string status = "not_run";  ///< PosteriorStatusName
-  std::string message;
-  int vertex_count = 0;
-  int covered_count = 0;
-  int tau_grid_points = 0;
-  bool all_stable = false;
-  bool hinf_within_gamma = false;
-  bool within_limits = false;
-  bool all_converged = false;
+  std::string status = "not_run";          ///< PosteriorStatusName
+  std::string message;                     ///< PosteriorCheckResult::message
+  int vertex_count = 0;                    ///< vertices checked
+  int covered_count = 0;                   ///< vertices covered by the certificate
+  int tau_grid_points = 0;                 ///< delays of the τ grid
+  bool all_stable = false;                 ///< every vertex stable on the τ grid
+  bool hinf_within_gamma = false;          ///< ‖T_zw̃‖∞ ≤ γ at every covered vertex
+  bool within_limits = false;              ///< every vertex within u_max and x_max
+  bool all_converged = false;              ///< every root and peak computation converged
   double gamma = std::nan("");             ///< γ compared with (nan: none)
   double max_real = std::nan("");          ///< worst rightmost root real part [1/s]
   double max_hinf_covered = std::nan("");  ///< max ‖T_zw̃‖∞ over covered vertices [-]
   double max_hinf = std::nan("");          ///< max ‖T_zw̃‖∞ over all vertices [-]
   double max_u_peak_V = std::nan("");      ///< worst-case peak |u| [V]
   double max_x_peak_m = std::nan("");      ///< worst-case peak |x| [m]
-  double u_max_V = std::nan("");
-  double x_max_m = std::nan("");
+  double u_max_V = std::nan("");           ///< command bound u_max [V]
+  double x_max_m = std::nan("");           ///< stroke bound x_max [m]
 };
 
 /// What was proven about the gain, never more (issue 3 certification levels).
@@ -162,19 +162,19 @@ struct CertificateSummary {
   int highest_level = 0;  ///< CertificationLevels::highest(): 0, 1 or 2
   /// CertificateDigest of the law and spec the levels were proven for ("" in version-1 files).
   std::string digest;
-  CertificationLevelSummary level1;
-  CertificationLevelSummary level2;
+  CertificationLevelSummary level1;        ///< level 1: Theorem 1 over the ρ-robust box
+  CertificationLevelSummary level2;        ///< level 2: Theorem 1 over the full box
   std::optional<PosteriorSummary> level3;  ///< present iff the a posteriori checks were run
 };
 
 /// The content of a controller file (schema in the file comment above).
 struct ControllerFile {
-  int format_version = kControllerFileFormatVersion;
-  ControllerProvenance provenance;
-  AdaptiveWeightedConfig controller;  ///< the runtime configuration
-  DesignSpec design_spec;             ///< the spec the gain was synthesised on
-  ControllerDesignSummary design;
-  CertificateSummary certificate;
+  int format_version = kControllerFileFormatVersion;  ///< schema version of the file
+  ControllerProvenance provenance;                    ///< where the file came from
+  AdaptiveWeightedConfig controller;                  ///< the runtime configuration
+  DesignSpec design_spec;                             ///< the spec the gain was synthesised on
+  ControllerDesignSummary design;                     ///< summary of the design run
+  CertificateSummary certificate;                     ///< what was proven about the gain
 };
 
 /// The file of `design`: controller = AdaptiveWeightedConfigFromSpec(design.spec, design.K,

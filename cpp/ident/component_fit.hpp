@@ -52,7 +52,7 @@ std::vector<FitParameter> DefaultComponentParameters();
 /// with ẋ between samples from the four-point cubic (Catmull–Rom) interpolant of the samples
 /// (linear in the first and last interval). Autodiff (ceres::Jet) runs through the integrator.
 struct ComponentFitConfig {
-  std::vector<FitParameter> parameters = DefaultComponentParameters();
+  std::vector<FitParameter> parameters = DefaultComponentParameters();  ///< the model's parameters
   int substeps = 1;          ///< RK4 steps per sample interval, 1..100
   int rate_half_window = 5;  ///< m of SmoothedDerivative when a record has no rate, 1..1000
 };

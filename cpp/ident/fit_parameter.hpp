@@ -21,7 +21,7 @@ struct FitParameter {
   /// bounds. Drawn log-uniformly when 0 < start_lower and start_upper/start_lower >= 10,
   /// uniformly otherwise.
   double start_lower = 0.0;
-  double start_upper = 0.0;
+  double start_upper = 0.0;  ///< upper end of the start range [unit of the name]
 };
 
 /// Index of `name` in `params`; throws ConfigError("<field>", ...) naming the unknown name and

@@ -23,11 +23,11 @@ const char* FitStatusName(FitStatus status);
 /// Result of FitComponent / FitPlant1Dof. Vectors indexed like `names` hold every parameter (free
 /// and fixed); the covariance and correlation matrices are over `free_names` only.
 struct FitResult {
-  FitStatus status = FitStatus::kNotRun;
-  std::string message;
-  std::string model;               ///< "component" or "plant_1dof"
-  std::vector<std::string> names;  ///< all parameters, in the model's order
-  std::vector<double> values;      ///< fitted (or fixed) values; NaN where not identifiable
+  FitStatus status = FitStatus::kNotRun;  ///< outcome of the fit
+  std::string message;                    ///< what happened, in words
+  std::string model;                      ///< "component" or "plant_1dof"
+  std::vector<std::string> names;         ///< all parameters, in the model's order
+  std::vector<double> values;             ///< fitted (or fixed) values; NaN where not identifiable
   /// Standard errors [unit of the name] by FitOptions::std_errors: √diag(σ̂²·(JᵀJ)⁻¹) from
   /// ceres::Covariance, with σ̂² = Σr²/(N − p), or the sandwich; 0 for fixed parameters, NaN
   /// when not identifiable.
@@ -47,10 +47,10 @@ struct FitResult {
   double residual_std = 0.0;  ///< σ̂ = √(Σr²/(N − p)) on the fit data [unit of the residual]
   /// NRMSE = RMS(ŷ − y)/(max y − min y) and R² = 1 − Σ(ŷ − y)²/Σ(y − ȳ)² on the fit data.
   double fit_nrmse = 0.0;
-  double fit_r2 = 0.0;
+  double fit_r2 = 0.0;            ///< R² on the fit records [-]
   double validation_nrmse = 0.0;  ///< the same on the validation records; NaN if none given
-  double validation_r2 = 0.0;
-  double jacobian_rcond = 0.0;  ///< σ_min/σ_max of the column-normalised Jacobian [-]
+  double validation_r2 = 0.0;     ///< R² on the validation records [-]
+  double jacobian_rcond = 0.0;    ///< σ_min/σ_max of the column-normalised Jacobian [-]
   /// Durbin–Watson statistic of the fit residuals, Σ(r_k − r_{k−1})²/Σr_k² within records
   /// (≈ 2 for white residuals, → 0 for strongly positively correlated ones) [-].
   double durbin_watson = NAN;

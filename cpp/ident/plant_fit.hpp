@@ -37,9 +37,9 @@ struct PlantRecord {
 /// The initial state of a simulation (SimulatePlant1Dof/2Dof): x0 (NaN: the record's first
 /// measured deformation, or 0 without one), ẋ0 and z0; the 2-DOF cushion starts at rest.
 struct PlantInitialState {
-  double x0_m = NAN;
-  double v0_m_per_s = 0.0;
-  double z0_m = 0.0;  ///< Bouc–Wen state [m for A = 1, n = 1]
+  double x0_m = NAN;        ///< initial deformation [m]; NaN: the first sample
+  double v0_m_per_s = 0.0;  ///< initial deformation rate [m/s]
+  double z0_m = 0.0;        ///< Bouc–Wen state [m for A = 1, n = 1]
 };
 
 /// Which terms of the 1-DOF model are present; a term switched off has its parameters fixed at
@@ -81,8 +81,8 @@ std::vector<FitParameter> DefaultPlant1DofParameters();
 /// u and ẍ_b between samples from each record's InputInterpolation (the same grid in the fit,
 /// its autodiff Jacobian and the simulation). The output is x̂_k; the residual x̂_k − x_k [m].
 struct Plant1DofConfig {
-  std::vector<FitParameter> parameters = DefaultPlant1DofParameters();
-  Plant1DofTerms terms;
+  std::vector<FitParameter> parameters = DefaultPlant1DofParameters();  ///< the model's parameters
+  Plant1DofTerms terms;                                                 ///< the terms of the model
   int substeps = 2;  ///< RK4 steps per sample interval, 1..100
   /// Fit the initial deformation of every fit record as a nuisance parameter "x0_m[b]" [m]
   /// (appended to FitResult's parameters), started at the first measured sample. Otherwise the
@@ -155,7 +155,7 @@ std::vector<FitParameter> DefaultPlant2DofParameters();
 /// from x = x0, ẋ = ẋ0, z = z0 and the cushion at rest (y = ẏ = 0), integrated as
 /// Plant1DofConfig; output x̂_k.
 struct Plant2DofConfig {
-  std::vector<FitParameter> parameters = DefaultPlant2DofParameters();
+  std::vector<FitParameter> parameters = DefaultPlant2DofParameters();  ///< the model's parameters
   Plant1DofTerms terms;  ///< friction and Bouc–Wen switches, as for the 1-DOF model
   int substeps = 2;      ///< RK4 steps per sample interval, 1..100
   bool estimate_initial_deformation = true;  ///< as Plant1DofConfig

@@ -16,11 +16,11 @@ struct PlatformMotion {
 /// One dwell of a stepped-sine test: a sine of `frequency_hz` from `start_s` to `end_s`; the
 /// response is evaluated from `start_s + settle_s` to `end_s` (an integer number of periods).
 struct SineDwell {
-  double frequency_hz = 0.0;
-  double acceleration_amplitude_m_per_s2 = 0.0;
-  double start_s = 0.0;
-  double settle_s = 0.0;
-  double end_s = 0.0;
+  double frequency_hz = 0.0;                     ///< dwell frequency [Hz]
+  double acceleration_amplitude_m_per_s2 = 0.0;  ///< acceleration amplitude [m/s²]
+  double start_s = 0.0;                          ///< start of the dwell [s]
+  double settle_s = 0.0;                         ///< settling time before measuring [s]
+  double end_s = 0.0;                            ///< end of the dwell [s]
 };
 
 /// A prescribed platform motion x_b(t). Implementations are immutable after construction, so one

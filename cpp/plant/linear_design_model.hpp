@@ -17,12 +17,12 @@ struct LinearDesignModel {
   double k_s_N_per_m = 0.0;    ///< k_s [N/m]
   double c_s_N_s_per_m = 0.0;  ///< c_s [N·s/m]
   double k_u_N_per_V = 0.0;    ///< k_u(h0) [N/V]
-  Eigen::Matrix2d A;
-  Eigen::Vector2d B;
-  Eigen::Matrix2d E;
-  Eigen::Matrix2d C;
-  Eigen::Vector2d D_u;
-  Eigen::Matrix2d D_w;
+  Eigen::Matrix2d A;           ///< state matrix of [x, ẋ]
+  Eigen::Vector2d B;           ///< input matrix of u
+  Eigen::Matrix2d E;           ///< disturbance matrix of [ẍ_b, f_d]
+  Eigen::Matrix2d C;           ///< output matrix of [x, ẍ_s]
+  Eigen::Vector2d D_u;         ///< feed-through of u
+  Eigen::Matrix2d D_w;         ///< feed-through of [ẍ_b, f_d]
 };
 
 /// Builds the design model from plant parameters (uses suspension.k_s and c_s, the identified

@@ -63,7 +63,7 @@ enum class FrictionModel {
 
 /// Coulomb friction of the scissor mechanism (eq. 42).
 struct FrictionParams {
-  FrictionModel model = FrictionModel::kSmooth;
+  FrictionModel model = FrictionModel::kSmooth;  ///< how friction is represented
   double f_c_N = 40.0;           ///< f_c, Coulomb (kinetic) friction force [N], >= 0. [A]
   double v_eps_m_per_s = 0.005;  ///< v_ε, tanh smoothing velocity [m/s], > 0. [A] math.md (42).
   /// Static-to-kinetic ratio f_s/f_c for kStickSlip [-], >= 1. [A] 1 (pure Coulomb).
@@ -108,20 +108,20 @@ struct ActuatorParams {
   /// f_lp, cut-off of the first-order low-pass between command and force [Hz], > 0;
   /// <= 0 or inf disables it. [A] 30 Hz (math.md §6 item 16: 20–40 Hz).
   double lowpass_hz = 30.0;
-  ActuatorGainModel gain_model = ActuatorGainModel::kScissor;
+  ActuatorGainModel gain_model = ActuatorGainModel::kScissor;  ///< how k_u depends on the height
 };
 
 /// The complete plant: driver–seat, suspension, scissor, friction, Bouc–Wen, end stops, actuator.
 struct PlantParams {
-  std::string name = "paper_nominal";
-  double g_m_per_s2 = 9.81;  ///< gravity [m/s²]; enters only through the preload.
-  DriverSeatParams driver_seat;
-  SuspensionParams suspension;
-  ScissorParams scissor;
-  FrictionParams friction;
-  BoucWenParams bouc_wen;
-  EndStopParams end_stop;
-  ActuatorParams actuator;
+  std::string name = "paper_nominal";  ///< name of the parameter set
+  double g_m_per_s2 = 9.81;            ///< gravity [m/s²]; enters only through the preload.
+  DriverSeatParams driver_seat;        ///< driver and seat-frame masses, cushion
+  SuspensionParams suspension;         ///< suspension spring and viscous damping
+  ScissorParams scissor;               ///< scissor geometry, gear and servo
+  FrictionParams friction;             ///< Coulomb friction
+  BoucWenParams bouc_wen;              ///< Bouc–Wen gear damping
+  EndStopParams end_stop;              ///< end-stop bumps
+  ActuatorParams actuator;             ///< command → delay → low-pass → k_u(h) → saturation
 };
 
 /// Throws ConfigError naming the first invalid field (dotted, e.g. "driver_seat.m_d_kg") and its

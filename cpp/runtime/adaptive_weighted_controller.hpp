@@ -46,7 +46,7 @@ struct AdaptiveWeightedConfig {
   FilterVariant filter_variant = FilterVariant::kA;
 
   // ---- Deformation weight ρ(x), math.md §2.3 ----------------------------------------------------
-  RhoForm rho_form = RhoForm::kGaussian;  ///< [R] Gaussian.
+  RhoForm rho_form = RhoForm::kGaussian;  ///< form of ρ(x). [R] Gaussian.
   double a_rho = 0.10;                    ///< a_ρ, lower bound of ρ [-], in (0, 1]. [A]
   double b_rho_m = 0.02;                  ///< b_ρ, deformation scale of ρ [m], > 0. [A]
   /// true: ρ = ρ(x_k) each sample (the adaptive design). false: ρ ≡ fixed_rho, the fixed-weight
@@ -130,7 +130,7 @@ struct AdaptiveWeightedSignals {
   double command_V = 0.0;                 ///< u_k sent to the drive [V]
   bool saturated = false;                 ///< |K·x| exceeded u_max
   bool slew_limited = false;              ///< the slew limit clipped the command
-  ControlStatus status = ControlStatus::kOk;
+  ControlStatus status = ControlStatus::kOk;  ///< status of the latest step
 };
 
 /// u = sat(K·[x, ẋ, x3, x4]) with the virtual filter states of eq. (9), run once per sample.

@@ -44,8 +44,8 @@ struct BatchRun {
 /// ISO 2631-1 quantities use Wk at fs = 1/T_s from zero filter state, on the platform
 /// acceleration and the driver (seat-surface) acceleration. Non-OK runs keep NaN metrics.
 struct RunMetrics {
-  SimulationStatus status = SimulationStatus::kNotRun;
-  std::string message = "run not simulated";
+  SimulationStatus status = SimulationStatus::kNotRun;  ///< outcome of the simulation
+  std::string message = "run not simulated";            ///< what happened, in words
   double a_w_platform_m_per_s2 = NAN;     ///< Wk r.m.s. of the platform acceleration [m/s²]
   double a_w_seat_m_per_s2 = NAN;         ///< Wk r.m.s. of the driver acceleration [m/s²]
   double seat = NAN;                      ///< SEAT = a_w_seat / a_w_platform (ISO 10326-1) [-]

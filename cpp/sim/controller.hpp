@@ -28,7 +28,7 @@ enum class ControlStatus : int {
 struct ControlOutput {
   double command_V = 0.0;  ///< u_k, the command sent to the servo drive [V]
   double rho = NAN;        ///< ρ(x) of the deformation-weighted design, NaN if not applicable
-  ControlStatus status = ControlStatus::kOk;
+  ControlStatus status = ControlStatus::kOk;  ///< outcome of the step
 };
 
 /// A sampled-data controller. `Step` is RT-safe: noexcept, allocation-free and lock-free after

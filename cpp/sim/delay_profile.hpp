@@ -16,11 +16,11 @@ enum class DelayKind {
 
 /// Delay profile. tau_s <= 0 with kConstant means no delay; NaN tau_s means "use the plant's τ̄".
 struct DelayProfile {
-  DelayKind kind = DelayKind::kConstant;
-  double tau_s = NAN;         ///< τ (constant) or the upper end of the range [s], >= 0
-  double tau_min_s = 0.0;     ///< lower end of the range [s], 0 <= tau_min <= tau
-  double frequency_hz = 1.0;  ///< kSine only [Hz], > 0
-  std::uint64_t seed = 1;     ///< kUniformRandom only
+  DelayKind kind = DelayKind::kConstant;  ///< how τ_k varies
+  double tau_s = NAN;                     ///< τ (constant) or the upper end of the range [s], >= 0
+  double tau_min_s = 0.0;                 ///< lower end of the range [s], 0 <= tau_min <= tau
+  double frequency_hz = 1.0;              ///< kSine only [Hz], > 0
+  std::uint64_t seed = 1;                 ///< kUniformRandom only
 };
 
 }  // namespace activeseat

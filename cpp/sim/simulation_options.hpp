@@ -38,7 +38,7 @@ struct SensorNoise {
 struct SimulationOptions {
   double sample_time_s = 0.002;  ///< T_s, controller period [s], > 0 (500 Hz [T])
   double t_end_s = NAN;          ///< end time [s], > 0; NaN = the excitation's duration
-  IntegratorKind integrator = IntegratorKind::kFixedStepRk4;
+  IntegratorKind integrator = IntegratorKind::kFixedStepRk4;  ///< fixed-step RK4 or CVODE
   int substeps = 8;             ///< RK4 steps per sample, 1..1000 (the step never exceeds T_s)
   double rtol = 1e-9;           ///< CVODE relative tolerance, > 0
   double atol = 1e-9;           ///< CVODE absolute tolerance per unit of state scale, > 0

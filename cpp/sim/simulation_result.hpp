@@ -55,9 +55,9 @@ enum SimulationSignal : int {
 
 /// Signals sampled at the controller instants t_k (every `record_every`-th), plus bookkeeping.
 struct SimulationResult {
-  SimulationStatus status = SimulationStatus::kNotRun;
-  std::string message = "simulation not run";
-  std::vector<double> time;       ///< t_k [s]
+  SimulationStatus status = SimulationStatus::kNotRun;  ///< outcome of the run
+  std::string message = "simulation not run";           ///< what happened, in words
+  std::vector<double> time;                             ///< t_k [s]
   Eigen::MatrixXd signals;        ///< rows: samples, columns: SimulationSignalNames()
   double wall_time_s = 0.0;       ///< elapsed wall-clock time of the run [s]
   double simulated_time_s = 0.0;  ///< simulated time reached [s]

@@ -36,13 +36,13 @@ struct ParameterPoint {
 /// ẋ = A x + B u(t − τ) + E w,  z = C x + D u(t − τ) + F w  (eqs. 10–11), with the constraint
 /// output x_1 = C_x x of (4). Sizes n = 4, n_w = 2, n_z = OutputCount(spec) (2 or 3).
 struct AugmentedSystem {
-  Eigen::Matrix4d A;
-  Eigen::Vector4d B;
-  Eigen::Matrix<double, 4, 2> E;
-  Eigen::MatrixXd C;       ///< n_z × n: rows e3ᵀ, e4ᵀ (and 0 for the effort row).
-  Eigen::VectorXd D;       ///< n_z × 1: 0, or [0; 0; r_u].
-  Eigen::MatrixXd F;       ///< n_z × n_w: w → z feed-through, 0 for this cost.
-  Eigen::RowVector4d C_x;  ///< Stroke output of (4)/(33): [1 0 0 0] (scaled: C_x S).
+  Eigen::Matrix4d A;              ///< state matrix (n × n)
+  Eigen::Vector4d B;              ///< delayed-input matrix (n × 1)
+  Eigen::Matrix<double, 4, 2> E;  ///< disturbance matrix (n × n_w)
+  Eigen::MatrixXd C;              ///< n_z × n: rows e3ᵀ, e4ᵀ (and 0 for the effort row).
+  Eigen::VectorXd D;              ///< n_z × 1: 0, or [0; 0; r_u].
+  Eigen::MatrixXd F;              ///< n_z × n_w: w → z feed-through, 0 for this cost.
+  Eigen::RowVector4d C_x;         ///< Stroke output of (4)/(33): [1 0 0 0] (scaled: C_x S).
 };
 
 /// The affine split of eq. (12): A(ρ) = A0 + ρ A1, B(ρ) = B0 + ρ B1, E(ρ) = E0 + ρ E1, at fixed

@@ -40,7 +40,7 @@ const char* DesignModeName(DesignMode mode);
 /// Options of DesignController. Defaults: the isolation study of issue 3 (see
 /// IsolationDesignSpec for the weights that go with them).
 struct DesignOptions {
-  DesignMode mode = DesignMode::kIsolation;
+  DesignMode mode = DesignMode::kIsolation;  ///< what the second pass optimises
   /// Relative tolerance of the γ_min bisection [-], > 0. 1e-3.
   double gamma_rel_tol = 1e-3;
   /// δ of the second pass, γ = (1 + δ)·γ_min [-], >= 0. [study] 1.0: R over 2.5–3 Hz of the linear
@@ -99,19 +99,20 @@ struct CertificationLevels {
 
 /// Result of DesignController. Starts at kNotRun.
 struct ControllerDesign {
-  SynthesisStatus status = SynthesisStatus::kNotRun;
-  std::string message = "design not run";
-  DesignSpec spec;              ///< the spec the gain was synthesised on
-  DesignOptions options;        ///< the options used
-  SynthesisResult gamma_min;    ///< pass 1: γ_min over spec.epsilon_grid
-  SynthesisResult second_pass;  ///< pass 2 (kNotRun for kGammaOptimal)
+  SynthesisStatus status = SynthesisStatus::kNotRun;  ///< outcome of the design
+  std::string message = "design not run";             ///< what happened, in words
+  DesignSpec spec;                                    ///< the spec the gain was synthesised on
+  DesignOptions options;                              ///< the options used
+  SynthesisResult gamma_min;                          ///< pass 1: γ_min over spec.epsilon_grid
+  SynthesisResult second_pass;                        ///< pass 2 (kNotRun for kGammaOptimal)
   Eigen::RowVector4d K = Eigen::RowVector4d::Constant(std::nan(""));  ///< the designed gain
   Eigen::RowVector4d target_gain = Eigen::RowVector4d::Zero();        ///< K_t of pass 2
   /// kScheduled: the gain at σ = 0 (NaN otherwise) and its target K_t + ΔK_t (zero otherwise).
   Eigen::RowVector4d K_stroke = Eigen::RowVector4d::Constant(std::nan(""));
+  /// KScheduled: K_t + ΔK_t of σ = 0.
   Eigen::RowVector4d target_gain_stroke = Eigen::RowVector4d::Zero();
-  CertificationLevels certification;
-  double total_time_s = 0.0;  ///< wall-clock time of the whole design [s]
+  CertificationLevels certification;  ///< levels 1 and 2 of K
+  double total_time_s = 0.0;          ///< wall-clock time of the whole design [s]
   bool ok() const { return status == SynthesisStatus::kFeasible; }
   /// Whether the design is the scheduled law (K and K_stroke).
   bool scheduled() const { return options.mode == DesignMode::kScheduled; }

@@ -59,7 +59,7 @@ struct FrequencySweepOptions {
   /// below 1e-2 rad/s the seat loop is at its DC value, above 1e4 rad/s (1.6 kHz) the strictly
   /// proper loop has rolled off by orders of magnitude.
   double omega_min_rad_per_s = 1e-2;
-  double omega_max_rad_per_s = 1e4;
+  double omega_max_rad_per_s = 1e4;  ///< upper end of the sweep [rad/s]
   /// Log-spaced sweep points, >= 3. [A] 1200 (200 per decade).
   int points = 1200;
   /// Local maxima of the sweep refined by golden section (largest first), >= 1. [A] 3.
@@ -71,6 +71,7 @@ struct FrequencySweepOptions {
 /// Peak of σ_max(G(jω)) with the frequency where it is attained.
 struct HinfPeak {
   double norm = std::numeric_limits<double>::quiet_NaN();  ///< ‖G‖∞ over the swept range [-]
+  /// Frequency of the peak [rad/s]
   double omega_rad_per_s = std::numeric_limits<double>::quiet_NaN();
 };
 

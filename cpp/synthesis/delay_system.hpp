@@ -11,7 +11,12 @@ namespace activeseat {
 /// ẋ = A0 x + A1 x(t − τ) + E w,  z = C0 x + C1 x(t − τ) + F w (sizes n×n, n×n, n×m, p×n, p×n,
 /// p×m). An empty C1 or F means zero.
 struct DelaySystem {
-  Eigen::MatrixXd A0, A1, E, C0, C1, F;
+  Eigen::MatrixXd A0;  ///< undelayed state matrix
+  Eigen::MatrixXd A1;  ///< state matrix of x(t − τ)
+  Eigen::MatrixXd E;   ///< disturbance matrix
+  Eigen::MatrixXd C0;  ///< undelayed output matrix
+  Eigen::MatrixXd C1;  ///< output matrix of x(t − τ); empty: zero
+  Eigen::MatrixXd F;   ///< feed-through of w; empty: zero
 };
 
 /// Throws ConfigError (fields "A0", "A1", ...) for empty, non-finite or inconsistently sized

@@ -18,8 +18,8 @@ namespace activeseat {
 /// Closed interval [min, max] of an uncertain parameter. A degenerate interval (min == max) is a
 /// nominal, certain parameter: it contributes one vertex value instead of two (math.md §3.5).
 struct Interval {
-  double min = 0.0;
-  double max = 0.0;
+  double min = 0.0;  ///< lower end
+  double max = 0.0;  ///< upper end
 
   /// The degenerate interval [value, value].
   static Interval Point(double value) { return {value, value}; }
@@ -52,7 +52,7 @@ struct DesignSpec {
   double k2 = 1.0;  ///< k2, G1 pole factor [-], > 0. [A] DC gain of G1 is k1/k2.
   double k3 = 1.0;  ///< k3, G2 gain factor [-], > 0. [A] 5–20 stiffens the design.
   double k4 = 1.0;  ///< k4, G2 pole factor [-], > 0. [A]
-  FilterVariant filter_variant = FilterVariant::kA;  ///< [R] math.md §2.2.
+  FilterVariant filter_variant = FilterVariant::kA;  ///< how ρ enters G1. [R] math.md §2.2.
 
   // ---- Deformation weight ρ(x), §2.3 ----------------------------------------------------------
   /// a_ρ, lower bound of ρ [-], in (0, 1]; ρ_min > 0 is mandatory (at ρ = 0 the filter state of
@@ -60,8 +60,8 @@ struct DesignSpec {
   double a_rho = 0.10;
   /// b_ρ, deformation scale of ρ [m], > 0. [A] 0.02 → ρ(b_ρ) = 0.43, ρ(x_max) = 0.116.
   double b_rho_m = 0.02;
-  RhoForm rho_form = RhoForm::kGaussian;
-  RhoInterval rho_interval = RhoInterval::kGlobal;
+  RhoForm rho_form = RhoForm::kGaussian;            ///< form of ρ(x)
+  RhoInterval rho_interval = RhoInterval::kGlobal;  ///< interval of ρ in the box
 
   // ---- Delay, disturbance energy, line search -------------------------------------------------
   /// τ̄, bound of the time-varying loop delay 0 ≤ τ(t) ≤ τ̄ [s], >= 0 (eq. 3). [A] 10 ms.

@@ -24,8 +24,9 @@ struct EnergyToPeakOptions {
   /// α·T of the automatic horizon, > 0. [A] 12: the energy beyond T is ~e^{−24} ≈ 4e-11 of the
   /// total for a dominant mode e^{−αt}.
   double decay_horizon = 12.0;
-  double min_horizon_s = 1.0;    ///< [A] 1 s, > 0.
-  double max_horizon_s = 120.0;  ///< [A] 120 s, >= min_horizon_s.
+  double min_horizon_s = 1.0;  ///< lower bound of the automatic T [s], > 0. [A] 1 s.
+  double max_horizon_s =
+      120.0;  ///< upper bound of the automatic T [s], >= min_horizon_s. [A] 120 s.
   /// Convergence: relative difference of the gains at h and h/2, and the energy fraction in the
   /// last 10 % of the horizon, both ≤ tolerance, > 0. [A] 1e-6.
   double tolerance = 1e-6;
@@ -48,7 +49,7 @@ struct EnergyToPeakResult {
   double horizon_s = 0.0;  ///< T [s]
   double discrepancy = std::numeric_limits<double>::quiet_NaN();    ///< max_i |g(h) − g(h/2)|/g
   double tail_fraction = std::numeric_limits<double>::quiet_NaN();  ///< energy in [0.9T, T]/total
-  bool converged = false;
+  bool converged = false;  ///< discrepancy within tolerance
 };
 
 /// Energy-to-peak gains of the retarded system `sys` (its C0, C1 are the peak outputs; F must be

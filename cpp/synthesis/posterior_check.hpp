@@ -52,9 +52,9 @@ struct PosteriorCheckOptions {
   bool peak_at_zero_delay = true;
   /// x_max of the stroke check [m]; NaN = spec.x_max_m. u_max is UMax(spec).
   double x_max_m = std::numeric_limits<double>::quiet_NaN();
-  SpectralOptions spectral;
-  FrequencySweepOptions sweep;
-  EnergyToPeakOptions peak;
+  SpectralOptions spectral;     ///< options of the rightmost roots
+  FrequencySweepOptions sweep;  ///< options of the H∞ sweep
+  EnergyToPeakOptions peak;     ///< options of the energy-to-peak bounds
 };
 
 /// Outcome of CheckPosterior. Starts at kNotRun.
@@ -71,59 +71,68 @@ const char* PosteriorStatusName(PosteriorStatus status);
 
 /// Worst-case peaks at one delay (DelayEnergyToPeak on the outputs u = K x and x = C_x x).
 struct PosteriorPeak {
-  double tau_s = 0.0;
+  double tau_s = 0.0;                                          ///< delay τ [s]
   double u_peak_V = std::numeric_limits<double>::quiet_NaN();  ///< energy-to-peak bound of |u|
   double x_peak_m = std::numeric_limits<double>::quiet_NaN();  ///< energy-to-peak bound of |x|
   double u_peak_simulated_V = std::numeric_limits<double>::quiet_NaN();  ///< worst-case input sim
+  /// Worst-case input sim of |x|.
   double x_peak_simulated_m = std::numeric_limits<double>::quiet_NaN();
-  double step_s = 0.0, horizon_s = 0.0;
+  double step_s = 0.0;     ///< h/2 of the reported bounds [s]
+  double horizon_s = 0.0;  ///< T of the bounds [s]
+  /// max_i |g(h) − g(h/2)|/g of the energy-to-peak bounds [-].
   double discrepancy = std::numeric_limits<double>::quiet_NaN();
-  bool converged = false;
+  bool converged = false;  ///< the bounds converged
 };
 
 /// Checks at one vertex of the box.
 struct PosteriorVertexResult {
-  ParameterPoint point;  ///< ρ, m = m_d + m_s, k_s, c_s, k_u
-  double m_d_kg = 0.0;
+  ParameterPoint point;              ///< ρ, m = m_d + m_s, k_s, c_s, k_u
+  double m_d_kg = 0.0;               ///< driver mass of the vertex [kg]
   bool covered = false;              ///< covered by the certificate (H∞ ≤ γ required)
   std::vector<RightmostRoot> roots;  ///< one per τ of PosteriorCheckResult::tau_grid_s
   double max_real = std::numeric_limits<double>::quiet_NaN();  ///< max over the grid [1/s]
   bool stable = false;                                         ///< every rightmost real part < 0
   /// ‖T_zw̃‖∞ with the exact delay (max over the swept delays; +inf if unstable).
   double hinf = std::numeric_limits<double>::quiet_NaN();
+  /// Frequency of `hinf` [rad/s]
   double hinf_omega_rad_per_s = std::numeric_limits<double>::quiet_NaN();
-  double hinf_tau_s = std::numeric_limits<double>::quiet_NaN();
+  double hinf_tau_s = std::numeric_limits<double>::quiet_NaN();  ///< delay of `hinf` [s]
   /// One per τ of the grid (NaN where not swept or unstable).
   std::vector<double> hinf_per_tau;
   std::vector<PosteriorPeak> peaks;  ///< at τ̄ (first) and τ = 0 (if asked, τ̄ > 0)
   double u_peak_V = std::numeric_limits<double>::quiet_NaN();  ///< max over `peaks` (+inf unstable)
-  double x_peak_m = std::numeric_limits<double>::quiet_NaN();
+  double x_peak_m = std::numeric_limits<double>::quiet_NaN();  ///< max over `peaks` (+inf unstable)
   bool within_limits = false;  ///< u_peak ≤ u_max and x_peak ≤ x_max
   bool converged = false;      ///< every root and peak computation converged
 };
 
 /// Result of CheckPosterior.
 struct PosteriorCheckResult {
-  PosteriorStatus status = PosteriorStatus::kNotRun;
-  std::string message = "posterior check not run";
+  PosteriorStatus status = PosteriorStatus::kNotRun;  ///< outcome of the checks
+  std::string message = "posterior check not run";    ///< what happened, in words
+  /// The checked gain.
   Eigen::RowVector4d K = Eigen::RowVector4d::Constant(std::numeric_limits<double>::quiet_NaN());
-  std::vector<double> tau_grid_s;
-  double gamma = std::numeric_limits<double>::quiet_NaN();
-  double u_max_V = std::numeric_limits<double>::quiet_NaN();
-  double x_max_m = std::numeric_limits<double>::quiet_NaN();
-  std::vector<PosteriorVertexResult> vertices;
-  int covered_count = 0;
-  bool all_stable = false;
+  std::vector<double> tau_grid_s;                             ///< the τ grid [s]
+  double gamma = std::numeric_limits<double>::quiet_NaN();    ///< γ compared with (NaN: none)
+  double u_max_V = std::numeric_limits<double>::quiet_NaN();  ///< command bound u_max [V]
+  double x_max_m = std::numeric_limits<double>::quiet_NaN();  ///< stroke bound x_max [m]
+  std::vector<PosteriorVertexResult> vertices;                ///< checks at every vertex
+  int covered_count = 0;    ///< vertices covered by the certificate
+  bool all_stable = false;  ///< every vertex stable on the τ grid
   /// γ given and ‖T_zw̃‖∞ ≤ γ at every covered vertex (false if γ is NaN).
   bool hinf_within_gamma = false;
   bool within_limits = false;  ///< every vertex within u_max and x_max
-  bool all_converged = false;
+  bool all_converged = false;  ///< every computation converged
   double max_real = std::numeric_limits<double>::quiet_NaN();  ///< worst rightmost real part
+  /// Max ‖T_zw̃‖∞ over covered vertices [-]
   double max_hinf_covered = std::numeric_limits<double>::quiet_NaN();
-  double max_hinf = std::numeric_limits<double>::quiet_NaN();
-  double max_u_peak_V = std::numeric_limits<double>::quiet_NaN();
-  double max_x_peak_m = std::numeric_limits<double>::quiet_NaN();
-  double stability_time_s = 0.0, hinf_time_s = 0.0, peak_time_s = 0.0, elapsed_s = 0.0;
+  double max_hinf = std::numeric_limits<double>::quiet_NaN();      ///< max ‖T_zw̃‖∞ [-]
+  double max_u_peak_V = std::numeric_limits<double>::quiet_NaN();  ///< worst-case peak |u| [V]
+  double max_x_peak_m = std::numeric_limits<double>::quiet_NaN();  ///< worst-case peak |x| [m]
+  double stability_time_s = 0.0;  ///< wall time of the stability checks [s]
+  double hinf_time_s = 0.0;       ///< wall time of the H∞ sweeps [s]
+  double peak_time_s = 0.0;       ///< wall time of the peak bounds [s]
+  double elapsed_s = 0.0;         ///< wall time of the whole check [s]
 
   bool passed() const { return status == PosteriorStatus::kPassed; }
 };

@@ -42,15 +42,15 @@ inline const char* SynthesisStatusName(SynthesisStatus status) {
 /// Recomputed margin of one LMI of the synthesis at the returned point, in the convention of
 /// LmiMargin: λ_min(−M) for M ≺ 0 (= −λ_max(M)), λ_min(M) for M ≻ 0. Positive means it holds.
 struct SynthesisMargin {
-  std::string name;  ///< "X", "Zbar", "phi[i]" (vertex i), "u_max", "x_max"
-  double margin = std::nan("");
+  std::string name;              ///< "X", "Zbar", "phi[i]" (vertex i), "u_max", "x_max"
+  double margin = std::nan("");  ///< recomputed margin; > 0: holds
 };
 
 /// Result of SolveTheorem2 / MinimizeGamma.
 struct SynthesisResult {
-  SynthesisStatus status = SynthesisStatus::kNotRun;
-  std::string message = "synthesis not run";
-  double gamma = std::nan("");    ///< γ of the solve [-]
+  SynthesisStatus status = SynthesisStatus::kNotRun;  ///< outcome of the synthesis
+  std::string message = "synthesis not run";          ///< what happened, in words
+  double gamma = std::nan("");                        ///< γ of the solve [-]
   double epsilon = std::nan("");  ///< ε of the bound −XZ̄⁻¹X ≤ ε²Z̄ − 2εX [-]
   double tau_bar = std::nan("");  ///< τ̄ [s]
   /// K = Ỹ X̃⁻¹ S⁻¹, the physical gain u = K x [V/m, V·s/m, V·s²/m, V/-] (NaN unless feasible or
@@ -59,11 +59,11 @@ struct SynthesisResult {
   /// Scheduled synthesis only: the gain at every gain vertex, K_j = Y_j X⁻¹ (K is the first).
   GainVertices K_vertices;
   // Certificate on the scaled system (x = S x̃, w = W w̃); empty if no point was computed.
-  Eigen::Matrix4d X = Eigen::Matrix4d::Constant(std::nan(""));
-  Eigen::Matrix4d Zbar = Eigen::Matrix4d::Constant(std::nan(""));
-  Eigen::RowVector4d Y = Eigen::RowVector4d::Constant(std::nan(""));
-  Eigen::Matrix4d N1bar = Eigen::Matrix4d::Constant(std::nan(""));
-  Eigen::Matrix4d N2bar = Eigen::Matrix4d::Constant(std::nan(""));
+  Eigen::Matrix4d X = Eigen::Matrix4d::Constant(std::nan(""));        ///< X of Theorem 2 (scaled)
+  Eigen::Matrix4d Zbar = Eigen::Matrix4d::Constant(std::nan(""));     ///< Z̄ of Theorem 2 (scaled)
+  Eigen::RowVector4d Y = Eigen::RowVector4d::Constant(std::nan(""));  ///< Y of Theorem 2 (scaled)
+  Eigen::Matrix4d N1bar = Eigen::Matrix4d::Constant(std::nan(""));  ///< N̄1 of Theorem 2 (scaled)
+  Eigen::Matrix4d N2bar = Eigen::Matrix4d::Constant(std::nan(""));  ///< N̄2 of Theorem 2 (scaled)
   /// The recomputed margin of every LMI (see SynthesisMargin), in the order stated.
   std::vector<SynthesisMargin> margins;
   int iterations = 0;         ///< interior-point iterations (summed over solves for MinimizeGamma)

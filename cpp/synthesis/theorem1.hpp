@@ -18,18 +18,18 @@ inline constexpr double kTheorem1StrictMargin = 1e-8;
 /// Outcome of a Theorem 1 analysis of a fixed gain. Starts at kNotRun. The certificate
 /// (P, Z, N1, N2) is on the scaled system x = S x̃ (math.md §3.5).
 struct CertificationResult {
-  SynthesisStatus status = SynthesisStatus::kNotRun;
-  std::string message = "certification not run";
-  double gamma = std::nan("");    ///< the certified (or tested) γ [-]
-  double tau_bar = std::nan("");  ///< τ̄ [s]
-  bool with_constraints = true;   ///< whether (16) (|u| ≤ u_max, |x| ≤ x_max) was imposed
+  SynthesisStatus status = SynthesisStatus::kNotRun;  ///< outcome of the analysis
+  std::string message = "certification not run";      ///< what happened, in words
+  double gamma = std::nan("");                        ///< the certified (or tested) γ [-]
+  double tau_bar = std::nan("");                      ///< τ̄ [s]
+  bool with_constraints = true;  ///< whether (16) (|u| ≤ u_max, |x| ≤ x_max) was imposed
   Eigen::RowVector4d K = Eigen::RowVector4d::Constant(std::nan(""));  ///< the analysed gain
   /// For a scheduled gain: every vertex gain (K is then the first); empty for a constant gain.
   GainVertices K_vertices;
-  Eigen::Matrix4d P = Eigen::Matrix4d::Constant(std::nan(""));
-  Eigen::Matrix4d Z = Eigen::Matrix4d::Constant(std::nan(""));
-  Eigen::Matrix4d N1 = Eigen::Matrix4d::Constant(std::nan(""));
-  Eigen::Matrix4d N2 = Eigen::Matrix4d::Constant(std::nan(""));
+  Eigen::Matrix4d P = Eigen::Matrix4d::Constant(std::nan(""));   ///< P of Theorem 1 (scaled)
+  Eigen::Matrix4d Z = Eigen::Matrix4d::Constant(std::nan(""));   ///< Z of Theorem 1 (scaled)
+  Eigen::Matrix4d N1 = Eigen::Matrix4d::Constant(std::nan(""));  ///< N1 of Theorem 1 (scaled)
+  Eigen::Matrix4d N2 = Eigen::Matrix4d::Constant(std::nan(""));  ///< N2 of Theorem 1 (scaled)
   /// Recomputed margins: "P", "Z", "phi[i]" per vertex, "u_max", "x_max" (LmiMargin convention).
   std::vector<SynthesisMargin> margins;
   int iterations = 0;         ///< interior-point iterations (summed over solves)
