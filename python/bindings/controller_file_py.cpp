@@ -1,6 +1,6 @@
 // Bindings for cpp/controller_files/controller_file: the controller file (TOML) struct and its
 // make/write/parse/load/save functions. Bad files raise ValueError naming the key.
-// The design types it consumes are bound in design_py.cpp (registered before this file).
+// The design and posterior types it consumes are bound by the synthesis files (defined before).
 #include <pybind11/eigen.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -15,9 +15,6 @@ namespace activeseat::bindings {
 
 namespace {
 
-#define AS_FIELD(cls, T, f) cls.def_readwrite(#f, &T::f)
-#define AS_RO(cls, T, f) cls.def_readonly(#f, &T::f)
-
 // A str or os.PathLike as a path string.
 std::string FsPath(const py::object& path) {
   return py::str(py::module_::import("os").attr("fspath")(path)).cast<std::string>();
@@ -28,86 +25,104 @@ std::string FsPath(const py::object& path) {
 void DefineControllerFile(py::module_& m) {
   m.attr("CONTROLLER_FILE_FORMAT_VERSION") = kControllerFileFormatVersion;
 
-  py::class_<ControllerProvenance> pv(m, "ControllerProvenance",
-                                      "Where a controller file came from.");
-  DefKeywordInit(pv);
+  Struct<ControllerProvenance> pv(m, "ControllerProvenance", "Where a controller file came from.");
+  pv.keyword_init();
   pv.def(py::init<>());
-  AS_FIELD(pv, ControllerProvenance, activeseat_version);
-  AS_FIELD(pv, ControllerProvenance, created_utc);
-  AS_FIELD(pv, ControllerProvenance, params_file);
-  AS_FIELD(pv, ControllerProvenance, note);
+  pv.field("activeseat_version", &ControllerProvenance::activeseat_version,
+           "library version that made the file (\"\" if unknown)");
+  pv.field("created_utc", &ControllerProvenance::created_utc,
+           "ISO 8601 UTC creation time, e.g. \"2026-12-13T14:00:00Z\"");
+  pv.field("params_file", &ControllerProvenance::params_file,
+           "plant parameter file of the design (\"\" if not given)");
+  pv.field("note", &ControllerProvenance::note, "free text");
 
-  py::class_<ControllerDesignSummary> ds(m, "ControllerDesignSummary",
-                                         "Summary of the design run of a controller file.");
-  DefKeywordInit(ds);
+  Struct<ControllerDesignSummary> ds(m, "ControllerDesignSummary",
+                                     "Summary of the design run of a controller file.");
+  ds.keyword_init();
   ds.def(py::init<>());
-  AS_FIELD(ds, ControllerDesignSummary, status);
-  AS_FIELD(ds, ControllerDesignSummary, message);
-  AS_FIELD(ds, ControllerDesignSummary, options);
-  AS_FIELD(ds, ControllerDesignSummary, gamma_min);
-  AS_FIELD(ds, ControllerDesignSummary, gamma_min_epsilon);
-  AS_FIELD(ds, ControllerDesignSummary, second_pass_status);
-  AS_FIELD(ds, ControllerDesignSummary, second_pass_gamma);
-  AS_FIELD(ds, ControllerDesignSummary, second_pass_epsilon);
-  AS_FIELD(ds, ControllerDesignSummary, target_gain);
-  AS_FIELD(ds, ControllerDesignSummary, target_gain_stroke);
+  ds.field("status", &ControllerDesignSummary::status,
+           "SynthesisStatusName of ControllerDesign::status");
+  ds.field("message", &ControllerDesignSummary::message, "ControllerDesign::message");
+  ds.field("options", &ControllerDesignSummary::options,
+           "the options of the run (mode, δ, target, ...)");
+  ds.field("gamma_min", &ControllerDesignSummary::gamma_min, "γ_min of pass 1 [-]");
+  ds.field("gamma_min_epsilon", &ControllerDesignSummary::gamma_min_epsilon, "ε at γ_min [-]");
+  ds.field("second_pass_status", &ControllerDesignSummary::second_pass_status,
+           "SynthesisStatusName of pass 2");
+  ds.field("second_pass_gamma", &ControllerDesignSummary::second_pass_gamma,
+           "γ of pass 2, (1 + δ)·γ_min [-]");
+  ds.field("second_pass_epsilon", &ControllerDesignSummary::second_pass_epsilon, "ε of pass 2 [-]");
+  ds.field("target_gain", &ControllerDesignSummary::target_gain, "K_t [V/m, V·s/m, V·s²/m, V/m]");
+  ds.field("target_gain_stroke", &ControllerDesignSummary::target_gain_stroke,
+           "The σ = 0 target of mode scheduled (zeros otherwise) [V/m, V·s/m, V·s²/m, V/m].");
 
-  py::class_<CertificationLevelSummary> ls(m, "CertificationLevelSummary",
-                                           "One Theorem 1 certification level of a file.");
-  DefKeywordInit(ls);
+  Struct<CertificationLevelSummary> ls(m, "CertificationLevelSummary",
+                                       "One Theorem 1 certification level of a file.");
+  ls.keyword_init();
   ls.def(py::init<>());
-  AS_FIELD(ls, CertificationLevelSummary, status);
-  AS_FIELD(ls, CertificationLevelSummary, message);
-  AS_FIELD(ls, CertificationLevelSummary, gamma);
-  AS_FIELD(ls, CertificationLevelSummary, tau_bar_s);
-  AS_FIELD(ls, CertificationLevelSummary, vertex_count);
-  AS_FIELD(ls, CertificationLevelSummary, with_constraints);
+  ls.field("status", &CertificationLevelSummary::status,
+           "SynthesisStatusName; \"feasible\" = certified");
+  ls.field("message", &CertificationLevelSummary::message, "why the level has its status");
+  ls.field("gamma", &CertificationLevelSummary::gamma, "certified (or tested) γ [-]");
+  ls.field("tau_bar_s", &CertificationLevelSummary::tau_bar_s, "τ̄ of the certificate [s]");
+  ls.field("vertex_count", &CertificationLevelSummary::vertex_count,
+           "vertices of the certified box");
+  ls.field("with_constraints", &CertificationLevelSummary::with_constraints,
+           "whether (16) (|u| ≤ u_max, |x| ≤ x_max) was imposed");
 
-  py::class_<PosteriorSummary> ps(m, "PosteriorSummary",
-                                  "Level 3: summary of the a posteriori checks.");
-  DefKeywordInit(ps);
+  Struct<PosteriorSummary> ps(m, "PosteriorSummary",
+                              "Level 3: summary of the a posteriori checks.");
+  ps.keyword_init();
   ps.def(py::init<>());
-  AS_FIELD(ps, PosteriorSummary, status);
-  AS_FIELD(ps, PosteriorSummary, message);
-  AS_FIELD(ps, PosteriorSummary, vertex_count);
-  AS_FIELD(ps, PosteriorSummary, covered_count);
-  AS_FIELD(ps, PosteriorSummary, tau_grid_points);
-  AS_FIELD(ps, PosteriorSummary, all_stable);
-  AS_FIELD(ps, PosteriorSummary, hinf_within_gamma);
-  AS_FIELD(ps, PosteriorSummary, within_limits);
-  AS_FIELD(ps, PosteriorSummary, all_converged);
-  AS_FIELD(ps, PosteriorSummary, gamma);
-  AS_FIELD(ps, PosteriorSummary, max_real);
-  AS_FIELD(ps, PosteriorSummary, max_hinf_covered);
-  AS_FIELD(ps, PosteriorSummary, max_hinf);
-  AS_FIELD(ps, PosteriorSummary, max_u_peak_V);
-  AS_FIELD(ps, PosteriorSummary, max_x_peak_m);
-  AS_FIELD(ps, PosteriorSummary, u_max_V);
-  AS_FIELD(ps, PosteriorSummary, x_max_m);
+  ps.field("status", &PosteriorSummary::status, "PosteriorStatusName");
+  ps.field("message", &PosteriorSummary::message, "PosteriorCheckResult::message");
+  ps.field("vertex_count", &PosteriorSummary::vertex_count, "vertices checked");
+  ps.field("covered_count", &PosteriorSummary::covered_count,
+           "vertices covered by the certificate");
+  ps.field("tau_grid_points", &PosteriorSummary::tau_grid_points, "delays of the τ grid");
+  ps.field("all_stable", &PosteriorSummary::all_stable, "every vertex stable on the τ grid");
+  ps.field("hinf_within_gamma", &PosteriorSummary::hinf_within_gamma,
+           "‖T_zw̃‖∞ ≤ γ at every covered vertex");
+  ps.field("within_limits", &PosteriorSummary::within_limits,
+           "every vertex within u_max and x_max");
+  ps.field("all_converged", &PosteriorSummary::all_converged,
+           "every root and peak computation converged");
+  ps.field("gamma", &PosteriorSummary::gamma, "γ compared with (nan: none)");
+  ps.field("max_real", &PosteriorSummary::max_real, "worst rightmost root real part [1/s]");
+  ps.field("max_hinf_covered", &PosteriorSummary::max_hinf_covered,
+           "max ‖T_zw̃‖∞ over covered vertices [-]");
+  ps.field("max_hinf", &PosteriorSummary::max_hinf, "max ‖T_zw̃‖∞ over all vertices [-]");
+  ps.field("max_u_peak_V", &PosteriorSummary::max_u_peak_V, "worst-case peak |u| [V]");
+  ps.field("max_x_peak_m", &PosteriorSummary::max_x_peak_m, "worst-case peak |x| [m]");
+  ps.field("u_max_V", &PosteriorSummary::u_max_V, "command bound u_max [V]");
+  ps.field("x_max_m", &PosteriorSummary::x_max_m, "stroke bound x_max [m]");
 
-  py::class_<CertificateSummary> cs(
+  Struct<CertificateSummary> cs(
       m, "CertificateSummary",
       "What was proven about the gain. level3 is None unless the a posteriori checks were run "
       "(assign a PosteriorSummary or None to set or clear it).");
-  DefKeywordInit(cs);
+  cs.keyword_init();
   cs.def(py::init<>());
-  AS_FIELD(cs, CertificateSummary, highest_level);
-  AS_FIELD(cs, CertificateSummary, digest);
-  AS_FIELD(cs, CertificateSummary, level1);
-  AS_FIELD(cs, CertificateSummary, level2);
-  AS_FIELD(cs, CertificateSummary, level3);
+  cs.field("highest_level", &CertificateSummary::highest_level,
+           "CertificationLevels::highest(): 0, 1 or 2");
+  cs.field("digest", &CertificateSummary::digest,
+           "CertificateDigest of the law and spec the levels were proven for (\"\" in version-1 "
+           "files).");
+  cs.field("level1", &CertificateSummary::level1, "level 1: Theorem 1 over the ρ-robust box");
+  cs.field("level2", &CertificateSummary::level2, "level 2: Theorem 1 over the full box");
+  cs.field("level3", &CertificateSummary::level3, "present iff the a posteriori checks were run");
 
-  py::class_<ControllerFile> cf(m, "ControllerFile",
-                                "Content of a controller file (schema: cpp/synthesis/"
-                                "controller_file.hpp).");
-  DefKeywordInit(cf);
+  Struct<ControllerFile> cf(m, "ControllerFile",
+                            "Content of a controller file (schema: cpp/synthesis/"
+                            "controller_file.hpp).");
+  cf.keyword_init();
   cf.def(py::init<>());
-  AS_FIELD(cf, ControllerFile, format_version);
-  AS_FIELD(cf, ControllerFile, provenance);
-  AS_FIELD(cf, ControllerFile, controller);
-  AS_FIELD(cf, ControllerFile, design_spec);
-  AS_FIELD(cf, ControllerFile, design);
-  AS_FIELD(cf, ControllerFile, certificate);
+  cf.field("format_version", &ControllerFile::format_version, "schema version of the file");
+  cf.field("provenance", &ControllerFile::provenance, "where the file came from");
+  cf.field("controller", &ControllerFile::controller, "the runtime configuration");
+  cf.field("design_spec", &ControllerFile::design_spec, "the spec the gain was synthesised on");
+  cf.field("design", &ControllerFile::design, "summary of the design run");
+  cf.field("certificate", &ControllerFile::certificate, "what was proven about the gain");
 
   m.def(
       "make_controller_file",

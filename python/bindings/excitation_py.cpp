@@ -4,7 +4,6 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <cstdio>
 #include <memory>
 #include <string>
 #include <utility>
@@ -28,38 +27,6 @@ namespace activeseat::bindings {
 namespace {
 
 using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
-
-// A params struct with read-write fields, keyword construction P(field=value, ...) (the shared
-// DefKeywordInit) and a repr listing every field in declaration order.
-template <typename P>
-class ParamsClass {
- public:
-  ParamsClass(py::module_& m, const char* name, const char* doc) : cls_(m, name, doc) {
-    DefKeywordInit(cls_);
-  }
-
-  template <typename T>
-  ParamsClass& Field(const char* name, T P::*member, const char* doc) {
-    cls_.def_readwrite(name, member, doc);
-    fields_->push_back(name);
-    return *this;
-  }
-
-  void Finish() {
-    cls_.def("__repr__", [fields = fields_](const py::object& self) {
-      std::string out = std::string(py::str(py::type::of(self).attr("__name__"))) + "(";
-      for (std::size_t i = 0; i < fields->size(); ++i) {
-        out += (i ? ", " : "") + (*fields)[i] + "=" +
-               std::string(py::repr(self.attr((*fields)[i].c_str())));
-      }
-      return out + ")";
-    });
-  }
-
- private:
-  py::class_<P> cls_;
-  std::shared_ptr<std::vector<std::string>> fields_ = std::make_shared<std::vector<std::string>>();
-};
 
 // Applies `fn` to a float (returns a float) or elementwise to an array (returns an array of the
 // same shape).
@@ -121,36 +88,20 @@ using Holder = std::shared_ptr<T>;
 
 void DefineExcitation(py::module_& m) {
   // ---- shared types ----
-  py::class_<PlatformMotion>(m, "PlatformMotion",
-                             "Platform kinematics x_b, ẋ_b, ẍ_b at one instant.")
+  Struct<PlatformMotion>(m, "PlatformMotion", "Platform kinematics x_b, ẋ_b, ẍ_b at one instant.")
       .def(py::init<>())
-      .def_readwrite("displacement_m", &PlatformMotion::displacement_m)
-      .def_readwrite("velocity_m_per_s", &PlatformMotion::velocity_m_per_s)
-      .def_readwrite("acceleration_m_per_s2", &PlatformMotion::acceleration_m_per_s2)
-      .def("__repr__", [](const PlatformMotion& p) {
-        return "PlatformMotion(displacement_m=" +
-               std::string(py::repr(py::float_(p.displacement_m))) +
-               ", velocity_m_per_s=" + std::string(py::repr(py::float_(p.velocity_m_per_s))) +
-               ", acceleration_m_per_s2=" +
-               std::string(py::repr(py::float_(p.acceleration_m_per_s2))) + ")";
-      });
+      .field("displacement_m", &PlatformMotion::displacement_m, "x_b [m]")
+      .field("velocity_m_per_s", &PlatformMotion::velocity_m_per_s, "ẋ_b [m/s]")
+      .field("acceleration_m_per_s2", &PlatformMotion::acceleration_m_per_s2, "ẍ_b [m/s²]");
 
-  py::class_<SineDwell>(m, "SineDwell",
-                        "One stepped-sine dwell; measure from start_s + settle_s to end_s.")
-      .def_readonly("frequency_hz", &SineDwell::frequency_hz)
-      .def_readonly("acceleration_amplitude_m_per_s2", &SineDwell::acceleration_amplitude_m_per_s2)
-      .def_readonly("start_s", &SineDwell::start_s)
-      .def_readonly("settle_s", &SineDwell::settle_s)
-      .def_readonly("end_s", &SineDwell::end_s)
-      .def("__repr__", [](const SineDwell& d) {
-        char buf[200];
-        std::snprintf(buf, sizeof(buf),
-                      "SineDwell(frequency_hz=%g, acceleration_amplitude_m_per_s2=%g, start_s=%g, "
-                      "settle_s=%g, end_s=%g)",
-                      d.frequency_hz, d.acceleration_amplitude_m_per_s2, d.start_s, d.settle_s,
-                      d.end_s);
-        return std::string(buf);
-      });
+  Struct<SineDwell>(m, "SineDwell",
+                    "One stepped-sine dwell; measure from start_s + settle_s to end_s.")
+      .readonly("frequency_hz", &SineDwell::frequency_hz, "dwell frequency [Hz]")
+      .readonly("acceleration_amplitude_m_per_s2", &SineDwell::acceleration_amplitude_m_per_s2,
+                "acceleration amplitude [m/s²]")
+      .readonly("start_s", &SineDwell::start_s, "start of the dwell [s]")
+      .readonly("settle_s", &SineDwell::settle_s, "settling time before measuring [s]")
+      .readonly("end_s", &SineDwell::end_s, "end of the dwell [s]");
 
   py::class_<Excitation, Holder<Excitation>>(
       m, "Excitation", "Prescribed platform motion (immutable; see cpp/plant/excitation.hpp).")
@@ -165,16 +116,18 @@ void DefineExcitation(py::module_& m) {
       });
 
   // ---- sine ----
-  ParamsClass<SineParams>(m, "SineParams",
-                          "Parameters of SineExcitation (set exactly one amplitude).")
-      .Field("frequency_hz", &SineParams::frequency_hz, "f [Hz]")
-      .Field("acceleration_amplitude_m_per_s2", &SineParams::acceleration_amplitude_m_per_s2,
-             "A [m/s²]")
-      .Field("displacement_amplitude_m", &SineParams::displacement_amplitude_m, "X [m]")
-      .Field("duration_s", &SineParams::duration_s, "T [s]")
-      .Field("fade_in_s", &SineParams::fade_in_s, "cosine fade-in [s]")
-      .Field("fade_out_s", &SineParams::fade_out_s, "cosine fade-out [s]")
-      .Finish();
+  Struct<SineParams>(m, "SineParams", "Parameters of SineExcitation (set exactly one amplitude).")
+      .keyword_init()
+      .field("frequency_hz", &SineParams::frequency_hz, "f [Hz], (0, ∞).")
+      .field("acceleration_amplitude_m_per_s2", &SineParams::acceleration_amplitude_m_per_s2,
+             "A: steady-state acceleration amplitude [m/s²], ≥ 0 (math.md §5 uses 1.5 m/s²).")
+      .field("displacement_amplitude_m", &SineParams::displacement_amplitude_m,
+             "X: steady-state displacement amplitude [m], ≥ 0.")
+      .field("duration_s", &SineParams::duration_s, "T: duration [s], (0, ∞).")
+      .field("fade_in_s", &SineParams::fade_in_s, "T_in: length of the cosine fade-in [s], ≥ 0")
+      .field("fade_out_s", &SineParams::fade_out_s,
+             "T_out: length of the cosine fade-out [s], ≥ 0, T_in + T_out ≤ T; 0 = stop abruptly "
+             "at T.");
   py::class_<SineExcitation, Excitation, Holder<SineExcitation>>(m, "SineExcitation",
                                                                  "x = X·e(t)·sin ωt.")
       .def(py::init<const SineParams&>(), py::arg("params"))
@@ -186,33 +139,45 @@ void DefineExcitation(py::module_& m) {
   // ---- stepped sine ----
   m.def("log_spaced_frequencies", &LogSpacedFrequencies, py::arg("low_hz"), py::arg("high_hz"),
         py::arg("count"), "`count` log-spaced frequencies from low_hz to high_hz inclusive.");
-  ParamsClass<SteppedSineParams>(m, "SteppedSineParams", "Parameters of SteppedSineExcitation.")
-      .Field("frequencies_hz", &SteppedSineParams::frequencies_hz, "dwell frequencies [Hz]")
-      .Field("acceleration_amplitude_m_per_s2", &SteppedSineParams::acceleration_amplitude_m_per_s2,
-             "A [m/s²]")
-      .Field("max_displacement_m", &SteppedSineParams::max_displacement_m, "cap [m]; 0 = none")
-      .Field("settle_periods", &SteppedSineParams::settle_periods, "settle periods")
-      .Field("min_settle_s", &SteppedSineParams::min_settle_s, "minimum settle time [s]")
-      .Field("measure_periods", &SteppedSineParams::measure_periods, "measure periods")
-      .Field("min_measure_s", &SteppedSineParams::min_measure_s, "minimum measure time [s]")
-      .Field("fade_periods", &SteppedSineParams::fade_periods, "fade-in/out periods")
-      .Finish();
+  Struct<SteppedSineParams>(m, "SteppedSineParams", "Parameters of SteppedSineExcitation.")
+      .keyword_init()
+      .field("frequencies_hz", &SteppedSineParams::frequencies_hz,
+             "Dwell frequencies f_i [Hz] in playing order, each > 0.")
+      .field("acceleration_amplitude_m_per_s2", &SteppedSineParams::acceleration_amplitude_m_per_s2,
+             "A: acceleration amplitude of every dwell [m/s²], (0, ∞).")
+      .field("max_displacement_m", &SteppedSineParams::max_displacement_m,
+             "X_max: displacement cap [m], ≥ 0")
+      .field("settle_periods", &SteppedSineParams::settle_periods,
+             "Settle length in periods (≥ 1), including the fade-in; raised to min_settle_s if "
+             "shorter.")
+      .field("min_settle_s", &SteppedSineParams::min_settle_s,
+             "Minimum settle time [s], ≥ 0 (rounded up to whole periods).")
+      .field("measure_periods", &SteppedSineParams::measure_periods,
+             "Measurement window in periods (≥ 1); raised to min_measure_s if shorter.")
+      .field("min_measure_s", &SteppedSineParams::min_measure_s,
+             "Minimum measurement time [s], ≥ 0 (rounded up to whole periods).")
+      .field("fade_periods", &SteppedSineParams::fade_periods,
+             "Cosine fade-in and fade-out length in periods, 0 ≤ fade_periods ≤ settle_periods.");
   py::class_<SteppedSineExcitation, Excitation, Holder<SteppedSineExcitation>>(
       m, "SteppedSineExcitation", "Sine dwells, each from rest to rest.")
       .def(py::init<const SteppedSineParams&>(), py::arg("params"))
       .def_property_readonly("params", [](const SteppedSineExcitation& e) { return e.params(); });
 
   // ---- sweep ----
-  ParamsClass<LogSweepParams>(m, "LogSweepParams", "Parameters of LogSweepExcitation.")
-      .Field("start_frequency_hz", &LogSweepParams::start_frequency_hz, "f0 [Hz]")
-      .Field("end_frequency_hz", &LogSweepParams::end_frequency_hz, "f1 [Hz]")
-      .Field("acceleration_amplitude_m_per_s2", &LogSweepParams::acceleration_amplitude_m_per_s2,
-             "A [m/s²]")
-      .Field("max_displacement_m", &LogSweepParams::max_displacement_m, "soft limit [m]; 0 = none")
-      .Field("duration_s", &LogSweepParams::duration_s, "T [s]")
-      .Field("fade_in_s", &LogSweepParams::fade_in_s, "cosine fade-in [s]")
-      .Field("fade_out_s", &LogSweepParams::fade_out_s, "cosine fade-out [s]")
-      .Finish();
+  Struct<LogSweepParams>(m, "LogSweepParams", "Parameters of LogSweepExcitation.")
+      .keyword_init()
+      .field("start_frequency_hz", &LogSweepParams::start_frequency_hz,
+             "f0: frequency at t = 0 [Hz], (0, ∞).")
+      .field("end_frequency_hz", &LogSweepParams::end_frequency_hz,
+             "f1: frequency at t = T [Hz], (0, ∞), ≠ f0 (f1 < f0 sweeps downward).")
+      .field("acceleration_amplitude_m_per_s2", &LogSweepParams::acceleration_amplitude_m_per_s2,
+             "A: nominal acceleration amplitude [m/s²], (0, ∞).")
+      .field("max_displacement_m", &LogSweepParams::max_displacement_m,
+             "X_max: soft displacement limit [m], ≥ 0; 0 = none.")
+      .field("duration_s", &LogSweepParams::duration_s, "T: sweep duration [s], (0, ∞).")
+      .field("fade_in_s", &LogSweepParams::fade_in_s, "Cosine fade-in length [s], ≥ 0.")
+      .field("fade_out_s", &LogSweepParams::fade_out_s,
+             "Cosine fade-out length [s], ≥ 0, fade_in_s + fade_out_s ≤ T.");
   py::class_<LogSweepExcitation, Excitation, Holder<LogSweepExcitation>>(
       m, "LogSweepExcitation", "Exponential sweep f0·(f1/f0)^(t/T).")
       .def(py::init<const LogSweepParams&>(), py::arg("params"))
@@ -231,17 +196,23 @@ void DefineExcitation(py::module_& m) {
           py::arg("t"), "Phase φ(t) [rad].");
 
   // ---- shock ----
-  ParamsClass<HalfSineShockParams>(m, "HalfSineShockParams",
-                                   "Parameters of HalfSineShockExcitation (set exactly one peak).")
-      .Field("peak_acceleration_m_per_s2", &HalfSineShockParams::peak_acceleration_m_per_s2,
-             "A [m/s²], signed")
-      .Field("peak_displacement_m", &HalfSineShockParams::peak_displacement_m,
-             "extreme x [m], signed")
-      .Field("pulse_duration_s", &HalfSineShockParams::pulse_duration_s, "D [s]")
-      .Field("compensation_ratio", &HalfSineShockParams::compensation_ratio, "k ≥ 1")
-      .Field("start_s", &HalfSineShockParams::start_s, "t0 [s]")
-      .Field("duration_s", &HalfSineShockParams::duration_s, "T [s]")
-      .Finish();
+  Struct<HalfSineShockParams>(m, "HalfSineShockParams",
+                              "Parameters of HalfSineShockExcitation (set exactly one peak).")
+      .keyword_init()
+      .field(
+          "peak_acceleration_m_per_s2", &HalfSineShockParams::peak_acceleration_m_per_s2,
+          "A: peak acceleration of the main half-sine [m/s²], finite; 0 = use peak_displacement_m.")
+      .field(
+          "peak_displacement_m", &HalfSineShockParams::peak_displacement_m,
+          "x_peak: extreme platform displacement [m], finite; 0 = use peak_acceleration_m_per_s2.")
+      .field("pulse_duration_s", &HalfSineShockParams::pulse_duration_s,
+             "D: duration of the main half-sine [s], (0, ∞).")
+      .field("compensation_ratio", &HalfSineShockParams::compensation_ratio,
+             "k ≥ 1: each compensating half-sine lasts k·D at peak −A/(2k).")
+      .field("start_s", &HalfSineShockParams::start_s,
+             "t_0: start of the first compensating pulse [s], ≥ 0.")
+      .field("duration_s", &HalfSineShockParams::duration_s,
+             "T: total duration [s], ≥ t_0 + (2k + 1)·D.");
   py::class_<HalfSineShockExcitation, Excitation, Holder<HalfSineShockExcitation>>(
       m, "HalfSineShockExcitation", "Half-sine pulse with compensating pulses; rest to rest.")
       .def(py::init<const HalfSineShockParams&>(), py::arg("params"))
@@ -290,17 +261,24 @@ void DefineExcitation(py::module_& m) {
       .def("__len__", &SampledExcitation::size);
 
   // ---- band-limited random ----
-  ParamsClass<BandLimitedRandomParams>(m, "BandLimitedRandomParams",
-                                       "Parameters of BandLimitedRandomExcitation.")
-      .Field("rms_acceleration_m_per_s2", &BandLimitedRandomParams::rms_acceleration_m_per_s2,
-             "target r.m.s. [m/s²]")
-      .Field("low_frequency_hz", &BandLimitedRandomParams::low_frequency_hz, "f_lo [Hz]")
-      .Field("high_frequency_hz", &BandLimitedRandomParams::high_frequency_hz, "f_hi [Hz]")
-      .Field("duration_s", &BandLimitedRandomParams::duration_s, "T [s]")
-      .Field("sample_rate_hz", &BandLimitedRandomParams::sample_rate_hz, "fs [Hz]")
-      .Field("taper_s", &BandLimitedRandomParams::taper_s, "end taper [s]")
-      .Field("seed", &BandLimitedRandomParams::seed, "random seed")
-      .Finish();
+  Struct<BandLimitedRandomParams>(m, "BandLimitedRandomParams",
+                                  "Parameters of BandLimitedRandomExcitation.")
+      .keyword_init()
+      .field("rms_acceleration_m_per_s2", &BandLimitedRandomParams::rms_acceleration_m_per_s2,
+             "Target r.m.s. acceleration of the untapered record [m/s²], (0, ∞).")
+      .field("low_frequency_hz", &BandLimitedRandomParams::low_frequency_hz,
+             "f_lo: lower band edge [Hz], (0, f_hi).")
+      .field("high_frequency_hz", &BandLimitedRandomParams::high_frequency_hz,
+             "f_hi: upper band edge [Hz], (f_lo, fs/2).")
+      .field("duration_s", &BandLimitedRandomParams::duration_s,
+             "Record length T [s], rounded to the sample grid; T·fs ≥ 3.")
+      .field("sample_rate_hz", &BandLimitedRandomParams::sample_rate_hz,
+             "fs: grid rate [Hz], (0, ∞).")
+      .field("taper_s", &BandLimitedRandomParams::taper_s,
+             "Cosine taper of the displacement at each end [s], [0, T/2] "
+             "(SampledExcitation::FromDisplacement).")
+      .field("seed", &BandLimitedRandomParams::seed,
+             "Random seed; equal seeds give identical records (see SynthesizeGaussianRecord).");
   py::class_<BandLimitedRandomExcitation, SampledExcitation, Holder<BandLimitedRandomExcitation>>(
       m, "BandLimitedRandomExcitation", "Seeded Gaussian acceleration, flat PSD in [f_lo, f_hi].")
       .def(py::init<const BandLimitedRandomParams&>(), py::arg("params"))
@@ -331,16 +309,22 @@ void DefineExcitation(py::module_& m) {
         return Elementwise(n, [c](double x) { return Iso8608SpatialPsd(c, x); });
       },
       py::arg("road_class"), py::arg("n_cycles_per_m"), "G_d(n) [m³].");
-  ParamsClass<Iso8608RoadParams>(m, "Iso8608RoadParams", "Parameters of Iso8608RoadExcitation.")
-      .Field("road_class", &Iso8608RoadParams::road_class, "class A … H")
-      .Field("speed_m_per_s", &Iso8608RoadParams::speed_m_per_s, "V [m/s]")
-      .Field("duration_s", &Iso8608RoadParams::duration_s, "T [s]")
-      .Field("sample_rate_hz", &Iso8608RoadParams::sample_rate_hz, "fs [Hz]")
-      .Field("cutoff_cycles_per_m", &Iso8608RoadParams::cutoff_cycles_per_m, "n_c [cycle/m]")
-      .Field("max_frequency_hz", &Iso8608RoadParams::max_frequency_hz, "f_max [Hz]")
-      .Field("taper_s", &Iso8608RoadParams::taper_s, "end taper [s]")
-      .Field("seed", &Iso8608RoadParams::seed, "random seed")
-      .Finish();
+  Struct<Iso8608RoadParams>(m, "Iso8608RoadParams", "Parameters of Iso8608RoadExcitation.")
+      .keyword_init()
+      .field("road_class", &Iso8608RoadParams::road_class, "Road class.")
+      .field("speed_m_per_s", &Iso8608RoadParams::speed_m_per_s, "V: vehicle speed [m/s], (0, ∞).")
+      .field("duration_s", &Iso8608RoadParams::duration_s,
+             "Record length T [s], rounded to the sample grid.")
+      .field("sample_rate_hz", &Iso8608RoadParams::sample_rate_hz,
+             "fs: grid rate [Hz], (0, ∞), ≥ 2·max_frequency_hz.")
+      .field("cutoff_cycles_per_m", &Iso8608RoadParams::cutoff_cycles_per_m,
+             "n_c: low-frequency cut [cycle/m], ≥ 0; f_c = n_c·V.")
+      .field("max_frequency_hz", &Iso8608RoadParams::max_frequency_hz,
+             "f_max: highest temporal frequency generated [Hz], (f_c, fs/2].")
+      .field("taper_s", &Iso8608RoadParams::taper_s,
+             "Cosine taper of the displacement at each end [s], [0, T/2].")
+      .field("seed", &Iso8608RoadParams::seed,
+             "Random seed; equal seeds give identical records (see SynthesizeGaussianRecord).");
   py::class_<Iso8608RoadExcitation, SampledExcitation, Holder<Iso8608RoadExcitation>>(
       m, "Iso8608RoadExcitation", "ISO 8608 road profile at constant speed.")
       .def(py::init<const Iso8608RoadParams&>(), py::arg("params"))
@@ -363,17 +347,21 @@ void DefineExcitation(py::module_& m) {
       .value("EM7", Iso7096Class::kEM7)
       .value("EM8", Iso7096Class::kEM8)
       .value("EM9", Iso7096Class::kEM9);
-  py::class_<Iso7096ClassSpec>(m, "Iso7096ClassSpec", "Definition of one ISO 7096 class.")
-      .def_readonly("name", &Iso7096ClassSpec::name)
-      .def_readonly("highpass_hz", &Iso7096ClassSpec::highpass_hz)
-      .def_readonly("highpass_poles", &Iso7096ClassSpec::highpass_poles)
-      .def_readonly("lowpass_hz", &Iso7096ClassSpec::lowpass_hz)
-      .def_readonly("lowpass_poles", &Iso7096ClassSpec::lowpass_poles)
-      .def_readonly("g_max_m2_per_s4_per_hz", &Iso7096ClassSpec::g_max_m2_per_s4_per_hz)
-      .def_readonly("target_rms_m_per_s2", &Iso7096ClassSpec::target_rms_m_per_s2)
-      .def_readonly("band_low_hz", &Iso7096ClassSpec::band_low_hz)
-      .def_readonly("band_high_hz", &Iso7096ClassSpec::band_high_hz)
-      .def("__repr__", [](const Iso7096ClassSpec& s) {
+  Struct<Iso7096ClassSpec>(m, "Iso7096ClassSpec", "Definition of one ISO 7096 class.")
+      .readonly("name", &Iso7096ClassSpec::name, "\"EM1\" … \"EM9\"")
+      .readonly("highpass_hz", &Iso7096ClassSpec::highpass_hz, "high-pass corner [Hz]")
+      .readonly("highpass_poles", &Iso7096ClassSpec::highpass_poles, "high-pass order (2, 4 or 8)")
+      .readonly("lowpass_hz", &Iso7096ClassSpec::lowpass_hz, "low-pass corner [Hz]")
+      .readonly("lowpass_poles", &Iso7096ClassSpec::lowpass_poles, "low-pass order (1, 2, 4 or 8)")
+      .readonly("g_max_m2_per_s4_per_hz", &Iso7096ClassSpec::g_max_m2_per_s4_per_hz,
+                "G_max [(m/s²)²/Hz]")
+      .readonly("target_rms_m_per_s2", &Iso7096ClassSpec::target_rms_m_per_s2,
+                "unweighted r.m.s. inside the band [m/s²]")
+      .readonly("band_low_hz", &Iso7096ClassSpec::band_low_hz,
+                "lower edge of the 8-pole r.m.s. band [Hz] (0.89)")
+      .readonly("band_high_hz", &Iso7096ClassSpec::band_high_hz,
+                "upper edge of the 8-pole r.m.s. band [Hz] (11.22 or 17.78)")
+      .repr([](const Iso7096ClassSpec& s) {
         return std::string("<Iso7096ClassSpec ") + s.name + ">";
       });
   m.def("iso7096_spec", &Iso7096Spec, py::arg("em_class"), py::return_value_policy::reference,
@@ -392,13 +380,16 @@ void DefineExcitation(py::module_& m) {
         return Elementwise(f, [c](double x) { return Iso7096BandGain(c, x); });
       },
       py::arg("em_class"), py::arg("f"), "|H_band(f)| of the class's 8-pole r.m.s. band.");
-  ParamsClass<Iso7096Params>(m, "Iso7096Params", "Parameters of Iso7096Excitation.")
-      .Field("em_class", &Iso7096Params::em_class, "EM1 … EM9")
-      .Field("duration_s", &Iso7096Params::duration_s, "T [s]")
-      .Field("sample_rate_hz", &Iso7096Params::sample_rate_hz, "fs [Hz] ≥ 100")
-      .Field("taper_s", &Iso7096Params::taper_s, "end taper [s]")
-      .Field("seed", &Iso7096Params::seed, "random seed")
-      .Finish();
+  Struct<Iso7096Params>(m, "Iso7096Params", "Parameters of Iso7096Excitation.")
+      .keyword_init()
+      .field("em_class", &Iso7096Params::em_class, "Input spectral class.")
+      .field("duration_s", &Iso7096Params::duration_s,
+             "Record length T [s], rounded to the sample grid.")
+      .field("sample_rate_hz", &Iso7096Params::sample_rate_hz,
+             "fs: grid rate [Hz], ≥ 100 (HVLab's minimum for seat testing).")
+      .field("taper_s", &Iso7096Params::taper_s, "Cosine taper at each end [s], [0, T/2].")
+      .field("seed", &Iso7096Params::seed,
+             "Random seed; equal seeds give identical records (see SynthesizeGaussianRecord).");
   py::class_<Iso7096Excitation, SampledExcitation, Holder<Iso7096Excitation>>(
       m, "Iso7096Excitation", "Seeded ISO 7096 EM-class input signal.")
       .def(py::init<const Iso7096Params&>(), py::arg("params"))
@@ -415,13 +406,18 @@ void DefineExcitation(py::module_& m) {
   py::enum_<ReplayQuantity>(m, "ReplayQuantity", "What a replayed record measures")
       .value("acceleration", ReplayQuantity::kAcceleration)
       .value("displacement", ReplayQuantity::kDisplacement);
-  ParamsClass<ReplayParams>(m, "ReplayParams", "Parameters of ReplayExcitation.")
-      .Field("quantity", &ReplayParams::quantity, "acceleration or displacement")
-      .Field("sample_rate_hz", &ReplayParams::sample_rate_hz, "fs [Hz]; 0 = from the data")
-      .Field("highpass_hz", &ReplayParams::highpass_hz, "zero-phase high-pass [Hz]; 0 = off")
-      .Field("lowpass_hz", &ReplayParams::lowpass_hz, "zero-phase low-pass [Hz]; 0 = off")
-      .Field("taper_s", &ReplayParams::taper_s, "end taper [s]")
-      .Finish();
+  Struct<ReplayParams>(m, "ReplayParams", "Parameters of ReplayExcitation.")
+      .keyword_init()
+      .field("quantity", &ReplayParams::quantity, "What the values are.")
+      .field("sample_rate_hz", &ReplayParams::sample_rate_hz,
+             "fs of the uniform replay grid [Hz], ≥ 0; 0 = the reciprocal of the median input "
+             "interval.")
+      .field("highpass_hz", &ReplayParams::highpass_hz,
+             "Zero-phase high-pass corner [Hz], [0, fs/2); 0 = off.")
+      .field("lowpass_hz", &ReplayParams::lowpass_hz,
+             "Zero-phase low-pass corner [Hz], [0, fs/2); 0 = off.")
+      .field("taper_s", &ReplayParams::taper_s,
+             "Cosine taper of the displacement at each end [s], [0, T/2]");
   py::class_<ReplayExcitation, SampledExcitation, Holder<ReplayExcitation>>(
       m, "ReplayExcitation", "Recorded platform acceleration or displacement.")
       .def(py::init([](const DoubleArray& time_s, const DoubleArray& values,

@@ -10,6 +10,7 @@
 #include <limits>
 #include <vector>
 
+#include "binding_util.hpp"
 #include "metrics/iso2631_weighting.hpp"
 #include "metrics/transmissibility.hpp"
 #include "metrics/vibration_metrics.hpp"
@@ -54,18 +55,22 @@ void DefineMetrics(py::module_& m) {
       .value("prewarped_bilinear", Discretization::kPrewarpedBilinear)
       .value("bilinear", Discretization::kBilinear);
 
-  py::class_<WeightingParameters>(m, "WeightingParameters",
-                                  "ISO 8041-1 cascade parameters [Hz, -]; inf = absent stage.")
-      .def_readonly("f1_hz", &WeightingParameters::f1_hz)
-      .def_readonly("f2_hz", &WeightingParameters::f2_hz)
-      .def_readonly("f3_hz", &WeightingParameters::f3_hz)
-      .def_readonly("f4_hz", &WeightingParameters::f4_hz)
-      .def_readonly("q4", &WeightingParameters::q4)
-      .def_readonly("f5_hz", &WeightingParameters::f5_hz)
-      .def_readonly("q5", &WeightingParameters::q5)
-      .def_readonly("f6_hz", &WeightingParameters::f6_hz)
-      .def_readonly("q6", &WeightingParameters::q6)
-      .def_readonly("k", &WeightingParameters::k);
+  Struct<WeightingParameters>(m, "WeightingParameters",
+                              "ISO 8041-1 cascade parameters [Hz, -]; inf = absent stage.")
+      .readonly("f1_hz", &WeightingParameters::f1_hz,
+                "band-limiting high-pass corner f1 [Hz] (2nd-order Butterworth, Q1 = 1/√2)")
+      .readonly("f2_hz", &WeightingParameters::f2_hz,
+                "band-limiting low-pass corner f2 [Hz] (2nd-order Butterworth, Q2 = 1/√2)")
+      .readonly("f3_hz", &WeightingParameters::f3_hz,
+                "acceleration-velocity transition numerator corner f3 [Hz]")
+      .readonly("f4_hz", &WeightingParameters::f4_hz,
+                "acceleration-velocity transition denominator corner f4 [Hz]")
+      .readonly("q4", &WeightingParameters::q4, "transition quality factor Q4 [-]")
+      .readonly("f5_hz", &WeightingParameters::f5_hz, "upward-step numerator corner f5 [Hz]")
+      .readonly("q5", &WeightingParameters::q5, "upward-step numerator quality factor Q5 [-]")
+      .readonly("f6_hz", &WeightingParameters::f6_hz, "upward-step denominator corner f6 [Hz]")
+      .readonly("q6", &WeightingParameters::q6, "upward-step denominator quality factor Q6 [-]")
+      .readonly("k", &WeightingParameters::k, "gain factor K of the transition stage [-]");
 
   m.def("weighting_name", &WeightingName, "Short name of a weighting ('Wk', ...).",
         py::arg("weighting"));
@@ -165,17 +170,24 @@ void DefineMetrics(py::module_& m) {
         py::arg("x"), py::arg("fs_hz"), py::arg("f_hz"), py::arg("t0_s") = 0.0,
         py::arg("t1_s") = std::numeric_limits<double>::infinity());
 
-  py::class_<SteppedSineResult>(m, "SteppedSineResult", "Stepped-sine ratio at one frequency.")
-      .def_readonly("frequency_hz", &SteppedSineResult::frequency_hz)
-      .def_readonly("input_amplitude", &SteppedSineResult::input_amplitude)
-      .def_readonly("output_amplitude", &SteppedSineResult::output_amplitude)
-      .def_readonly("ratio", &SteppedSineResult::ratio)
-      .def_readonly("magnitude", &SteppedSineResult::magnitude)
-      .def_readonly("phase_rad", &SteppedSineResult::phase_rad)
-      .def_readonly("periods", &SteppedSineResult::periods)
-      .def_readonly("window_start_s", &SteppedSineResult::window_start_s)
-      .def_readonly("window_end_s", &SteppedSineResult::window_end_s)
-      .def("__repr__", [](const SteppedSineResult& r) {
+  Struct<SteppedSineResult>(m, "SteppedSineResult", "Stepped-sine ratio at one frequency.")
+      .readonly("frequency_hz", &SteppedSineResult::frequency_hz, "drive frequency f [Hz]")
+      .readonly("input_amplitude", &SteppedSineResult::input_amplitude,
+                "lock-in complex amplitude X of x [unit of x]")
+      .readonly("output_amplitude", &SteppedSineResult::output_amplitude,
+                "lock-in complex amplitude Y of y [unit of y]")
+      .readonly("ratio", &SteppedSineResult::ratio,
+                "transmissibility T = Y/X [unit of y / unit of x]")
+      .readonly("magnitude", &SteppedSineResult::magnitude,
+                "|T|, the steady-state amplitude (or r.m.s.) ratio")
+      .readonly("phase_rad", &SteppedSineResult::phase_rad,
+                "∠T in (−π, π] [rad]; negative = output lags")
+      .readonly("periods", &SteppedSineResult::periods, "number P of whole periods analysed")
+      .readonly("window_start_s", &SteppedSineResult::window_start_s,
+                "start of the analysed window [s]")
+      .readonly("window_end_s", &SteppedSineResult::window_end_s,
+                "end of the analysed window (exclusive) [s]")
+      .repr([](const SteppedSineResult& r) {
         return "SteppedSineResult(frequency_hz=" + std::to_string(r.frequency_hz) +
                ", magnitude=" + std::to_string(r.magnitude) +
                ", phase_rad=" + std::to_string(r.phase_rad) +
@@ -194,24 +206,36 @@ void DefineMetrics(py::module_& m) {
       .value("none", Detrend::kNone)
       .value("constant", Detrend::kConstant)
       .value("linear", Detrend::kLinear);
-  py::class_<WelchOptions>(m, "WelchOptions", "Welch options (scipy.signal.csd defaults).")
+  Struct<WelchOptions>(m, "WelchOptions", "Welch options (scipy.signal.csd defaults).")
       .def(py::init<>())
-      .def_readwrite("nperseg", &WelchOptions::nperseg)
-      .def_readwrite("noverlap", &WelchOptions::noverlap)
-      .def_readwrite("window", &WelchOptions::window)
-      .def_readwrite("detrend", &WelchOptions::detrend);
+      .field("nperseg", &WelchOptions::nperseg,
+             "segment length L [samples], 2 <= L <= record length")
+      .field("noverlap", &WelchOptions::noverlap, "overlap [samples], 0 <= noverlap < L; −1 = L/2")
+      .field("window", &WelchOptions::window, "segment window")
+      .field("detrend", &WelchOptions::detrend, "per-segment detrending");
 
-  py::class_<H1Result>(m, "H1Result", "H1 estimate, coherence and Welch spectra per bin.")
-      .def_property_readonly("frequency_hz",
-                             [](const H1Result& r) { return ToArray(r.frequency_hz); })
-      .def_property_readonly("h1", [](const H1Result& r) { return ToArray(r.h1); })
-      .def_property_readonly("coherence", [](const H1Result& r) { return ToArray(r.coherence); })
-      .def_property_readonly("g_xx", [](const H1Result& r) { return ToArray(r.g_xx); })
-      .def_property_readonly("g_yy", [](const H1Result& r) { return ToArray(r.g_yy); })
-      .def_property_readonly("g_xy", [](const H1Result& r) { return ToArray(r.g_xy); })
-      .def_readonly("nperseg", &H1Result::nperseg)
-      .def_readonly("noverlap", &H1Result::noverlap)
-      .def_readonly("num_segments", &H1Result::num_segments);
+  Struct<H1Result>(m, "H1Result", "H1 estimate, coherence and Welch spectra per bin.")
+      .property_readonly(
+          "frequency_hz", [](const H1Result& r) { return ToArray(r.frequency_hz); },
+          "bin frequencies f_k [Hz]")
+      .property_readonly(
+          "h1", [](const H1Result& r) { return ToArray(r.h1); },
+          "H1 = G_xy/G_xx [unit y / unit x]; NaN if G_xx = 0")
+      .property_readonly(
+          "coherence", [](const H1Result& r) { return ToArray(r.coherence); },
+          "γ² = |G_xy|²/(G_xx G_yy) in [0, 1]; NaN if 0/0")
+      .property_readonly(
+          "g_xx", [](const H1Result& r) { return ToArray(r.g_xx); },
+          "input auto-spectral density [(unit x)²/Hz]")
+      .property_readonly(
+          "g_yy", [](const H1Result& r) { return ToArray(r.g_yy); },
+          "output auto-spectral density [(unit y)²/Hz]")
+      .property_readonly(
+          "g_xy", [](const H1Result& r) { return ToArray(r.g_xy); },
+          "cross-spectral density conj(X)·Y [x·y unit/Hz]")
+      .readonly("nperseg", &H1Result::nperseg, "segment length L used [samples]")
+      .readonly("noverlap", &H1Result::noverlap, "overlap used [samples]")
+      .readonly("num_segments", &H1Result::num_segments, "number K of averaged segments");
   m.def("h1_transmissibility", &H1Transmissibility,
         "H1 = G_xy/G_xx with coherence, Welch-averaged like scipy.signal.csd.", py::arg("x"),
         py::arg("y"), py::arg("fs_hz"), py::arg("options") = WelchOptions{});

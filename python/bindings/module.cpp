@@ -7,17 +7,19 @@
 namespace py = pybind11;
 
 namespace activeseat::bindings {
-void DefinePlant(py::module_& m);
-void DefineExcitation(py::module_& m);
-void DefineSim(py::module_& m);
-void DefineMetrics(py::module_& m);
-void DefineSynthesis(py::module_& m);
-void DefineRuntime(py::module_& m);
-void DefinePosterior(py::module_& m);
-void DefineDesign(py::module_& m);
-void DefineIdent(py::module_& m);
-void DefineControllerFile(py::module_& m);
-void DefineBatch(py::module_& m);
+// One per binding file, in layer order (common → plant → metrics → sim → runtime → synthesis →
+// controller_files → ident): each binds its own types once and only uses types bound before it.
+void DefinePlant(py::module_& m);           // plant
+void DefineExcitation(py::module_& m);      // plant
+void DefineMetrics(py::module_& m);         // metrics
+void DefineSim(py::module_& m);             // sim (Controller, SimulationOptions)
+void DefineBatch(py::module_& m);           // sim (batch runner)
+void DefineRuntime(py::module_& m);         // runtime (RhoForm, FilterVariant, GainSchedule)
+void DefineSynthesis(py::module_& m);       // synthesis: SDP and LMI builder
+void DefineDesign(py::module_& m);          // synthesis: DesignSpec, theorems, design
+void DefinePosterior(py::module_& m);       // synthesis: a posteriori checks
+void DefineControllerFile(py::module_& m);  // controller_files
+void DefineIdent(py::module_& m);           // ident
 }  // namespace activeseat::bindings
 
 PYBIND11_MODULE(_core, m) {
@@ -40,13 +42,13 @@ PYBIND11_MODULE(_core, m) {
   });
   activeseat::bindings::DefinePlant(m);
   activeseat::bindings::DefineExcitation(m);
-  activeseat::bindings::DefineSim(m);
   activeseat::bindings::DefineMetrics(m);
+  activeseat::bindings::DefineSim(m);
+  activeseat::bindings::DefineBatch(m);
+  activeseat::bindings::DefineRuntime(m);
   activeseat::bindings::DefineSynthesis(m);
-  activeseat::bindings::DefineRuntime(m);  // after Sim (Controller) and Synthesis (enums)
+  activeseat::bindings::DefineDesign(m);
   activeseat::bindings::DefinePosterior(m);
-  activeseat::bindings::DefineDesign(m);  // after Posterior (DesignSpec)
+  activeseat::bindings::DefineControllerFile(m);
   activeseat::bindings::DefineIdent(m);
-  activeseat::bindings::DefineControllerFile(m);  // last: binds design types not bound before
-  activeseat::bindings::DefineBatch(m);           // after Plant, Excitation, Sim, Runtime
 }

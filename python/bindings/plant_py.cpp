@@ -14,8 +14,6 @@ namespace py = pybind11;
 
 namespace activeseat::bindings {
 
-#define AS_FIELD(cls, T, f) cls.def_readwrite(#f, &T::f)
-
 void DefinePlant(py::module_& m) {
   py::enum_<ElasticModel>(m, "ElasticModel")
       .value("linear", ElasticModel::kLinear)
@@ -32,81 +30,101 @@ void DefinePlant(py::module_& m) {
       .value("scissor", ActuatorGainModel::kScissor)
       .value("constant", ActuatorGainModel::kConstant);
 
-  py::class_<DriverSeatParams> ds(m, "DriverSeatParams",
-                                  "Driver and seat-frame masses, cushion (eq. 1).");
-  DefKeywordInit(ds);
-  AS_FIELD(ds, DriverSeatParams, m_d_kg);
-  AS_FIELD(ds, DriverSeatParams, m_s_kg);
-  AS_FIELD(ds, DriverSeatParams, k_d_N_per_m);
-  AS_FIELD(ds, DriverSeatParams, c_d_N_s_per_m);
-  AS_FIELD(ds, DriverSeatParams, rigid_driver);
+  Struct<DriverSeatParams> ds(m, "DriverSeatParams",
+                              "Driver and seat-frame masses, cushion (eq. 1).");
+  ds.keyword_init();
+  ds.field("m_d_kg", &DriverSeatParams::m_d_kg, "m_d, driver mass [kg], > 0.");
+  ds.field("m_s_kg", &DriverSeatParams::m_s_kg, "m_s, suspended seat frame and cushion [kg], > 0.");
+  ds.field("k_d_N_per_m", &DriverSeatParams::k_d_N_per_m,
+           "k_d, cushion/body stiffness [N/m], > 0.");
+  ds.field("c_d_N_s_per_m", &DriverSeatParams::c_d_N_s_per_m,
+           "c_d, cushion/body damping [N·s/m], >= 0.");
+  ds.field("rigid_driver", &DriverSeatParams::rigid_driver,
+           "If true the driver is rigidly attached to the seat frame (x_d = x_s): the plant "
+           "collapses to the 1-DOF model of eq. (2) with m = m_d + m_s, and k_d, c_d are ignored.");
 
-  py::class_<SuspensionParams> su(m, "SuspensionParams", "Suspension spring and viscous damping.");
-  DefKeywordInit(su);
-  AS_FIELD(su, SuspensionParams, k_s_N_per_m);
-  AS_FIELD(su, SuspensionParams, c_s_N_s_per_m);
-  AS_FIELD(su, SuspensionParams, c_viscous_N_s_per_m);
-  AS_FIELD(su, SuspensionParams, elastic_model);
+  Struct<SuspensionParams> su(m, "SuspensionParams", "Suspension spring and viscous damping.");
+  su.keyword_init();
+  su.field("k_s_N_per_m", &SuspensionParams::k_s_N_per_m,
+           "k_s, linearised suspension stiffness [N/m], > 0.");
+  su.field("c_s_N_s_per_m", &SuspensionParams::c_s_N_s_per_m,
+           "c_s, design (linearised) damping [N·s/m], >= 0, used by the 1-DOF design model (eq. 2) "
+           "only.");
+  su.field("c_viscous_N_s_per_m", &SuspensionParams::c_viscous_N_s_per_m,
+           "Extra viscous damper acting in parallel [N·s/m], >= 0.");
+  su.field("elastic_model", &SuspensionParams::elastic_model, "see ElasticModel.");
 
-  py::class_<ScissorParams> sc(m, "ScissorParams",
-                               "Scissor geometry, gear and servo (eqs. 36–41).");
-  DefKeywordInit(sc);
-  AS_FIELD(sc, ScissorParams, arm_length_m);
-  AS_FIELD(sc, ScissorParams, h0_m);
-  AS_FIELD(sc, ScissorParams, gear_ratio);
-  AS_FIELD(sc, ScissorParams, k_T_N_m_per_V);
-  AS_FIELD(sc, ScissorParams, k_h_N_per_m);
-  AS_FIELD(sc, ScissorParams, preload_N);
-  AS_FIELD(sc, ScissorParams, motor_at_centre_pivot);
+  Struct<ScissorParams> sc(m, "ScissorParams", "Scissor geometry, gear and servo (eqs. 36–41).");
+  sc.keyword_init();
+  sc.field("arm_length_m", &ScissorParams::arm_length_m,
+           "L, scissor arm length [m], > h0 + x_max.");
+  sc.field("h0_m", &ScissorParams::h0_m, "h0, pivot-to-pivot height at equilibrium [m], > 0.");
+  sc.field("gear_ratio", &ScissorParams::gear_ratio, "i, motor reduction ratio [-], > 0.");
+  sc.field("k_T_N_m_per_V", &ScissorParams::k_T_N_m_per_V, "k_T, servo torque gain [N·m/V], > 0.");
+  sc.field("k_h_N_per_m", &ScissorParams::k_h_N_per_m, "k_h, horizontal spring rate [N/m], > 0.");
+  sc.field("preload_N", &ScissorParams::preload_N,
+           "F_sp0, horizontal-spring preload at h0 [N], >= 0.");
+  sc.field("motor_at_centre_pivot", &ScissorParams::motor_at_centre_pivot,
+           "Motor at the centre (crossing) pivot: factor 2 in eq. (36) [T]");
 
-  py::class_<FrictionParams> fr(m, "FrictionParams", "Coulomb friction (eq. 42).");
-  DefKeywordInit(fr);
-  AS_FIELD(fr, FrictionParams, model);
-  AS_FIELD(fr, FrictionParams, f_c_N);
-  AS_FIELD(fr, FrictionParams, v_eps_m_per_s);
-  AS_FIELD(fr, FrictionParams, static_ratio);
+  Struct<FrictionParams> fr(m, "FrictionParams", "Coulomb friction (eq. 42).");
+  fr.keyword_init();
+  fr.field("model", &FrictionParams::model, "how friction is represented");
+  fr.field("f_c_N", &FrictionParams::f_c_N, "f_c, Coulomb (kinetic) friction force [N], >= 0.");
+  fr.field("v_eps_m_per_s", &FrictionParams::v_eps_m_per_s,
+           "v_ε, tanh smoothing velocity [m/s], > 0.");
+  fr.field("static_ratio", &FrictionParams::static_ratio,
+           "Static-to-kinetic ratio f_s/f_c for kStickSlip [-], >= 1.");
 
-  py::class_<BoucWenParams> bw(m, "BoucWenParams", "Extended Bouc–Wen gear damping (eq. 43).");
-  DefKeywordInit(bw);
-  AS_FIELD(bw, BoucWenParams, enabled);
-  AS_FIELD(bw, BoucWenParams, c_h_N_s_per_m);
-  AS_FIELD(bw, BoucWenParams, alpha_N_per_m);
-  AS_FIELD(bw, BoucWenParams, A);
-  AS_FIELD(bw, BoucWenParams, beta_per_m);
-  AS_FIELD(bw, BoucWenParams, gamma_per_m);
-  AS_FIELD(bw, BoucWenParams, n);
+  Struct<BoucWenParams> bw(m, "BoucWenParams", "Extended Bouc–Wen gear damping (eq. 43).");
+  bw.keyword_init();
+  bw.field("enabled", &BoucWenParams::enabled, "false removes the whole element (c_h and α·z).");
+  bw.field("c_h_N_s_per_m", &BoucWenParams::c_h_N_s_per_m,
+           "c_h, viscous (non-hysteretic) coefficient [N·s/m], >= 0.");
+  bw.field("alpha_N_per_m", &BoucWenParams::alpha_N_per_m,
+           "α, hysteretic coefficient [N/m], >= 0.");
+  bw.field("A", &BoucWenParams::A, "A_bw [-], > 0.");
+  bw.field("beta_per_m", &BoucWenParams::beta_per_m, "β_bw [m^-n].");
+  bw.field("gamma_per_m", &BoucWenParams::gamma_per_m, "γ_bw [m^-n]; β+γ > 0 required.");
+  bw.field("n", &BoucWenParams::n, "n, loop-shape exponent [-], >= 1.");
 
-  py::class_<EndStopParams> es(m, "EndStopParams", "End-stop bumps beyond ±(x_max + clearance).");
-  DefKeywordInit(es);
-  AS_FIELD(es, EndStopParams, x_max_m);
-  AS_FIELD(es, EndStopParams, clearance_m);
-  AS_FIELD(es, EndStopParams, k_stop_N_per_m);
-  AS_FIELD(es, EndStopParams, c_stop_N_s_per_m);
-  AS_FIELD(es, EndStopParams, damping_ramp_m);
+  Struct<EndStopParams> es(m, "EndStopParams", "End-stop bumps beyond ±(x_max + clearance).");
+  es.keyword_init();
+  es.field("x_max_m", &EndStopParams::x_max_m, "x_max, stroke limit of constraint (4) [m], > 0.");
+  es.field("clearance_m", &EndStopParams::clearance_m,
+           "free travel beyond x_max before contact [m], >= 0.");
+  es.field("k_stop_N_per_m", &EndStopParams::k_stop_N_per_m, "contact stiffness [N/m], >= 0.");
+  es.field("c_stop_N_s_per_m", &EndStopParams::c_stop_N_s_per_m,
+           "contact damping at full engagement [N·s/m], >= 0.");
+  es.field("damping_ramp_m", &EndStopParams::damping_ramp_m,
+           "δ_r, penetration over which damping fades in [m], > 0.");
 
-  py::class_<ActuatorParams> ac(m, "ActuatorParams",
-                                "Command → delay → low-pass → k_u(h) → saturation (eqs. 3, 5).");
-  DefKeywordInit(ac);
-  AS_FIELD(ac, ActuatorParams, enabled);
-  AS_FIELD(ac, ActuatorParams, F_max_N);
-  AS_FIELD(ac, ActuatorParams, tau_bar_s);
-  AS_FIELD(ac, ActuatorParams, lowpass_hz);
-  AS_FIELD(ac, ActuatorParams, gain_model);
+  Struct<ActuatorParams> ac(m, "ActuatorParams",
+                            "Command → delay → low-pass → k_u(h) → saturation (eqs. 3, 5).");
+  ac.keyword_init();
+  ac.field("enabled", &ActuatorParams::enabled,
+           "false: no actuator (passive seat), commands ignored.");
+  ac.field("F_max_N", &ActuatorParams::F_max_N,
+           "F_max, force capacity of constraint (5) [N], > 0.");
+  ac.field("tau_bar_s", &ActuatorParams::tau_bar_s, "τ̄, loop-delay bound [s], >= 0.");
+  ac.field("lowpass_hz", &ActuatorParams::lowpass_hz,
+           "f_lp, cut-off of the first-order low-pass between command and force [Hz], > 0");
+  ac.field("gain_model", &ActuatorParams::gain_model, "how k_u depends on the height");
 
-  py::class_<PlantParams> pp(m, "PlantParams", "The complete plant parameter set (SI units).");
-  DefKeywordInit(pp);
-  AS_FIELD(pp, PlantParams, name);
-  AS_FIELD(pp, PlantParams, g_m_per_s2);
-  AS_FIELD(pp, PlantParams, driver_seat);
-  AS_FIELD(pp, PlantParams, suspension);
-  AS_FIELD(pp, PlantParams, scissor);
-  AS_FIELD(pp, PlantParams, friction);
-  AS_FIELD(pp, PlantParams, bouc_wen);
-  AS_FIELD(pp, PlantParams, end_stop);
-  AS_FIELD(pp, PlantParams, actuator);
+  Struct<PlantParams> pp(m, "PlantParams", "The complete plant parameter set (SI units).");
+  pp.keyword_init();
+  pp.field("name", &PlantParams::name, "name of the parameter set");
+  pp.field("g_m_per_s2", &PlantParams::g_m_per_s2,
+           "gravity [m/s²]; enters only through the preload.");
+  pp.field("driver_seat", &PlantParams::driver_seat, "driver and seat-frame masses, cushion");
+  pp.field("suspension", &PlantParams::suspension, "suspension spring and viscous damping");
+  pp.field("scissor", &PlantParams::scissor, "scissor geometry, gear and servo");
+  pp.field("friction", &PlantParams::friction, "Coulomb friction");
+  pp.field("bouc_wen", &PlantParams::bouc_wen, "Bouc–Wen gear damping");
+  pp.field("end_stop", &PlantParams::end_stop, "end-stop bumps");
+  pp.field("actuator", &PlantParams::actuator, "command → delay → low-pass → k_u(h) → saturation");
   pp.def("to_toml", &PlantParamsToToml, "TOML text that parse_plant_params reads back.");
-  pp.def("__repr__", [](const PlantParams& p) { return "<PlantParams '" + p.name + "'>"; });
-  DefCopy(pp);
+  pp.repr([](const PlantParams& p) { return "<PlantParams '" + p.name + "'>"; });
 
   m.def("validate_plant_params", py::overload_cast<const PlantParams&>(&Validate),
         py::arg("params"), "Raises ValueError naming the first invalid field.");
@@ -143,22 +161,20 @@ void DefinePlant(py::module_& m) {
       .def("end_stop_force", &SeatPlant::EndStopForce, py::arg("x_m"), py::arg("xdot_m_per_s"))
       .def("force_gain", &SeatPlant::ForceGain, py::arg("x_m"));
 
-  py::class_<LinearDesignModel>(m, "LinearDesignModel",
-                                "1-DOF design model of eq. (2): states [x, ẋ], input u, "
-                                "disturbances [ẍ_b, f_d], outputs [x, ẍ_s].")
-      .def_readonly("m_kg", &LinearDesignModel::m_kg)
-      .def_readonly("k_s_N_per_m", &LinearDesignModel::k_s_N_per_m)
-      .def_readonly("c_s_N_s_per_m", &LinearDesignModel::c_s_N_s_per_m)
-      .def_readonly("k_u_N_per_V", &LinearDesignModel::k_u_N_per_V)
-      .def_readonly("A", &LinearDesignModel::A)
-      .def_readonly("B", &LinearDesignModel::B)
-      .def_readonly("E", &LinearDesignModel::E)
-      .def_readonly("C", &LinearDesignModel::C)
-      .def_readonly("D_u", &LinearDesignModel::D_u)
-      .def_readonly("D_w", &LinearDesignModel::D_w);
+  Struct<LinearDesignModel>(m, "LinearDesignModel",
+                            "1-DOF design model of eq. (2): states [x, ẋ], input u, "
+                            "disturbances [ẍ_b, f_d], outputs [x, ẍ_s].")
+      .readonly("m_kg", &LinearDesignModel::m_kg, "m = m_d + m_s [kg]")
+      .readonly("k_s_N_per_m", &LinearDesignModel::k_s_N_per_m, "k_s [N/m]")
+      .readonly("c_s_N_s_per_m", &LinearDesignModel::c_s_N_s_per_m, "c_s [N·s/m]")
+      .readonly("k_u_N_per_V", &LinearDesignModel::k_u_N_per_V, "k_u(h0) [N/V]")
+      .readonly("A", &LinearDesignModel::A, "state matrix of [x, ẋ]")
+      .readonly("B", &LinearDesignModel::B, "input matrix of u")
+      .readonly("E", &LinearDesignModel::E, "disturbance matrix of [ẍ_b, f_d]")
+      .readonly("C", &LinearDesignModel::C, "output matrix of [x, ẍ_s]")
+      .readonly("D_u", &LinearDesignModel::D_u, "feed-through of u")
+      .readonly("D_w", &LinearDesignModel::D_w, "feed-through of [ẍ_b, f_d]");
   m.def("make_linear_design_model", &MakeLinearDesignModel, py::arg("params"));
 }
-
-#undef AS_FIELD
 
 }  // namespace activeseat::bindings

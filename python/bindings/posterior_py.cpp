@@ -1,16 +1,13 @@
 // Bindings for cpp/synthesis/posterior_check: the a posteriori checks of a gain (stability with the
-// exact delay, H∞ sweep, energy-to-peak), their building blocks, and, unless another binding file
-// registered them first, DesignSpec and its parts.
+// exact delay, H∞ sweep, energy-to-peak) and their building blocks. DesignSpec and ParameterPoint
+// are bound in design_py.cpp (DefineDesign, defined before this file's).
 #include <pybind11/complex.h>
 #include <pybind11/eigen.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <typeinfo>
-
 #include "binding_util.hpp"
 #include "synthesis/augmented_system.hpp"
-#include "synthesis/design_spec.hpp"
 #include "synthesis/posterior_check.hpp"
 #include "synthesis/scheduled_posterior.hpp"
 
@@ -18,160 +15,98 @@ namespace py = pybind11;
 
 namespace activeseat::bindings {
 
-namespace {
-
-#define AS_FIELD(cls, T, f) cls.def_readwrite(#f, &T::f)
-#define AS_RO(cls, T, f) cls.def_readonly(#f, &T::f)
-
-template <class T>
-bool Registered() {
-  return py::detail::get_type_info(typeid(T)) != nullptr;
-}
-
-// DesignSpec (math.md §2–3) and the types it needs. Skipped type by type if already bound (the
-// synthesis bindings may own them later).
-void DefineDesignSpec(py::module_& m) {
-  if (!Registered<Interval>()) {
-    py::class_<Interval> iv(m, "Interval", "Closed interval [min, max]; min == max is nominal.");
-    DefKeywordInit(iv);
-    iv.def(py::init([](double lo, double hi) {
-             return Interval{lo, hi};
-           }),
-           py::arg("min"), py::arg("max"));
-    AS_FIELD(iv, Interval, min);
-    AS_FIELD(iv, Interval, max);
-    iv.def_static("point", &Interval::Point, py::arg("value"))
-        .def("is_degenerate", &Interval::IsDegenerate)
-        .def("contains", &Interval::Contains, py::arg("value"))
-        .def("__repr__", [](const Interval& i) {
-          return "Interval(" + std::to_string(i.min) + ", " + std::to_string(i.max) + ")";
-        });
-  }
-  if (!Registered<RhoForm>())
-    py::enum_<RhoForm>(m, "RhoForm")
-        .value("gaussian", RhoForm::kGaussian)
-        .value("rational", RhoForm::kRational);
-  if (!Registered<RhoInterval>())
-    py::enum_<RhoInterval>(m, "RhoInterval")
-        .value("global_", RhoInterval::kGlobal)
-        .value("within_stroke", RhoInterval::kWithinStroke);
-  if (!Registered<FilterVariant>())
-    py::enum_<FilterVariant>(m, "FilterVariant")
-        .value("A", FilterVariant::kA)
-        .value("B", FilterVariant::kB);
-  if (!Registered<ParameterPoint>()) {
-    py::class_<ParameterPoint> pp(m, "ParameterPoint", "θ = (ρ, m, k_s, c_s, k_u) of the box.");
-    DefKeywordInit(pp);
-    AS_FIELD(pp, ParameterPoint, rho);
-    AS_FIELD(pp, ParameterPoint, m_kg);
-    AS_FIELD(pp, ParameterPoint, k_s_N_per_m);
-    AS_FIELD(pp, ParameterPoint, c_s_N_s_per_m);
-    AS_FIELD(pp, ParameterPoint, k_u_N_per_V);
-  }
-  if (!Registered<DesignSpec>()) {
-    py::class_<DesignSpec> ds(m, "DesignSpec",
-                              "Design data of Theorems 1–2 (math.md §2–3; defaults §5, full box).");
-    DefKeywordInit(ds);
-    DefCopy(ds);
-    AS_FIELD(ds, DesignSpec, omega_c_rad_per_s);
-    AS_FIELD(ds, DesignSpec, k1);
-    AS_FIELD(ds, DesignSpec, k2);
-    AS_FIELD(ds, DesignSpec, k3);
-    AS_FIELD(ds, DesignSpec, k4);
-    AS_FIELD(ds, DesignSpec, filter_variant);
-    AS_FIELD(ds, DesignSpec, a_rho);
-    AS_FIELD(ds, DesignSpec, b_rho_m);
-    AS_FIELD(ds, DesignSpec, rho_form);
-    AS_FIELD(ds, DesignSpec, rho_interval);
-    AS_FIELD(ds, DesignSpec, tau_bar_s);
-    AS_FIELD(ds, DesignSpec, w_max);
-    AS_FIELD(ds, DesignSpec, epsilon_grid);
-    AS_FIELD(ds, DesignSpec, x_max_m);
-    AS_FIELD(ds, DesignSpec, F_max_N);
-    AS_FIELD(ds, DesignSpec, k_u_envelope_N_per_V);
-    AS_FIELD(ds, DesignSpec, m_s_kg);
-    AS_FIELD(ds, DesignSpec, m_d_kg);
-    AS_FIELD(ds, DesignSpec, k_s_N_per_m);
-    AS_FIELD(ds, DesignSpec, c_s_N_s_per_m);
-    AS_FIELD(ds, DesignSpec, k_u_N_per_V);
-    AS_FIELD(ds, DesignSpec, r_u);
-    AS_FIELD(ds, DesignSpec, state_scaling);
-    AS_FIELD(ds, DesignSpec, disturbance_scaling);
-    m.def("u_max", &UMax, py::arg("spec"), "u_max = F_max / k̄_u [V] (math.md §1.4).");
-    m.def("design_spec_from_plant", &DesignSpecFromPlant, py::arg("plant"),
-          "The default box with the plant-dependent data taken from `plant`.");
-    m.def("nominal_design_spec", &NominalDesignSpec, py::arg("plant"),
-          "Every plant parameter at its nominal value; only ρ uncertain (2 vertices).");
-    m.def("validate_design_spec", py::overload_cast<const DesignSpec&>(&Validate), py::arg("spec"),
-          "Raise ValueError naming the field unless the spec is valid.");
-  }
-}
-
-}  // namespace
-
 void DefinePosterior(py::module_& m) {
-  DefineDesignSpec(m);
-
   // ---- building blocks ----------------------------------------------------------------------
-  py::class_<DelaySystem> dsys(m, "DelaySystem",
-                               "ẋ = A0 x + A1 x(t − τ) + E w, z = C0 x + C1 x(t − τ) + F w "
-                               "(empty C1, F mean zero).");
-  DefKeywordInit(dsys);
-  AS_FIELD(dsys, DelaySystem, A0);
-  AS_FIELD(dsys, DelaySystem, A1);
-  AS_FIELD(dsys, DelaySystem, E);
-  AS_FIELD(dsys, DelaySystem, C0);
-  AS_FIELD(dsys, DelaySystem, C1);
-  AS_FIELD(dsys, DelaySystem, F);
+  Struct<DelaySystem> dsys(m, "DelaySystem",
+                           "ẋ = A0 x + A1 x(t − τ) + E w, z = C0 x + C1 x(t − τ) + F w "
+                           "(empty C1, F mean zero).");
+  dsys.keyword_init();
+  dsys.field("A0", &DelaySystem::A0, "undelayed state matrix");
+  dsys.field("A1", &DelaySystem::A1, "state matrix of x(t − τ)");
+  dsys.field("E", &DelaySystem::E, "disturbance matrix");
+  dsys.field("C0", &DelaySystem::C0, "undelayed output matrix");
+  dsys.field("C1", &DelaySystem::C1, "output matrix of x(t − τ); empty: zero");
+  dsys.field("F", &DelaySystem::F, "feed-through of w; empty: zero");
 
-  py::class_<SpectralOptions> so(m, "SpectralOptions", "Options of delay_rightmost_root.");
-  DefKeywordInit(so);
-  AS_FIELD(so, SpectralOptions, n_initial);
-  AS_FIELD(so, SpectralOptions, n_max);
-  AS_FIELD(so, SpectralOptions, tolerance);
-  AS_FIELD(so, SpectralOptions, newton_refine);
+  Struct<SpectralOptions> so(m, "SpectralOptions", "Options of delay_rightmost_root.");
+  so.keyword_init();
+  so.field("n_initial", &SpectralOptions::n_initial,
+           "N of the first Chebyshev collocation (N + 1 nodes on [−τ, 0], matrix n(N+1)), >= 2.");
+  so.field(
+      "n_max", &SpectralOptions::n_max,
+      "Largest N tried when the rightmost real part has not converged (N doubles), >= n_initial.");
+  so.field("tolerance", &SpectralOptions::tolerance,
+           "Convergence: |Re λ(2N) − Re λ(N)| ≤ tolerance·max(1, |Re λ(2N)|), > 0.");
+  so.field("newton_refine", &SpectralOptions::newton_refine,
+           "Refine the rightmost root by Newton on det(sI − A0 − A1 e^{−sτ}) = 0.");
 
-  py::class_<RightmostRoot> rr(m, "RightmostRoot",
-                               "Rightmost characteristic root of a delay system.");
-  AS_RO(rr, RightmostRoot, root);
-  AS_RO(rr, RightmostRoot, real);
-  AS_RO(rr, RightmostRoot, n_used);
-  AS_RO(rr, RightmostRoot, discrepancy);
-  AS_RO(rr, RightmostRoot, converged);
-  AS_RO(rr, RightmostRoot, newton_refined);
-  AS_RO(rr, RightmostRoot, residual);
+  Struct<RightmostRoot> rr(m, "RightmostRoot", "Rightmost characteristic root of a delay system.");
+  rr.readonly("root", &RightmostRoot::root,
+              "The root (Im ≥ 0 of a conjugate pair); Newton-refined when newton_refined.");
+  rr.readonly("real", &RightmostRoot::real, "Re root [1/s]");
+  rr.readonly("n_used", &RightmostRoot::n_used, "N of the last (largest) collocation computed");
+  rr.readonly(
+      "discrepancy", &RightmostRoot::discrepancy,
+      "|Re λ(N_last) − Re λ(N_previous)| of the spectral estimates [1/s] (0 for τ = 0: exact).");
+  rr.readonly("converged", &RightmostRoot::converged,
+              "discrepancy within tolerance (always true for τ = 0)");
+  rr.readonly("newton_refined", &RightmostRoot::newton_refined,
+              "Newton converged near the spectral estimate");
+  rr.readonly("residual", &RightmostRoot::residual,
+              "σ_min(sI − A0 − A1 e^{−sτ}) at the returned root (0 at an exact root).");
 
-  py::class_<FrequencySweepOptions> fo(m, "FrequencySweepOptions", "Options of delay_hinf_norm.");
-  DefKeywordInit(fo);
-  AS_FIELD(fo, FrequencySweepOptions, omega_min_rad_per_s);
-  AS_FIELD(fo, FrequencySweepOptions, omega_max_rad_per_s);
-  AS_FIELD(fo, FrequencySweepOptions, points);
-  AS_FIELD(fo, FrequencySweepOptions, refine_peaks);
-  AS_FIELD(fo, FrequencySweepOptions, refine_tolerance);
+  Struct<FrequencySweepOptions> fo(m, "FrequencySweepOptions", "Options of delay_hinf_norm.");
+  fo.keyword_init();
+  fo.field("omega_min_rad_per_s", &FrequencySweepOptions::omega_min_rad_per_s,
+           "Sweep range [rad/s], 0 < omega_min < omega_max.");
+  fo.field("omega_max_rad_per_s", &FrequencySweepOptions::omega_max_rad_per_s,
+           "upper end of the sweep [rad/s]");
+  fo.field("points", &FrequencySweepOptions::points, "Log-spaced sweep points, >= 3.");
+  fo.field("refine_peaks", &FrequencySweepOptions::refine_peaks,
+           "Local maxima of the sweep refined by golden section (largest first), >= 1.");
+  fo.field("refine_tolerance", &FrequencySweepOptions::refine_tolerance,
+           "Golden-section stop: bracket width in ln ω below this, > 0.");
 
-  py::class_<HinfPeak> hp(m, "HinfPeak", "Peak of σ_max(G(jω)) and its frequency.");
-  AS_RO(hp, HinfPeak, norm);
-  AS_RO(hp, HinfPeak, omega_rad_per_s);
+  Struct<HinfPeak> hp(m, "HinfPeak", "Peak of σ_max(G(jω)) and its frequency.");
+  hp.readonly("norm", &HinfPeak::norm, "‖G‖∞ over the swept range [-]");
+  hp.readonly("omega_rad_per_s", &HinfPeak::omega_rad_per_s, "Frequency of the peak [rad/s]");
 
-  py::class_<EnergyToPeakOptions> eo(m, "EnergyToPeakOptions", "Options of delay_energy_to_peak.");
-  DefKeywordInit(eo);
-  AS_FIELD(eo, EnergyToPeakOptions, max_step_s);
-  AS_FIELD(eo, EnergyToPeakOptions, horizon_s);
-  AS_FIELD(eo, EnergyToPeakOptions, decay_horizon);
-  AS_FIELD(eo, EnergyToPeakOptions, min_horizon_s);
-  AS_FIELD(eo, EnergyToPeakOptions, max_horizon_s);
-  AS_FIELD(eo, EnergyToPeakOptions, tolerance);
-  AS_FIELD(eo, EnergyToPeakOptions, max_refinements);
-  AS_FIELD(eo, EnergyToPeakOptions, simulate_worst_case);
+  Struct<EnergyToPeakOptions> eo(m, "EnergyToPeakOptions", "Options of delay_energy_to_peak.");
+  eo.keyword_init();
+  eo.field("max_step_s", &EnergyToPeakOptions::max_step_s,
+           "Upper bound of the coarse RK4 step h [s], > 0");
+  eo.field("horizon_s", &EnergyToPeakOptions::horizon_s,
+           "Horizon T [s]: 0 = automatic, T = clamp(decay_horizon/α, min, max) with α = −Re "
+           "λ_rightmost (given by the caller), > 0 otherwise.");
+  eo.field("decay_horizon", &EnergyToPeakOptions::decay_horizon,
+           "α·T of the automatic horizon, > 0.");
+  eo.field("min_horizon_s", &EnergyToPeakOptions::min_horizon_s,
+           "lower bound of the automatic T [s], > 0.");
+  eo.field("max_horizon_s", &EnergyToPeakOptions::max_horizon_s,
+           "upper bound of the automatic T [s], >= min_horizon_s.");
+  eo.field("tolerance", &EnergyToPeakOptions::tolerance,
+           "Convergence: relative difference of the gains at h and h/2, and the energy fraction in "
+           "the last 10 % of the horizon, both ≤ tolerance, > 0.");
+  eo.field("max_refinements", &EnergyToPeakOptions::max_refinements,
+           "Halvings of h (and doublings of an automatic T, up to max_horizon_s) while not "
+           "converged, >= 0.");
+  eo.field(
+      "simulate_worst_case", &EnergyToPeakOptions::simulate_worst_case,
+      "Simulate the worst-case inputs (time-reversed impulse responses) to confirm the peaks.");
 
-  py::class_<EnergyToPeakResult> er(m, "EnergyToPeakResult", "Energy-to-peak gains per output.");
-  AS_RO(er, EnergyToPeakResult, peak);
-  AS_RO(er, EnergyToPeakResult, simulated_peak);
-  AS_RO(er, EnergyToPeakResult, step_s);
-  AS_RO(er, EnergyToPeakResult, horizon_s);
-  AS_RO(er, EnergyToPeakResult, discrepancy);
-  AS_RO(er, EnergyToPeakResult, tail_fraction);
-  AS_RO(er, EnergyToPeakResult, converged);
+  Struct<EnergyToPeakResult> er(m, "EnergyToPeakResult", "Energy-to-peak gains per output.");
+  er.readonly(
+      "peak", &EnergyToPeakResult::peak,
+      "sup{|y_i(t)| : t ≥ 0, ‖w‖₂² ≤ energy, zero initial state} = sqrt(energy·∫₀^T ‖h_i(t)‖² dt), "
+      "h_i the impulse responses of output i to the channels of w (one entry per output).");
+  er.readonly("simulated_peak", &EnergyToPeakResult::simulated_peak,
+              "max_t |y_i(t)| simulated with the worst-case input w(t) = sqrt(energy)·h_iᵀ(T − "
+              "t)/‖h_i‖₂ on [0, T] (NaN if not simulated)");
+  er.readonly("step_s", &EnergyToPeakResult::step_s, "h/2 of the reported values [s]");
+  er.readonly("horizon_s", &EnergyToPeakResult::horizon_s, "T [s]");
+  er.readonly("discrepancy", &EnergyToPeakResult::discrepancy, "max_i |g(h) − g(h/2)|/g");
+  er.readonly("tail_fraction", &EnergyToPeakResult::tail_fraction, "energy in [0.9T, T]/total");
+  er.readonly("converged", &EnergyToPeakResult::converged, "discrepancy within tolerance");
 
   m.def("delay_rightmost_root", &DelayRightmostRoot, py::arg("A0"), py::arg("A1"), py::arg("tau_s"),
         py::arg("options") = SpectralOptions{},
@@ -199,73 +134,97 @@ void DefinePosterior(py::module_& m) {
       .value("failed", PosteriorStatus::kFailed)
       .value("not_converged", PosteriorStatus::kNotConverged);
 
-  py::class_<PosteriorCheckOptions> po(m, "PosteriorCheckOptions", "Options of check_posterior.");
-  DefKeywordInit(po);
-  AS_FIELD(po, PosteriorCheckOptions, tau_grid_points);
-  AS_FIELD(po, PosteriorCheckOptions, gamma);
-  AS_FIELD(po, PosteriorCheckOptions, covered);
-  AS_FIELD(po, PosteriorCheckOptions, certified_spec);
-  AS_FIELD(po, PosteriorCheckOptions, hinf_on_tau_grid);
-  AS_FIELD(po, PosteriorCheckOptions, peak_at_zero_delay);
-  AS_FIELD(po, PosteriorCheckOptions, x_max_m);
-  AS_FIELD(po, PosteriorCheckOptions, spectral);
-  AS_FIELD(po, PosteriorCheckOptions, sweep);
-  AS_FIELD(po, PosteriorCheckOptions, peak);
+  Struct<PosteriorCheckOptions> po(m, "PosteriorCheckOptions", "Options of check_posterior.");
+  po.keyword_init();
+  po.field("tau_grid_points", &PosteriorCheckOptions::tau_grid_points,
+           "τ grid for the stability check: τ_k = k·τ̄/(P − 1), k = 0 … P − 1 (only {0} if τ̄ = 0), "
+           ">= 2.");
+  po.field("gamma", &PosteriorCheckOptions::gamma, "Certified γ to compare with (L2 gain w̃ → z)");
+  po.field(
+      "covered", &PosteriorCheckOptions::covered,
+      "Per-vertex flags (order of EnumerateVertices(spec)): the vertices the certificate covers.");
+  po.field("certified_spec", &PosteriorCheckOptions::certified_spec,
+           "The box of the certificate: a vertex is covered iff its (ρ, m_d, k_s, c_s, k_u) lie in "
+           "RhoBounds(certified_spec) and its intervals (relative slack 1e-12).");
+  po.field("hinf_on_tau_grid", &PosteriorCheckOptions::hinf_on_tau_grid,
+           "Sweep the H∞ norm at every τ of the grid (max over the grid, worst τ reported)");
+  po.field("peak_at_zero_delay", &PosteriorCheckOptions::peak_at_zero_delay,
+           "Also compute the worst-case peaks at τ = 0 (besides τ̄).");
+  po.field("x_max_m", &PosteriorCheckOptions::x_max_m,
+           "x_max of the stroke check [m]; NaN = spec.x_max_m.");
+  po.field("spectral", &PosteriorCheckOptions::spectral, "options of the rightmost roots");
+  po.field("sweep", &PosteriorCheckOptions::sweep, "options of the H∞ sweep");
+  po.field("peak", &PosteriorCheckOptions::peak, "options of the energy-to-peak bounds");
   m.def("validate_posterior_check_options",
         py::overload_cast<const PosteriorCheckOptions&>(&Validate), py::arg("options"),
         "Raise ValueError naming the field unless the options are valid.");
 
-  py::class_<PosteriorPeak> pk(m, "PosteriorPeak", "Worst-case |u|, |x| at one delay.");
-  AS_RO(pk, PosteriorPeak, tau_s);
-  AS_RO(pk, PosteriorPeak, u_peak_V);
-  AS_RO(pk, PosteriorPeak, x_peak_m);
-  AS_RO(pk, PosteriorPeak, u_peak_simulated_V);
-  AS_RO(pk, PosteriorPeak, x_peak_simulated_m);
-  AS_RO(pk, PosteriorPeak, step_s);
-  AS_RO(pk, PosteriorPeak, horizon_s);
-  AS_RO(pk, PosteriorPeak, discrepancy);
-  AS_RO(pk, PosteriorPeak, converged);
+  Struct<PosteriorPeak> pk(m, "PosteriorPeak", "Worst-case |u|, |x| at one delay.");
+  pk.readonly("tau_s", &PosteriorPeak::tau_s, "delay τ [s]");
+  pk.readonly("u_peak_V", &PosteriorPeak::u_peak_V, "energy-to-peak bound of |u|");
+  pk.readonly("x_peak_m", &PosteriorPeak::x_peak_m, "energy-to-peak bound of |x|");
+  pk.readonly("u_peak_simulated_V", &PosteriorPeak::u_peak_simulated_V, "worst-case input sim");
+  pk.readonly("x_peak_simulated_m", &PosteriorPeak::x_peak_simulated_m,
+              "Worst-case input sim of |x|.");
+  pk.readonly("step_s", &PosteriorPeak::step_s, "h/2 of the reported bounds [s]");
+  pk.readonly("horizon_s", &PosteriorPeak::horizon_s, "T of the bounds [s]");
+  pk.readonly("discrepancy", &PosteriorPeak::discrepancy,
+              "max_i |g(h) − g(h/2)|/g of the energy-to-peak bounds [-].");
+  pk.readonly("converged", &PosteriorPeak::converged, "the bounds converged");
 
-  py::class_<PosteriorVertexResult> pv(m, "PosteriorVertexResult", "Checks at one vertex.");
-  AS_RO(pv, PosteriorVertexResult, point);
-  AS_RO(pv, PosteriorVertexResult, m_d_kg);
-  AS_RO(pv, PosteriorVertexResult, covered);
-  AS_RO(pv, PosteriorVertexResult, roots);
-  AS_RO(pv, PosteriorVertexResult, max_real);
-  AS_RO(pv, PosteriorVertexResult, stable);
-  AS_RO(pv, PosteriorVertexResult, hinf);
-  AS_RO(pv, PosteriorVertexResult, hinf_omega_rad_per_s);
-  AS_RO(pv, PosteriorVertexResult, hinf_tau_s);
-  AS_RO(pv, PosteriorVertexResult, hinf_per_tau);
-  AS_RO(pv, PosteriorVertexResult, peaks);
-  AS_RO(pv, PosteriorVertexResult, u_peak_V);
-  AS_RO(pv, PosteriorVertexResult, x_peak_m);
-  AS_RO(pv, PosteriorVertexResult, within_limits);
-  AS_RO(pv, PosteriorVertexResult, converged);
+  Struct<PosteriorVertexResult> pv(m, "PosteriorVertexResult", "Checks at one vertex.");
+  pv.readonly("point", &PosteriorVertexResult::point, "ρ, m = m_d + m_s, k_s, c_s, k_u");
+  pv.readonly("m_d_kg", &PosteriorVertexResult::m_d_kg, "driver mass of the vertex [kg]");
+  pv.readonly("covered", &PosteriorVertexResult::covered,
+              "covered by the certificate (H∞ ≤ γ required)");
+  pv.readonly("roots", &PosteriorVertexResult::roots,
+              "one per τ of PosteriorCheckResult::tau_grid_s");
+  pv.readonly("max_real", &PosteriorVertexResult::max_real, "max over the grid [1/s]");
+  pv.readonly("stable", &PosteriorVertexResult::stable, "every rightmost real part < 0");
+  pv.readonly("hinf", &PosteriorVertexResult::hinf,
+              "‖T_zw̃‖∞ with the exact delay (max over the swept delays; +inf if unstable).");
+  pv.readonly("hinf_omega_rad_per_s", &PosteriorVertexResult::hinf_omega_rad_per_s,
+              "Frequency of `hinf` [rad/s]");
+  pv.readonly("hinf_tau_s", &PosteriorVertexResult::hinf_tau_s, "delay of `hinf` [s]");
+  pv.readonly("hinf_per_tau", &PosteriorVertexResult::hinf_per_tau,
+              "One per τ of the grid (NaN where not swept or unstable).");
+  pv.readonly("peaks", &PosteriorVertexResult::peaks, "at τ̄ (first) and τ = 0 (if asked, τ̄ > 0)");
+  pv.readonly("u_peak_V", &PosteriorVertexResult::u_peak_V, "max over `peaks` (+inf unstable)");
+  pv.readonly("x_peak_m", &PosteriorVertexResult::x_peak_m, "max over `peaks` (+inf unstable)");
+  pv.readonly("within_limits", &PosteriorVertexResult::within_limits,
+              "u_peak ≤ u_max and x_peak ≤ x_max");
+  pv.readonly("converged", &PosteriorVertexResult::converged,
+              "every root and peak computation converged");
 
-  py::class_<PosteriorCheckResult> pr(m, "PosteriorCheckResult", "Result of check_posterior.");
-  AS_RO(pr, PosteriorCheckResult, status);
-  AS_RO(pr, PosteriorCheckResult, message);
-  AS_RO(pr, PosteriorCheckResult, K);
-  AS_RO(pr, PosteriorCheckResult, tau_grid_s);
-  AS_RO(pr, PosteriorCheckResult, gamma);
-  AS_RO(pr, PosteriorCheckResult, u_max_V);
-  AS_RO(pr, PosteriorCheckResult, x_max_m);
-  AS_RO(pr, PosteriorCheckResult, vertices);
-  AS_RO(pr, PosteriorCheckResult, covered_count);
-  AS_RO(pr, PosteriorCheckResult, all_stable);
-  AS_RO(pr, PosteriorCheckResult, hinf_within_gamma);
-  AS_RO(pr, PosteriorCheckResult, within_limits);
-  AS_RO(pr, PosteriorCheckResult, all_converged);
-  AS_RO(pr, PosteriorCheckResult, max_real);
-  AS_RO(pr, PosteriorCheckResult, max_hinf_covered);
-  AS_RO(pr, PosteriorCheckResult, max_hinf);
-  AS_RO(pr, PosteriorCheckResult, max_u_peak_V);
-  AS_RO(pr, PosteriorCheckResult, max_x_peak_m);
-  AS_RO(pr, PosteriorCheckResult, stability_time_s);
-  AS_RO(pr, PosteriorCheckResult, hinf_time_s);
-  AS_RO(pr, PosteriorCheckResult, peak_time_s);
-  AS_RO(pr, PosteriorCheckResult, elapsed_s);
+  Struct<PosteriorCheckResult> pr(m, "PosteriorCheckResult", "Result of check_posterior.");
+  pr.readonly("status", &PosteriorCheckResult::status, "outcome of the checks");
+  pr.readonly("message", &PosteriorCheckResult::message, "what happened, in words");
+  pr.readonly("K", &PosteriorCheckResult::K, "The checked gain.");
+  pr.readonly("tau_grid_s", &PosteriorCheckResult::tau_grid_s, "the τ grid [s]");
+  pr.readonly("gamma", &PosteriorCheckResult::gamma, "γ compared with (NaN: none)");
+  pr.readonly("u_max_V", &PosteriorCheckResult::u_max_V, "command bound u_max [V]");
+  pr.readonly("x_max_m", &PosteriorCheckResult::x_max_m, "stroke bound x_max [m]");
+  pr.readonly("vertices", &PosteriorCheckResult::vertices, "checks at every vertex");
+  pr.readonly("covered_count", &PosteriorCheckResult::covered_count,
+              "vertices covered by the certificate");
+  pr.readonly("all_stable", &PosteriorCheckResult::all_stable, "every vertex stable on the τ grid");
+  pr.readonly("hinf_within_gamma", &PosteriorCheckResult::hinf_within_gamma,
+              "γ given and ‖T_zw̃‖∞ ≤ γ at every covered vertex (false if γ is NaN).");
+  pr.readonly("within_limits", &PosteriorCheckResult::within_limits,
+              "every vertex within u_max and x_max");
+  pr.readonly("all_converged", &PosteriorCheckResult::all_converged, "every computation converged");
+  pr.readonly("max_real", &PosteriorCheckResult::max_real, "worst rightmost real part");
+  pr.readonly("max_hinf_covered", &PosteriorCheckResult::max_hinf_covered,
+              "Max ‖T_zw̃‖∞ over covered vertices [-]");
+  pr.readonly("max_hinf", &PosteriorCheckResult::max_hinf, "max ‖T_zw̃‖∞ [-]");
+  pr.readonly("max_u_peak_V", &PosteriorCheckResult::max_u_peak_V, "worst-case peak |u| [V]");
+  pr.readonly("max_x_peak_m", &PosteriorCheckResult::max_x_peak_m, "worst-case peak |x| [m]");
+  pr.readonly("stability_time_s", &PosteriorCheckResult::stability_time_s,
+              "wall time of the stability checks [s]");
+  pr.readonly("hinf_time_s", &PosteriorCheckResult::hinf_time_s, "wall time of the H∞ sweeps [s]");
+  pr.readonly("peak_time_s", &PosteriorCheckResult::peak_time_s,
+              "wall time of the peak bounds [s]");
+  pr.readonly("elapsed_s", &PosteriorCheckResult::elapsed_s, "wall time of the whole check [s]");
   pr.def("passed", &PosteriorCheckResult::passed);
 
   m.def(

@@ -1,5 +1,5 @@
-// Bindings for cpp/sim and the controller interface of cpp/runtime (the controllers themselves
-// are bound in runtime_py.cpp).
+// Bindings for cpp/sim: the Controller interface (sim/controller.hpp; the controllers themselves
+// are bound in runtime_py.cpp), the simulator options and result.
 #include <pybind11/eigen.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -72,24 +72,26 @@ class PyController : public Controller {
 }  // namespace
 
 void DefineSim(py::module_& m) {
-  py::class_<SensorSignals> ss(m, "SensorSignals", "Signals a controller sees at one sample.");
-  DefKeywordInit(ss);
-  ss.def_readwrite("time_s", &SensorSignals::time_s)
-      .def_readwrite("sample_time_s", &SensorSignals::sample_time_s)
-      .def_readwrite("platform_displacement_m", &SensorSignals::platform_displacement_m)
-      .def_readwrite("seat_displacement_m", &SensorSignals::seat_displacement_m)
-      .def_readwrite("seat_acceleration_m_per_s2", &SensorSignals::seat_acceleration_m_per_s2)
-      .def_readwrite("driver_acceleration_m_per_s2", &SensorSignals::driver_acceleration_m_per_s2);
+  Struct<SensorSignals> ss(m, "SensorSignals", "Signals a controller sees at one sample.");
+  ss.keyword_init();
+  ss.field("time_s", &SensorSignals::time_s, "t_k [s]")
+      .field("sample_time_s", &SensorSignals::sample_time_s, "T_s [s]")
+      .field("platform_displacement_m", &SensorSignals::platform_displacement_m, "x_b")
+      .field("seat_displacement_m", &SensorSignals::seat_displacement_m, "x_s (absolute)")
+      .field("seat_acceleration_m_per_s2", &SensorSignals::seat_acceleration_m_per_s2, "ẍ_s")
+      .field("driver_acceleration_m_per_s2", &SensorSignals::driver_acceleration_m_per_s2,
+             "ẍ_d (accelerometer on the driver/sandbag)");
 
   py::enum_<ControlStatus>(m, "ControlStatus")
       .value("ok", ControlStatus::kOk)
       .value("saturated", ControlStatus::kSaturated)
       .value("invalid_input", ControlStatus::kInvalidInput);
-  py::class_<ControlOutput> co(m, "ControlOutput", "One controller step's result.");
-  DefKeywordInit(co);
-  co.def_readwrite("command_V", &ControlOutput::command_V)
-      .def_readwrite("rho", &ControlOutput::rho)
-      .def_readwrite("status", &ControlOutput::status);
+  Struct<ControlOutput> co(m, "ControlOutput", "One controller step's result.");
+  co.keyword_init();
+  co.field("command_V", &ControlOutput::command_V, "u_k, the command sent to the servo drive [V]")
+      .field("rho", &ControlOutput::rho,
+             "ρ(x) of the deformation-weighted design, NaN if not applicable")
+      .field("status", &ControlOutput::status, "outcome of the step");
 
   py::class_<Controller, PyController, std::shared_ptr<Controller>>(
       m, "Controller",
@@ -109,56 +111,71 @@ void DefineSim(py::module_& m) {
       .value("constant", DelayKind::kConstant)
       .value("uniform_random", DelayKind::kUniformRandom)
       .value("sine", DelayKind::kSine);
-  py::class_<DelayProfile> dp(m, "DelayProfile", "Per-sample actuation delay τ_k.");
-  DefKeywordInit(dp);
-  dp.def_readwrite("kind", &DelayProfile::kind)
-      .def_readwrite("tau_s", &DelayProfile::tau_s)
-      .def_readwrite("tau_min_s", &DelayProfile::tau_min_s)
-      .def_readwrite("frequency_hz", &DelayProfile::frequency_hz)
-      .def_readwrite("seed", &DelayProfile::seed);
+  Struct<DelayProfile> dp(m, "DelayProfile", "Per-sample actuation delay τ_k.");
+  dp.keyword_init();
+  dp.field("kind", &DelayProfile::kind, "how τ_k varies")
+      .field("tau_s", &DelayProfile::tau_s, "τ (constant) or the upper end of the range [s], >= 0")
+      .field("tau_min_s", &DelayProfile::tau_min_s,
+             "lower end of the range [s], 0 <= tau_min <= tau")
+      .field("frequency_hz", &DelayProfile::frequency_hz, "kSine only [Hz], > 0")
+      .field("seed", &DelayProfile::seed, "kUniformRandom only");
 
-  py::class_<SensorNoise> sn(m, "SensorNoise",
-                             "White Gaussian measurement noise seen by the controller (seeded).");
-  DefKeywordInit(sn);
-  sn.def_readwrite("displacement_std_m", &SensorNoise::displacement_std_m)
-      .def_readwrite("acceleration_std_m_per_s2", &SensorNoise::acceleration_std_m_per_s2)
-      .def_readwrite("seed", &SensorNoise::seed);
+  Struct<SensorNoise> sn(m, "SensorNoise",
+                         "White Gaussian measurement noise seen by the controller (seeded).");
+  sn.keyword_init();
+  sn.field("displacement_std_m", &SensorNoise::displacement_std_m,
+           "σ of each laser displacement sensor (x_b and x_s, independent) [m], finite and >= 0.")
+      .field("acceleration_std_m_per_s2", &SensorNoise::acceleration_std_m_per_s2,
+             "σ of each accelerometer (ẍ_s and ẍ_d, independent) [m/s²], finite and >= 0.")
+      .field("seed", &SensorNoise::seed, "seed of the noise stream");
 
-  py::class_<SimulationOptions> so(m, "SimulationOptions", "Options of simulate().");
-  DefCopy(so);
-  DefKeywordInit(so);
-  so.def_readwrite("sample_time_s", &SimulationOptions::sample_time_s)
-      .def_readwrite("t_end_s", &SimulationOptions::t_end_s)
-      .def_readwrite("integrator", &SimulationOptions::integrator)
-      .def_readwrite("substeps", &SimulationOptions::substeps)
-      .def_readwrite("rtol", &SimulationOptions::rtol)
-      .def_readwrite("atol", &SimulationOptions::atol)
-      .def_readwrite("max_step_s", &SimulationOptions::max_step_s)
-      .def_readwrite("max_num_steps", &SimulationOptions::max_num_steps)
-      .def_readwrite("record_every", &SimulationOptions::record_every)
-      .def_readwrite("delay", &SimulationOptions::delay)
-      .def_readwrite("sensor_noise", &SimulationOptions::sensor_noise)
-      .def_readwrite("initial_state", &SimulationOptions::initial_state);
+  Struct<SimulationOptions> so(m, "SimulationOptions", "Options of simulate().");
+  so.keyword_init();
+  so.field("sample_time_s", &SimulationOptions::sample_time_s,
+           "T_s, controller period [s], > 0 (500 Hz [T])")
+      .field("t_end_s", &SimulationOptions::t_end_s,
+             "end time [s], > 0; NaN = the excitation's duration")
+      .field("integrator", &SimulationOptions::integrator, "fixed-step RK4 or CVODE")
+      .field("substeps", &SimulationOptions::substeps,
+             "RK4 steps per sample, 1..1000 (the step never exceeds T_s)")
+      .field("rtol", &SimulationOptions::rtol, "CVODE relative tolerance, > 0")
+      .field("atol", &SimulationOptions::atol,
+             "CVODE absolute tolerance per unit of state scale, > 0")
+      .field("max_step_s", &SimulationOptions::max_step_s,
+             "CVODE largest step [s], <= T_s; NaN = T_s")
+      .field("max_num_steps", &SimulationOptions::max_num_steps,
+             "CVODE step limit per output interval")
+      .field("record_every", &SimulationOptions::record_every, "record every n-th sample (>= 1)")
+      .field("delay", &SimulationOptions::delay, "actuation delay of each command")
+      .field("sensor_noise", &SimulationOptions::sensor_noise,
+             "measurement noise seen by the controller (default none)")
+      .field("initial_state", &SimulationOptions::initial_state,
+             "state at t = 0 (relative coordinates), default at rest");
 
   py::enum_<SimulationStatus>(m, "SimulationStatus")
       .value("not_run", SimulationStatus::kNotRun)
       .value("ok", SimulationStatus::kOk)
       .value("solver_failure", SimulationStatus::kSolverFailure)
       .value("diverged", SimulationStatus::kDiverged);
-  py::class_<SimulationResult>(m, "SimulationResultData", "Raw result of simulate() (C++).")
-      .def_readonly("status", &SimulationResult::status)
-      .def_readonly("message", &SimulationResult::message)
-      .def_readonly("time", &SimulationResult::time)
-      .def_readonly("signals", &SimulationResult::signals)
-      .def_readonly("wall_time_s", &SimulationResult::wall_time_s)
-      .def_readonly("simulated_time_s", &SimulationResult::simulated_time_s)
-      .def_readonly("num_steps", &SimulationResult::num_steps)
-      .def_readonly("num_rhs_evals", &SimulationResult::num_rhs_evals)
-      .def_readonly("num_mode_switches", &SimulationResult::num_mode_switches)
-      .def_readonly("num_reinits", &SimulationResult::num_reinits)
-      .def_readonly("integrator", &SimulationResult::integrator)
-      .def_readonly("controller", &SimulationResult::controller)
-      .def_readonly("excitation", &SimulationResult::excitation);
+  Struct<SimulationResult>(m, "SimulationResultData", "Raw result of simulate() (C++).")
+      .readonly("status", &SimulationResult::status, "outcome of the run")
+      .readonly("message", &SimulationResult::message, "what happened, in words")
+      .readonly("time", &SimulationResult::time, "t_k [s]")
+      .readonly("signals", &SimulationResult::signals,
+                "rows: samples, columns: SimulationSignalNames()")
+      .readonly("wall_time_s", &SimulationResult::wall_time_s,
+                "elapsed wall-clock time of the run [s]")
+      .readonly("simulated_time_s", &SimulationResult::simulated_time_s,
+                "simulated time reached [s]")
+      .readonly("num_steps", &SimulationResult::num_steps, "integrator steps taken")
+      .readonly("num_rhs_evals", &SimulationResult::num_rhs_evals, "right-hand-side evaluations")
+      .readonly("num_mode_switches", &SimulationResult::num_mode_switches,
+                "friction mode changes (stick/slip)")
+      .readonly("num_reinits", &SimulationResult::num_reinits,
+                "CVODE re-initialisations (0 for RK4)")
+      .readonly("integrator", &SimulationResult::integrator, "\"rk4\" or \"cvode\"")
+      .readonly("controller", &SimulationResult::controller, "Controller::name()")
+      .readonly("excitation", &SimulationResult::excitation, "Excitation::name()");
   m.def("simulation_signal_names", &SimulationSignalNames);
   m.def("validate_simulation_options", py::overload_cast<const SimulationOptions&>(&Validate),
         py::arg("options"));

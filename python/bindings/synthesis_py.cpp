@@ -95,31 +95,51 @@ void DefineSynthesis(py::module_& m) {
       .value("dsdp", SdpBackend::kDsdp)
       .value("ipm", SdpBackend::kIpm);
 
-  py::class_<SdpOptions> so(m, "SdpOptions", "Options of an SDP solve.");
-  DefKeywordInit(so);
-  so.def_readwrite("gap_tolerance", &SdpOptions::gap_tolerance)
-      .def_readwrite("max_iterations", &SdpOptions::max_iterations)
-      .def_readwrite("y_bound", &SdpOptions::y_bound)
-      .def_readwrite("feasibility_tolerance", &SdpOptions::feasibility_tolerance)
-      .def_readwrite("accept_gap_tolerance", &SdpOptions::accept_gap_tolerance)
-      .def_readwrite("backend", &SdpOptions::backend);
+  Struct<SdpOptions> so(m, "SdpOptions", "Options of an SDP solve.");
+  so.keyword_init();
+  so.field("gap_tolerance", &SdpOptions::gap_tolerance,
+           "Relative duality-gap tolerance at which the backend stops (> 0).")
+      .field("max_iterations", &SdpOptions::max_iterations,
+             "Iteration cap of the interior-point method (≥ 1).")
+      .field(
+          "y_bound", &SdpOptions::y_bound,
+          "Safeguard box |y_i| ≤ y_bound that keeps the backend's problem bounded (in (0, 1e30]).")
+      .field("feasibility_tolerance", &SdpOptions::feasibility_tolerance,
+             "Tolerance on the recomputed minimum eigenvalue of every block, relative to the "
+             "block's data scale (≥ 0): for the status, y counts as feasible when every block b "
+             "satisfies λ_min(F_b(y)) ≥ −feasibility_tolerance·SdpProblem::BlockScale(b).")
+      .field("accept_gap_tolerance", &SdpOptions::accept_gap_tolerance,
+             "When the backend stops early on a numerical condition (short steps, indefinite Schur "
+             "matrix), a verified-feasible y is still reported kSolved if the relative gap is at "
+             "most this (≥ gap_tolerance)")
+      .field("backend", &SdpOptions::backend,
+             "Backend used by callers that choose the solver from the options (the synthesis "
+             "functions, through SolverFor()).");
   m.def("validate_sdp_options", py::overload_cast<const SdpOptions&>(&Validate), py::arg("options"),
         "Raise ValueError naming the field unless the options are valid.");
 
-  py::class_<SdpSolution>(m, "SdpSolution",
-                          "Result of an SDP solve; block_min_eigenvalues (recomputed) are the "
-                          "source of truth.")
-      .def_readonly("status", &SdpSolution::status)
-      .def_readonly("message", &SdpSolution::message)
-      .def_readonly("solver", &SdpSolution::solver)
-      .def_readonly("y", &SdpSolution::y)
-      .def_readonly("objective", &SdpSolution::objective)
-      .def_readonly("relative_gap", &SdpSolution::relative_gap)
-      .def_readonly("block_min_eigenvalues", &SdpSolution::block_min_eigenvalues)
-      .def_readonly("block_scales", &SdpSolution::block_scales)
-      .def_readonly("infeasibility_radius", &SdpSolution::infeasibility_radius)
-      .def_readonly("iterations", &SdpSolution::iterations)
-      .def_readonly("solve_time_s", &SdpSolution::solve_time_s)
+  Struct<SdpSolution>(m, "SdpSolution",
+                      "Result of an SDP solve; block_min_eigenvalues (recomputed) are the "
+                      "source of truth.")
+      .readonly("status", &SdpSolution::status, "outcome (see SdpStatus)")
+      .readonly("message", &SdpSolution::message,
+                "human-readable detail, names the backend's codes")
+      .readonly("solver", &SdpSolution::solver, "backend name, e.g. \"dsdp\"")
+      .readonly("y", &SdpSolution::y, "decision vector (size m; empty if never computed)")
+      .readonly("objective", &SdpSolution::objective, "cᵀy at the returned y")
+      .readonly("relative_gap", &SdpSolution::relative_gap,
+                "backend's |primal − dual| / (1 + |primal| + |dual|)")
+      .readonly(
+          "block_min_eigenvalues", &SdpSolution::block_min_eigenvalues,
+          "Smallest eigenvalue of each block at y, recomputed with Eigen (size num_blocks()).")
+      .readonly("block_scales", &SdpSolution::block_scales,
+                "Data scale of each block, SdpProblem::BlockScale() (size num_blocks()).")
+      .readonly("infeasibility_radius", &SdpSolution::infeasibility_radius,
+                "Set when y is infeasible: no y with max|y_i| below this radius is feasible, by a "
+                "Farkas certificate (the backend's primal X, checked with Eigen).")
+      .readonly("iterations", &SdpSolution::iterations, "interior-point iterations")
+      .readonly("solve_time_s", &SdpSolution::solve_time_s,
+                "wall-clock time of Solve(), including assembly [s]")
       .def("satisfies_blocks", &SdpSolution::SatisfiesBlocks, py::arg("tol") = 0.0,
            "True if every block is ⪰ −tol·I at y (recomputed eigenvalues).")
       .def("min_eigenvalue", &SdpSolution::MinEigenvalue);
@@ -213,18 +233,21 @@ void DefineSynthesis(py::module_& m) {
       "Symmetric block matrix from one triangle; missing or None blocks are completed by "
       "symmetry.");
 
-  py::class_<LmiMargin>(m, "LmiMargin", "Recomputed eigenvalue margin of one LMI.")
-      .def_readonly("name", &LmiMargin::name)
-      .def_readonly("relation", &LmiMargin::relation)
-      .def_readonly("required", &LmiMargin::required)
-      .def_readonly("margin", &LmiMargin::margin)
+  Struct<LmiMargin>(m, "LmiMargin", "Recomputed eigenvalue margin of one LMI.")
+      .readonly("name", &LmiMargin::name, "name given to AddLmi")
+      .readonly("relation", &LmiMargin::relation, "the stated sense")
+      .readonly("required", &LmiMargin::required,
+                "strictness margin imposed in the SDP (0 for ⪯, ⪰)")
+      .readonly("margin", &LmiMargin::margin,
+                "recomputed eigenvalue margin at the solution (NaN if none)")
       .def("holds", &LmiMargin::Holds, py::arg("tol") = 0.0);
 
   py::class_<LmiSolution>(m, "LmiSolution", "Result of LmiBuilder.solve().")
       .def_property_readonly("status", &LmiSolution::status)
       .def_property_readonly("message", &LmiSolution::message)
       .def_property_readonly("objective", &LmiSolution::objective)
-      .def_readonly("sdp", &LmiSolution::sdp)
+      .def_readonly("sdp", &LmiSolution::sdp,
+                    "The raw SDP solution; y is in the solver's (scaled) variables.")
       .def(
           "value",
           [](const LmiSolution& s, const py::object& e) {
