@@ -208,6 +208,13 @@ if(ACTIVESEAT_BUILD_PYTHON)
   file(GLOB ACTIVESEAT_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/bindings/*.cpp)
   pybind11_add_module(_core MODULE ${ACTIVESEAT_BINDING_SOURCES})
   target_link_libraries(_core PRIVATE activeseat_core)
+  # The bindings are thin glue (conversions and dispatch; the numerics live in the -O3 core), and
+  # pybind11's templates make them the slowest units to compile: -O1 compiles them in about 2/3
+  # of the time of -O3 (BENCHMARKS.md, "Build"). Empty = the build type's flags.
+  set(ACTIVESEAT_BINDINGS_OPT "-O1" CACHE STRING "Optimisation flag of the binding units")
+  if(ACTIVESEAT_BINDINGS_OPT)
+    target_compile_options(_core PRIVATE ${ACTIVESEAT_BINDINGS_OPT})
+  endif()
   install(TARGETS _core LIBRARY DESTINATION activeseat COMPONENT python)
   # The virtual rig travels next to the module (activeseat/bin/activeseat-virtual-rig).
   install(TARGETS activeseat-virtual-rig RUNTIME DESTINATION activeseat/bin COMPONENT python)
