@@ -12,18 +12,16 @@
 
 namespace activeseat {
 
-std::string ReadOpenRegularFile(int fd, const std::string& field, const std::string& shown,
+std::string ReadOpenRegularFile(int fd, const std::string& field, const std::string& path,
                                 long max_bytes) {
-  const std::string where = "= " + shown + " (";
+  const std::string where = "= \"" + path + "\" (";
   auto fail = [&](const std::string& why) {
     ::close(fd);
     return ConfigError(field, where + why + ")");
   };
-  // A failed call: an IoError with its errno (the path is `shown` without its quotes).
+  // A failed call: an IoError with its errno.
   auto io_fail = [&](const std::string& why, int err) {
     ::close(fd);
-    const std::string path =
-        shown.size() >= 2 && shown.front() == '"' ? shown.substr(1, shown.size() - 2) : shown;
     return IoError(field, where + why + ")", path, err);
   };
   struct stat sb {};
@@ -53,13 +51,12 @@ std::string ReadOpenRegularFile(int fd, const std::string& field, const std::str
 }
 
 std::string ReadRegularFile(const std::string& path, const std::string& field, long max_bytes) {
-  const std::string shown = "\"" + path + "\"";
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) {
     const int err = errno;
-    throw IoError(field, "= " + shown + " (cannot open: " + std::strerror(err) + ")", path, err);
+    throw IoError(field, "= \"" + path + "\" (cannot open: " + std::strerror(err) + ")", path, err);
   }
-  return ReadOpenRegularFile(fd, field, shown, max_bytes);
+  return ReadOpenRegularFile(fd, field, path, max_bytes);
 }
 
 bool HasTomlContent(const std::string& toml_text) {

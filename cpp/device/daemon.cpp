@@ -15,7 +15,6 @@
 #include <thread>
 
 #include "common/config_error.hpp"
-#include "common/io_error.hpp"
 #include "common/version.hpp"
 
 namespace activeseat {
@@ -262,6 +261,6 @@ void Daemon::Shutdown() {
   std::fflush(opt_.events);
 }
 
-// ---- Commands ---------------------------------------------------------------------------------
+// The control-socket commands are in daemon_requests.cpp.
 
 }  // namespace activeseat

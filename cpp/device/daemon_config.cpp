@@ -13,7 +13,6 @@
 #include <utility>
 
 #include "common/config_error.hpp"
-#include "common/io_error.hpp"
 #include "device/file_policy.hpp"
 #include "plant/plant_params.hpp"
 
@@ -415,7 +414,7 @@ DaemonConfig ParseDaemonConfig(const std::string& text, const std::string& origi
   DaemonConfig d;
   d.origin = origin;
   d.text = text;
-  try {
+  Prefixed(origin + ": ", [&] {
     toml::table root;
     try {
       root = toml::parse(text, origin);
@@ -507,11 +506,7 @@ DaemonConfig ParseDaemonConfig(const std::string& text, const std::string& origi
                         "\"replay\")");
     }
     t.Finish();
-  } catch (const ConfigError& e) {
-    throw e.Prefixed(origin + ": ");
-  } catch (const IoError& e) {
-    throw e.Prefixed(origin + ": ");
-  }
+  });
   return d;
 }
 

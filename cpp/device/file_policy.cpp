@@ -79,7 +79,7 @@ std::string ReadControllerText(const std::string& path, const std::string& confi
       throw ConfigError("path", where + "not allowed)");
     }
   }
-  return ReadOpenRegularFile(fd, "path", "\"" + path + "\"", kMaxControllerFileBytes);
+  return ReadOpenRegularFile(fd, "path", path, kMaxControllerFileBytes);
 }
 
 // The file name of start_log: a name in [log].dir, never a path (docs/rig.md, "Threat model").

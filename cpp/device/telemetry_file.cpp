@@ -23,10 +23,6 @@ IoError IoErrorFromErrno(const std::string& where, const std::string& path) {
   return IoError("path", where + std::strerror(err) + ")", path, err);
 }
 
-}  // namespace
-
-namespace {
-
 using json = nlohmann::json;
 
 double D(std::uint64_t v) { return static_cast<double>(v); }

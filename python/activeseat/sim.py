@@ -162,21 +162,18 @@ def _options(
 
 def _excitation(excitation, fs: float | None, timepts, t_end_s: float | None, seed: int):
     """The Excitation of ``simulate``'s second argument (see its docstring)."""
+    import pandas as pd
+
     from activeseat import excitation as ex
 
-    if isinstance(excitation, _core.Excitation):
+    if isinstance(excitation, _core.Excitation | str):
         if fs is not None or timepts is not None:
             raise ValueError("fs, timepts: only for an array of platform accelerations")
+        if isinstance(excitation, str):
+            duration_s = 60.0 if t_end_s is None else t_end_s
+            return ex.from_spec(excitation, duration_s=duration_s, seed=seed)
         return excitation
-    if isinstance(excitation, str):
-        if fs is not None or timepts is not None:
-            raise ValueError("fs, timepts: only for an array of platform accelerations")
-        return ex.from_spec(excitation, duration_s=60.0 if t_end_s is None else t_end_s, seed=seed)
-    try:
-        import pandas as pd
-    except ImportError:  # pragma: no cover - pandas is a dependency
-        pd = None
-    if pd is not None and isinstance(excitation, pd.DataFrame):
+    if isinstance(excitation, pd.DataFrame):
         if "platform_acceleration" not in excitation.columns:
             raise ValueError(
                 "excitation: a DataFrame needs a 'platform_acceleration' column [m/s²] "
